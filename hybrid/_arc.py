@@ -1,0 +1,207 @@
+"""Solutions on hybrid time domains."""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field, replace
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from hybrid._signature import as_xtj
+from hybrid._termination import TerminationCause
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas
+
+__all__ = ["FlowPiece", "HybridArc"]
+
+
+@dataclass(frozen=True)
+class FlowPiece:
+    """The dense interpolant of one solver step on flow interval ``j``."""
+
+    j: int
+    t0: float
+    t1: float
+    interpolant: Callable[[float], np.ndarray]
+
+
+def _readonly(a: np.ndarray) -> np.ndarray:
+    a = np.array(a, copy=True)
+    a.flags.writeable = False
+    return a
+
+
+@dataclass(frozen=True, eq=False)
+class HybridArc:
+    """A hybrid arc: samples ``(t[i], j[i], x[i])`` on a hybrid time domain.
+
+    A jump appears as two consecutive samples with the same ``t``: the state
+    before the jump (at ``j``) and after it (at ``j + 1``), as in the HyEQ
+    Toolbox. Arrays are read-only; methods return new arcs.
+
+    Attributes
+    ----------
+    t : ndarray, shape (n_points,)
+    j : ndarray of int, shape (n_points,)
+    x : ndarray, shape (n_points, n)
+    termination_cause : TerminationCause
+    message : str
+        The solver's message when ``termination_cause`` is ``SOLVER_FAILED``, else ``""``.
+    state_names : tuple of str
+    pieces : tuple of FlowPiece
+        Dense interpolants (empty unless ``simulate(..., dense_output=True)``).
+    """
+
+    t: np.ndarray
+    j: np.ndarray
+    x: np.ndarray
+    termination_cause: TerminationCause
+    message: str = ""
+    state_names: tuple[str, ...] = ()
+    pieces: tuple[FlowPiece, ...] = field(default=(), repr=False)
+
+    def __post_init__(self) -> None:
+        t = np.asarray(self.t, dtype=float)
+        j = np.asarray(self.j, dtype=int)
+        x = np.asarray(self.x, dtype=float)
+        if t.ndim != 1 or j.shape != t.shape or x.ndim != 2 or x.shape[0] != t.shape[0]:
+            raise ValueError(
+                "`t` and `j` must be 1-D of equal length n_points and `x` of shape "
+                f"(n_points, n); got t {t.shape}, j {j.shape}, x {x.shape}"
+            )
+        names = tuple(self.state_names) or tuple(f"x{i}" for i in range(x.shape[1]))
+        if len(names) != x.shape[1]:
+            raise ValueError(f"`state_names` has {len(names)} names for {x.shape[1]} components")
+        object.__setattr__(self, "t", _readonly(t))
+        object.__setattr__(self, "j", _readonly(j))
+        object.__setattr__(self, "x", _readonly(x))
+        object.__setattr__(self, "state_names", names)
+        object.__setattr__(self, "pieces", tuple(self.pieces))
+
+    # -- the hybrid time domain -------------------------------------------------
+    def __len__(self) -> int:
+        return self.t.shape[0]
+
+    @property
+    def n_states(self) -> int:
+        """Dimension ``n`` of the state."""
+        return self.x.shape[1]
+
+    @property
+    def jump_indices(self) -> np.ndarray:
+        """Indices ``i`` of the pre-jump samples (``j[i + 1] == j[i] + 1``)."""
+        return np.flatnonzero(np.diff(self.j) > 0)
+
+    @property
+    def jump_times(self) -> np.ndarray:
+        """Times of the jumps, in order (repeated for jumps at one instant)."""
+        return self.t[self.jump_indices]
+
+    @property
+    def n_jumps(self) -> int:
+        """Number of jumps in the arc."""
+        return int(self.j[-1] - self.j[0]) if len(self) else 0
+
+    @property
+    def flow_lengths(self) -> np.ndarray:
+        """Length in time of each flow interval, for ``j = j[0], ..., j[-1]``."""
+        bounds = np.concatenate(([0], self.jump_indices + 1, [len(self)]))
+        return np.array([self.t[b - 1] - self.t[a] for a, b in itertools.pairwise(bounds)])
+
+    @property
+    def x_final(self) -> np.ndarray:
+        """The last state of the arc."""
+        return self.x[-1]
+
+    @property
+    def t_final(self) -> float:
+        return float(self.t[-1])
+
+    @property
+    def j_final(self) -> int:
+        return int(self.j[-1])
+
+    # -- selection -------------------------------------------------------------
+    def __getitem__(self, index: slice) -> HybridArc:
+        if not isinstance(index, slice):
+            raise TypeError(f"a HybridArc is sliced with a slice, got {index!r}")
+        t = self.t[index]
+        kept = {int(v) for v in np.unique(self.j[index])}
+        lo, hi = (t[0], t[-1]) if len(t) else (0.0, -1.0)
+        pieces = tuple(p for p in self.pieces if p.j in kept and p.t1 >= lo and p.t0 <= hi)
+        return replace(self, t=t, j=self.j[index], x=self.x[index], pieces=pieces)
+
+    def restrict(
+        self, *, t: tuple[float, float] | None = None, j: tuple[int, int] | None = None
+    ) -> HybridArc:
+        """Return the samples with ``t`` in ``[t[0], t[1]]`` and ``j`` in ``[j[0], j[1]]``."""
+        keep = np.ones(len(self), dtype=bool)
+        if t is not None:
+            keep &= (self.t >= t[0]) & (self.t <= t[1])
+        if j is not None:
+            keep &= (self.j >= j[0]) & (self.j <= j[1])
+        if not keep.any():
+            raise ValueError(f"no sample of the arc lies in t={t}, j={j}")
+        pieces = tuple(
+            p
+            for p in self.pieces
+            if (t is None or (p.t1 >= t[0] and p.t0 <= t[1])) and (j is None or j[0] <= p.j <= j[1])
+        )
+        return replace(self, t=self.t[keep], j=self.j[keep], x=self.x[keep], pieces=pieces)
+
+    # -- evaluation ------------------------------------------------------------
+    def interpolate(self, t: float, j: int | None = None) -> np.ndarray:
+        """The state at time ``t`` on flow interval ``j``.
+
+        At a jump time the state is two-valued; ``j`` chooses the interval (the
+        left limit is on the interval before the jump, the right limit on the
+        one after). Without ``j``, the first interval containing ``t`` is used.
+        Uses the solver's dense interpolant where the arc has one
+        (``simulate(..., dense_output=True)``), else linear interpolation
+        between samples.
+
+        Raises
+        ------
+        ValueError
+            If ``t`` lies on no flow interval (of ``j``).
+        """
+        mask = self.j == j if j is not None else np.ones(len(self), dtype=bool)
+        candidates = np.unique(self.j[mask & (self.t <= t)])
+        for jj in candidates:
+            on = self.j == jj
+            ts = self.t[on]
+            if ts[0] <= t <= ts[-1]:
+                for p in self.pieces:
+                    if p.j == jj and p.t0 <= t <= p.t1:
+                        return np.asarray(p.interpolant(t), dtype=float)
+                xs = self.x[on]
+                return np.array([np.interp(t, ts, xs[:, k]) for k in range(self.n_states)])
+        where = f" on flow interval j={j}" if j is not None else ""
+        raise ValueError(f"t={t} is not on the hybrid time domain{where}")
+
+    def evaluate(self, fn: Callable[..., Any]) -> np.ndarray:
+        """``fn`` (of ``x``, ``(x, t)`` or ``(x, t, j)``) at every sample, stacked."""
+        f = as_xtj(fn, "fn")
+        return np.array([f(x, t, j) for x, t, j in zip(self.x, self.t, self.j)])
+
+    # -- export ----------------------------------------------------------------
+    def to_dict(self) -> dict[str, np.ndarray]:
+        """Columns ``t``, ``j`` and one per state component."""
+        columns = {"t": self.t, "j": self.j}
+        columns.update({name: self.x[:, k] for k, name in enumerate(self.state_names)})
+        return columns
+
+    def to_dataframe(self) -> pandas.DataFrame:
+        """The arc as a :class:`pandas.DataFrame` with columns ``t``, ``j`` and the states."""
+        import pandas
+
+        return pandas.DataFrame(self.to_dict())
+
+    def plot(self, components: Sequence[int | str] | None = None, **kwargs: Any) -> Any:
+        """Shorthand for :func:`hybrid.plot_flows` on this arc."""
+        from hybrid._plot import plot_flows
+
+        return plot_flows(self, components, **kwargs)

@@ -1,0 +1,90 @@
+"""The hybrid system ``H = (C, f, D, g)``."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from hybrid._sets import HybridSet, as_set
+from hybrid._signature import as_xtj
+
+__all__ = ["HybridSystem"]
+
+
+@dataclass(frozen=True, eq=False)
+class HybridSystem:
+    r"""A hybrid system in flow/jump form.
+
+    .. math::
+
+        \dot x = f(x) \quad x \in C, \qquad x^+ = g(x) \quad x \in D
+
+    Parameters
+    ----------
+    flow_map, jump_map
+        ``f`` and ``g``; each takes ``x``, ``(x, t)`` or ``(x, t, j)`` (detected
+        from the signature) and returns an array of the state's shape.
+    flow_set, jump_set
+        ``C`` and ``D``: :class:`~hybrid.Inequalities`, :class:`~hybrid.Indicator`,
+        :class:`~hybrid.Everywhere`, :class:`~hybrid.Nowhere`, a combination of
+        them with ``&``, ``|``, ``~``, or a callable returning ``bool``.
+    state_names
+        Optional names of the state components, used in tables and plots.
+    flow_solution
+        Optional closed form of the flow: ``phi(x, t, j, dt)`` returns the state
+        reached from ``x`` after flowing ``dt`` in ``C``. When given, the solver
+        uses it instead of numerical integration, and ensemble runs agree with
+        :func:`~hybrid.simulate` to rounding.
+
+    Examples
+    --------
+    The bouncing ball (HyEQ's first example):
+
+    >>> import numpy as np
+    >>> from hybrid import HybridSystem, Inequalities, simulate
+    >>> ball = HybridSystem(
+    ...     flow_map=lambda x: np.array([x[1], -9.81]),
+    ...     jump_map=lambda x: np.array([0.0, -0.8 * x[1]]),
+    ...     flow_set=Inequalities(lambda x: x[0]),
+    ...     jump_set=Inequalities(lambda x: np.array([-x[0], -x[1]])),
+    ...     state_names=("height", "velocity"),
+    ... )
+    >>> arc = simulate(ball, [1.0, 0.0], (0.0, 3.0), 10)
+    >>> round(float(arc.jump_times[0]), 6)
+    0.451524
+    """
+
+    flow_map: Callable[..., Any]
+    jump_map: Callable[..., Any]
+    flow_set: HybridSet | Callable[..., Any]
+    jump_set: HybridSet | Callable[..., Any]
+    state_names: Sequence[str] | None = None
+    flow_solution: Callable[..., Any] | None = None
+    f: Callable[[Any, float, int], Any] = field(init=False, repr=False)
+    g: Callable[[Any, float, int], Any] = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "f", as_xtj(self.flow_map, "flow_map"))
+        object.__setattr__(self, "g", as_xtj(self.jump_map, "jump_map"))
+        object.__setattr__(self, "flow_set", as_set(self.flow_set, "flow_set"))
+        object.__setattr__(self, "jump_set", as_set(self.jump_set, "jump_set"))
+        if self.flow_solution is not None and not callable(self.flow_solution):
+            raise TypeError(
+                f"`flow_solution` must be callable phi(x, t, j, dt), got {self.flow_solution!r}"
+            )
+        if self.state_names is not None:
+            names = tuple(self.state_names)
+            if not all(isinstance(n, str) for n in names) or len(set(names)) != len(names):
+                raise ValueError(f"`state_names` must be distinct strings, got {names!r}")
+            object.__setattr__(self, "state_names", names)
+
+    @property
+    def C(self) -> HybridSet:
+        """The flow set."""
+        return self.flow_set  # type: ignore[return-value]
+
+    @property
+    def D(self) -> HybridSet:
+        """The jump set."""
+        return self.jump_set  # type: ignore[return-value]
