@@ -1,0 +1,218 @@
+"""The lock-step ensemble engine for sampled-data systems.
+
+All members of a batch share the sample instants ``t_k = t0 + kT``, so one
+step advances every member with array operations: measure, run the
+controller, hold its input and advance the plant over one period (closed form
+where the system has one). A member whose state becomes NaN or infinite, or
+whose ``alive`` margin is negative at a sample instant, stops there; the batch
+is compacted and the others go on.
+
+The engine and :func:`~hybrid.simulate` on
+:meth:`SampledDataSystem.hybrid_system` run the same model code; with a
+closed-form flow they agree to rounding (the event solver's sample instants
+carry its event tolerance, ~1e-13 s).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+
+import numpy as np
+
+from hybrid._layout import as_component_major
+from hybrid._sampled import SampledDataSystem
+from hybrid._termination import TerminationCause
+
+__all__ = ["EnsembleResult", "simulate_ensemble"]
+
+Observer = Callable[[int, float, np.ndarray, np.ndarray, np.ndarray], None]
+
+
+@dataclass(frozen=True, eq=False)
+class EnsembleResult:
+    """What :func:`simulate_ensemble` returns; members along axis 0 (or 1 for histories).
+
+    Attributes
+    ----------
+    t : ndarray, shape (K,)
+        Times of the recorded samples (every ``record_every``-th, and the last).
+    plant : ndarray, shape (K, B, n_plant) or None
+        Plant states at those times (``None`` with ``record_every=None``);
+        a stopped member's row repeats its last state.
+    plant_final, controller_final : ndarray, shape (B, n)
+        States when each member stopped (or at the end).
+    end_time : ndarray, shape (B,)
+        When each member stopped.
+    termination_cause : ndarray of TerminationCause, shape (B,)
+        ``T_REACHED_END_OF_TSPAN``, ``STATE_NOT_IN_C_UNION_D`` (``alive < 0``),
+        ``STATE_IS_NAN`` or ``STATE_IS_INFINITE``.
+    """
+
+    t: np.ndarray
+    plant: np.ndarray | None
+    plant_final: np.ndarray
+    controller_final: np.ndarray
+    input_final: np.ndarray
+    end_time: np.ndarray
+    termination_cause: np.ndarray
+
+    @property
+    def n_members(self) -> int:
+        return self.plant_final.shape[0]
+
+    def member_history(self, i: int) -> tuple[np.ndarray, np.ndarray]:
+        """``(t, plant)`` of member ``i`` up to when it stopped."""
+        if self.plant is None:
+            raise ValueError("no history was recorded; pass record_every to simulate_ensemble")
+        keep = self.t <= self.end_time[i]
+        return self.t[keep], self.plant[keep, i]
+
+
+def _check(system, plant0, controller0, n_samples, record_every, workers):
+    if not isinstance(system, SampledDataSystem):
+        raise TypeError(f"`system` must be a SampledDataSystem, got {type(system).__name__}")
+    plant0 = np.array(plant0, dtype=float)
+    controller0 = np.array(controller0, dtype=float)
+    for name, value, n in (("plant0", plant0, system.n_plant),
+                           ("controller0", controller0, system.n_controller)):
+        if value.ndim != 2 or value.shape[1] != n:
+            raise ValueError(f"`{name}` must have shape (B, {n}), got {value.shape}")
+    if plant0.shape[0] != controller0.shape[0]:
+        raise ValueError(f"`plant0` and `controller0` must have the same number of members, "
+                         f"got {plant0.shape[0]} and {controller0.shape[0]}")
+    if not np.all(np.isfinite(plant0)) or not np.all(np.isfinite(controller0)):
+        raise ValueError("All initial states must be finite.")
+    if not (isinstance(n_samples, (int, np.integer)) and n_samples >= 0):
+        raise ValueError(f"`n_samples` must be an integer >= 0, got {n_samples!r}")
+    if record_every is not None and not (isinstance(record_every, int) and record_every >= 1):
+        raise ValueError(f"`record_every` must be None or an integer >= 1, got {record_every!r}")
+    if not (isinstance(workers, int) and workers >= 1):
+        raise ValueError(f"`workers` must be an integer >= 1, got {workers!r}")
+    return plant0, controller0
+
+
+def _run_chunk(system, xp, xc, t0, n_samples, record_every, observe, offset):
+    """Advance one chunk of members; returns its histories and final states."""
+    B = xp.shape[0]
+    xp, xc = as_component_major(xp), as_component_major(xc)
+    T, advance, measure, alive = system.period, system.advance, system.measure, system.alive
+    members = np.arange(B)  # original indices of the members still running
+    final_p, final_c = xp.copy(), xc.copy()
+    final_u = np.zeros((B, system.n_input))
+    end_time = np.full(B, t0 + n_samples * T)
+    cause = np.full(B, TerminationCause.T_REACHED_END_OF_TSPAN, dtype=object)
+    times, history = [], []
+    last = xp.copy()  # the plant state of every member, kept for the history
+
+    def stop(mask, k_time, why):
+        idx = members[mask]
+        final_p[idx], final_c[idx], end_time[idx], cause[idx] = xp[mask], xc[mask], k_time, why
+        final_u[idx] = u[mask]
+
+    u = np.zeros((B, system.n_input))
+    for k in range(n_samples + 1):
+        t = t0 + k * T
+        if record_every is not None and (k % record_every == 0 or k == n_samples):
+            last[members] = xp
+            times.append(t)
+            history.append(last.copy())
+        if observe is not None:
+            observe(k, t, xp, xc, members + offset)
+        # one sum is finite iff every entry is (or it overflowed: then check each)
+        finite = True if math.isfinite(xp.sum()) else np.isfinite(xp).all(axis=1)
+        ok = finite if alive is None else finite & (alive(xp, t) >= 0)
+        if ok is not True and not np.all(ok):
+            finite = np.broadcast_to(finite, ok.shape)
+            nan = np.isnan(xp).any(axis=1)
+            stop(~finite & nan, t, TerminationCause.STATE_IS_NAN)
+            stop(~finite & ~nan, t, TerminationCause.STATE_IS_INFINITE)
+            stop(finite & ~ok, t, TerminationCause.STATE_NOT_IN_C_UNION_D)
+            members, xp, xc, u = members[ok], xp[ok], xc[ok], u[ok]
+            if members.size == 0:
+                break
+        if k == n_samples:
+            break
+        xc, u = system.controller(xc, measure(xp, t), t, k)
+        xp = advance(xp, u, t, T)
+    final_p[members], final_c[members], final_u[members] = xp, xc, u
+    plant = np.array(history) if record_every is not None else None
+    return np.array(times), plant, final_p, final_c, final_u, end_time, cause
+
+
+def simulate_ensemble(
+    system: SampledDataSystem,
+    plant0: np.ndarray,
+    controller0: np.ndarray,
+    *,
+    n_samples: int,
+    t0: float = 0.0,
+    record_every: int | None = 1,
+    observe: Observer | None = None,
+    workers: int = 1,
+) -> EnsembleResult:
+    """Simulate ``B`` members of a sampled-data system in lock-step for ``n_samples`` periods.
+
+    Parameters
+    ----------
+    system
+        The :class:`~hybrid.SampledDataSystem`.
+    plant0, controller0
+        Initial states, shapes ``(B, n_plant)`` and ``(B, n_controller)``.
+    n_samples
+        Number of controller periods; the run covers ``[t0, t0 + n_samples T]``.
+    t0
+        Time of sample 0.
+    record_every
+        Keep the plant state every this many samples (and the last); ``None``
+        keeps only the final states (for large batches: 10,000 members over
+        12,000 samples would be 2.9 GB of history).
+    observe
+        Optional ``observe(k, t, xp, xc, members)``, called at every sample
+        instant before the controller runs, with the states of the running
+        members and their indices in the batch: a hook for running metrics.
+    workers
+        Threads, each advancing a contiguous chunk of the batch (NumPy releases
+        the GIL in its array loops, so two workers use two cores). Results do
+        not depend on it.
+
+    Returns
+    -------
+    EnsembleResult
+
+    Examples
+    --------
+    See :class:`~hybrid.SampledDataSystem`.
+    """
+    plant0, controller0 = _check(system, plant0, controller0, n_samples, record_every, workers)
+    B = plant0.shape[0]
+    bounds = np.linspace(0, B, min(workers, max(B, 1)) + 1).astype(int)
+    chunks = [(a, b) for a, b in zip(bounds[:-1], bounds[1:]) if b > a]
+
+    def run(chunk):
+        a, b = chunk
+        return _run_chunk(system, plant0[a:b], controller0[a:b], t0, n_samples, record_every,
+                          observe, a)
+
+    if len(chunks) > 1:
+        with ThreadPoolExecutor(max_workers=len(chunks)) as pool:
+            parts = list(pool.map(run, chunks))
+    else:
+        parts = [run(chunks[0])] if chunks else []
+    if not parts:
+        empty = np.zeros((0, system.n_plant))
+        return EnsembleResult(np.zeros(0), None, empty, np.zeros((0, system.n_controller)),
+                              np.zeros((0, system.n_input)), np.zeros(0), np.zeros(0, object))
+    times = parts[0][0]
+    plant = None if record_every is None else np.concatenate([p[1] for p in parts], axis=1)
+    return EnsembleResult(
+        t=times,
+        plant=plant,
+        plant_final=np.concatenate([p[2] for p in parts]),
+        controller_final=np.concatenate([p[3] for p in parts]),
+        input_final=np.concatenate([p[4] for p in parts]),
+        end_time=np.concatenate([p[5] for p in parts]),
+        termination_cause=np.concatenate([p[6] for p in parts]),
+    )

@@ -1,0 +1,41 @@
+"""Batched states with contiguous components.
+
+A batch of states has the canonical shape ``(..., n)`` (state last). Stored
+the usual way (C order), component ``k`` of a batch, ``x[..., k]``, is a
+strided view, and NumPy's vectorised loops (SIMD ``sin``/``cos`` among them)
+do not apply to strided operands. :func:`stack_states` builds the same
+``(..., n)`` array with each component contiguous in memory (component-major,
+a transposed view), so model code written as ``x[..., k]`` runs on
+contiguous data; the ensemble engine keeps its batches in this layout.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+__all__ = ["as_component_major", "stack_states"]
+
+
+def stack_states(components: Sequence[np.ndarray]) -> np.ndarray:
+    """Stack ``n`` arrays of shape ``(...)`` into one of shape ``(..., n)`` whose
+    components are contiguous.
+
+    Equal in value to ``np.stack(components, axis=-1)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> x = stack_states([np.zeros(4), np.ones(4)])
+    >>> x.shape, x[:, 1].flags.c_contiguous
+    ((4, 2), True)
+    """
+    arrays = np.broadcast_arrays(*components)
+    return np.moveaxis(np.stack(arrays, axis=0), 0, -1)
+
+
+def as_component_major(x: np.ndarray) -> np.ndarray:
+    """A copy of ``x`` (shape ``(..., n)``) laid out with contiguous components."""
+    x = np.asarray(x, dtype=float)
+    return np.moveaxis(np.ascontiguousarray(np.moveaxis(x, -1, 0)), 0, -1)

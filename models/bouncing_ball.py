@@ -1,0 +1,70 @@
+"""The bouncing ball, HyEQ's first example: the default ``hybridkit run`` scenario."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from hybrid import HybridSystem, Inequalities
+
+__all__ = ["BouncingBall"]
+
+
+@dataclass(frozen=True)
+class BouncingBall:
+    """A ball under gravity bouncing on the ground with a coefficient of restitution.
+
+    Flow ``(h, v)' = (v, -g)`` on ``C = {h >= 0}``; jump ``v+ = -e v`` on
+    ``D = {h <= 0, v <= 0}``.
+
+    Parameters
+    ----------
+    gravity : float
+        ``g > 0`` in m/s^2.
+    restitution : float
+        ``e`` in ``[0, 1)``.
+    height : float
+        Initial height (released at rest), ``> 0``.
+    """
+
+    gravity: float = 9.81
+    restitution: float = 0.8
+    height: float = 1.0
+
+    def __post_init__(self) -> None:
+        if not self.gravity > 0:
+            raise ValueError(f"gravity must be > 0, got {self.gravity}")
+        if not 0 <= self.restitution < 1:
+            raise ValueError(f"restitution must be in [0, 1), got {self.restitution}")
+        if not self.height > 0:
+            raise ValueError(f"height must be > 0, got {self.height}")
+
+    @property
+    def system(self) -> HybridSystem:
+        g, e = self.gravity, self.restitution
+        return HybridSystem(
+            flow_map=lambda x: np.array([x[1], -g]),
+            jump_map=lambda x: np.array([x[0], -e * x[1]]),
+            flow_set=Inequalities(lambda x: x[0]),
+            jump_set=Inequalities(lambda x: np.array([-x[0], -x[1]])),
+            state_names=("height", "velocity"),
+        )
+
+    @property
+    def x0(self) -> np.ndarray:
+        return np.array([self.height, 0.0])
+
+    def jump_times(self, n: int) -> np.ndarray:
+        """The first ``n`` bounce times, analytically: ``t_1 = sqrt(2h/g)``, then
+        ``t_{k+1} - t_k = 2 e^k sqrt(2 g h) / g``."""
+        v0 = math.sqrt(2.0 * self.gravity * self.height)
+        gaps = 2.0 * self.restitution ** np.arange(1, n) * v0 / self.gravity
+        return math.sqrt(2.0 * self.height / self.gravity) + np.concatenate(([0.0], np.cumsum(gaps)))
+
+    @property
+    def zeno_time(self) -> float:
+        """The accumulation point of the bounce times, ``sqrt(2h/g)(1+e)/(1-e)``."""
+        e = self.restitution
+        return math.sqrt(2.0 * self.height / self.gravity) * (1 + e) / (1 - e)

@@ -1,0 +1,148 @@
+"""The source-seeking closed loops of Chapter 3 as hybrid systems, from one parameter object.
+
+* :func:`zoh_seeker`: the 40 Hz implementation of Section 3-2 (Fig. 3-4): at
+  each sample ``t_k = kT`` the virtual sensor measures ``J(k)``, the discrete
+  high-pass filter of Eq. 3-2.1 gives ``y(k)``, the controller computes
+  ``(v, Omega)`` (Eq. 3-1.4 or 3-1.8), saturated to the ROSbot's limits, and
+  the unicycle (Eq. 3-1.2) moves along the exact arc under the held inputs.
+  Optionally the sensor is sampled at its own faster rate (100 Hz in the
+  thesis's ROS graph, Fig. 3-5) and the controller uses the latest sample.
+* :func:`continuous_seeker`: the continuous scheme of Fig. 3-2, state
+  ``(x, y, theta, eta)`` with the high-pass filter in state form.
+
+Both run in :func:`hybrid.simulate`; the ZOH loop also in
+:func:`hybrid.simulate_ensemble`, for batches of initial poses.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from hybrid import Everywhere, HybridSystem, Nowhere, SampledDataSystem, stack_states
+from models.source_seeking import (
+    SourceSeekingParameters,
+    closed_loop_state_labels,
+    continuous_closed_loop_rhs,
+    discrete_hpf_step,
+    es_inputs,
+    initial_filter_state,
+    measure,
+)
+from models.unicycle import saturate, unicycle_arc, unicycle_rates
+
+__all__ = ["continuous_seeker", "zoh_controller_state", "zoh_seeker"]
+
+#: Controller state of the ZOH loop: filter output y(k-1) and measurement J(k-1).
+ZOH_CONTROLLER_NAMES = ("y_prev", "J_prev")
+
+
+def zoh_seeker(
+    params: SourceSeekingParameters,
+    *,
+    sensor_rate: float | None = None,
+    rng: np.random.Generator | None = None,
+) -> SampledDataSystem:
+    """The 40 Hz ZOH source seeker of Section 3-2 as a :class:`~hybrid.SampledDataSystem`.
+
+    Parameters
+    ----------
+    params
+        Tuning, sample period ``params.T``, field and limits.
+    sensor_rate
+        Rate [Hz] of the virtual sensor and position tracker (``None``: measured
+        at the controller's instants). With a rate ``f`` (100 Hz in Fig. 3-5),
+        the controller at ``t_k`` uses the measurement of the latest sensor
+        instant ``s = floor(t_k f) / f``, taken at the pose on the unicycle's
+        arc at ``s``; the controller then also keeps the held input.
+    rng
+        Generator of the measurement noise (needed when ``params.noise_std > 0``).
+
+    Returns
+    -------
+    SampledDataSystem
+        Plant ``(x, y, theta)``, controller ``(y_prev, J_prev)`` (and ``(v, Omega)``
+        with a ``sensor_rate``), input ``(v, Omega)``.
+        Start the controller with :func:`zoh_controller_state`.
+
+    Examples
+    --------
+    >>> from hybrid import simulate_ensemble
+    >>> p = SourceSeekingParameters(sensor="oscillating", omega=20, h=1, c=80, alpha=1.8,
+    ...                             R=0.1, b=0.0, V_c=0.1)
+    >>> poses = np.array([[3.0, 3.0, -2.36], [3.0, -3.0, 2.36]])
+    >>> loop = zoh_seeker(p)
+    >>> run = simulate_ensemble(loop, poses, zoh_controller_state(poses, p), n_samples=400)
+    >>> bool(np.all(np.hypot(*run.plant_final[:, :2].T) < np.hypot(3, 3)))
+    True
+    """
+    if params.noise_std > 0 and rng is None:
+        raise ValueError(
+            f"noise_std is {params.noise_std} > 0: pass rng=numpy.random.default_rng(seed)"
+        )
+    if sensor_rate is not None and not sensor_rate > 0:
+        raise ValueError(f"sensor_rate must be > 0 Hz, got {sensor_rate!r}")
+    limits, T = params.limits, params.T
+
+    def sense(xc, pose, t, k):
+        """J at the controller's instant, or at the latest sensor instant before it."""
+        if sensor_rate is None or k == 0:
+            return measure(pose, t, params, rng)
+        s = math.floor(k * T * sensor_rate + 1e-9) / sensor_rate
+        # run the arc under the held input back from t to s (exact for dt < 0 too)
+        earlier = unicycle_arc(pose, xc[..., 2], xc[..., 3], s - t)
+        return measure(earlier, s, params, rng)
+
+    def controller(xc, pose, t, k):
+        J = sense(xc, pose, t, k)
+        y = np.zeros_like(J) if k == 0 else discrete_hpf_step(xc[..., 0], J, xc[..., 1], params)
+        v, omega = saturate(*es_inputs(y, t, params), limits)
+        u = stack_states((v, omega))
+        memory = (y, J) if sensor_rate is None else (y, J, u[..., 0], u[..., 1])
+        return stack_states(memory), u
+
+    names = ZOH_CONTROLLER_NAMES if sensor_rate is None else (*ZOH_CONTROLLER_NAMES, "v", "Omega")
+    return SampledDataSystem(
+        plant_flow=lambda pose, u, t: unicycle_rates(pose, u[..., 0], u[..., 1]),
+        plant_solution=lambda pose, u, t, dt: unicycle_arc(pose, u[..., 0], u[..., 1], dt),
+        controller=controller,
+        period=T,
+        n_plant=3,
+        n_controller=len(names),
+        n_input=2,
+        plant_names=("x", "y", "theta"),
+        controller_names=names,
+        input_names=("v", "Omega"),
+    )
+
+
+def zoh_controller_state(
+    poses: np.ndarray, params: SourceSeekingParameters, *, sensor_rate: float | None = None
+) -> np.ndarray:
+    """Initial controller state for each pose: ``(y(-1), J(-1)) = (0, J(0))``, plus a
+    zero held input ``(v, Omega)`` with a ``sensor_rate``; shape ``(..., 2)`` or ``(..., 4)``.
+
+    With ``J(-1) := J(0)`` the first filter output is ``y(0) = 0`` (the
+    benchmark's convention; the thesis does not state one).
+    """
+    J0 = initial_filter_state(poses, params)
+    zero = np.zeros_like(J0)
+    memory = (zero, J0) if sensor_rate is None else (zero, J0, zero, zero)
+    return stack_states(memory)
+
+
+def continuous_seeker(params: SourceSeekingParameters) -> HybridSystem:
+    """The continuous closed loop of Fig. 3-2 (pure flow: ``C`` everywhere, ``D`` empty).
+
+    State ``(x, y, theta, eta)`` (with an actuator lag ``(x, y, theta, v_a,
+    Omega_a, eta)``); start the filter with
+    :func:`models.source_seeking.initial_filter_state` so that ``xi(0) = 0``.
+    """
+    return HybridSystem(
+        flow_map=lambda z, t: continuous_closed_loop_rhs(t, z, params),
+        jump_map=lambda z: z,
+        flow_set=Everywhere(),
+        jump_set=Nowhere(),
+        state_names=closed_loop_state_labels(params),
+    )

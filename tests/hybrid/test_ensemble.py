@@ -1,0 +1,163 @@
+"""The lock-step ensemble engine against exact discretisations and against `simulate`."""
+
+import control
+import numpy as np
+import pytest
+
+from hybrid import (
+    SampledDataSystem,
+    TerminationCause,
+    as_component_major,
+    simulate,
+    simulate_ensemble,
+    stack_states,
+)
+
+A = np.array([[0.0, 1.0], [-2.0, -0.3]])
+B = np.array([[0.0], [1.0]])
+K = np.array([[1.5, 0.8]])
+PERIOD = 0.05
+
+
+def _linear_loop(closed_form: bool) -> SampledDataSystem:
+    """x' = A x + B u, u = -K x sampled with period T (batched over leading axes)."""
+    sysd = control.c2d(control.ss(A, B, np.eye(2), np.zeros((2, 1))), PERIOD, "zoh")
+
+    def solution(x, u, t, dt):
+        if not np.isclose(dt, PERIOD, rtol=0, atol=1e-12):
+            d = control.c2d(control.ss(A, B, np.eye(2), np.zeros((2, 1))), dt, "zoh")
+            return x @ np.asarray(d.A).T + u @ np.asarray(d.B).T
+        return x @ np.asarray(sysd.A).T + u @ np.asarray(sysd.B).T
+
+    return SampledDataSystem(
+        plant_flow=lambda x, u, t: x @ A.T + u @ B.T,
+        controller=lambda xc, y, t, k: (xc, -(y @ K.T)),
+        period=PERIOD,
+        n_plant=2,
+        n_controller=0,
+        n_input=1,
+        plant_solution=solution if closed_form else None,
+        substeps=8,
+    )
+
+
+def _exact_samples(x0, n):
+    """x(kT) of the closed loop from control.c2d: x+ = (Ad - Bd K) x."""
+    d = control.c2d(control.ss(A, B, np.eye(2), np.zeros((2, 1))), PERIOD, "zoh")
+    phi = np.asarray(d.A) - np.asarray(d.B) @ K
+    out = [np.asarray(x0, float)]
+    for _ in range(n):
+        out.append(phi @ out[-1])
+    return np.array(out)
+
+
+@pytest.mark.parametrize("closed_form", [True, False])
+def test_ensemble_of_a_zoh_loop_matches_control_c2d_at_every_sample(closed_form):
+    x0 = np.array([[1.0, 0.0], [-0.5, 2.0], [0.0, -1.0]])
+    run = simulate_ensemble(_linear_loop(closed_form), x0, np.zeros((3, 0)), n_samples=60)
+    for i in range(3):
+        exact = _exact_samples(x0[i], 60)
+        # closed form: rounding only; RK4 with 8 sub-steps of 6.25 ms: error ~1e-11
+        np.testing.assert_allclose(run.plant[:, i], exact, atol=1e-9, rtol=0)
+    np.testing.assert_allclose(run.t, PERIOD * np.arange(61))
+
+
+@pytest.mark.parametrize("closed_form", [True, False])
+def test_simulate_of_the_hybrid_form_matches_control_c2d_at_every_sample(closed_form):
+    loop = _linear_loop(closed_form)
+    x0 = np.array([1.0, -0.5])
+    arc = simulate(loop.hybrid_system(closed_form=closed_form),
+                   loop.hybrid_initial_state(x0, []), (0.0, 3.0 - 1e-9), 1000,
+                   rtol=1e-11, atol=1e-13)
+    pre = arc.x[arc.jump_indices, :2]  # the plant at each sample instant
+    np.testing.assert_allclose(arc.jump_times, PERIOD * np.arange(len(pre)), atol=1e-11)
+    np.testing.assert_allclose(pre, _exact_samples(x0, len(pre) - 1), atol=1e-9, rtol=0)
+
+
+def test_rk4_error_falls_with_the_fourth_power_of_the_substep():
+    x0 = np.array([[1.0, 0.0]])
+    exact = _exact_samples(x0[0], 40)[-1]
+    errors = []
+    for substeps in (1, 2, 4):
+        loop = SampledDataSystem(**{**_linear_loop(False).__dict__, "substeps": substeps})
+        run = simulate_ensemble(loop, x0, np.zeros((1, 0)), n_samples=40, record_every=None)
+        errors.append(np.max(np.abs(run.plant_final[0] - exact)))
+    order = np.polyfit(np.log([1, 2, 4]), np.log(errors), 1)[0]
+    assert order == pytest.approx(-4.0, abs=0.3)
+
+
+def test_members_that_stop_freeze_while_the_others_go_on():
+    base = _linear_loop(True)
+    loop = SampledDataSystem(**{**base.__dict__, "alive": lambda x, t: 0.5 - x[..., 0]})
+    x0 = np.array([[0.0, 2.0], [0.0, 0.1], [np.inf, 0.0]])
+    run = simulate_ensemble(loop, x0[:2], np.zeros((2, 0)), n_samples=60)
+    causes = list(run.termination_cause)
+    assert causes == [TerminationCause.STATE_NOT_IN_C_UNION_D,
+                      TerminationCause.T_REACHED_END_OF_TSPAN]
+    k = int(round(run.end_time[0] / PERIOD))
+    assert run.plant[k - 1, 0, 0] <= 0.5 < run.plant[k, 0, 0]
+    np.testing.assert_array_equal(run.plant[k:, 0], np.broadcast_to(run.plant[k, 0], (61 - k, 2)))
+    np.testing.assert_allclose(run.plant[:, 1], _exact_samples(x0[1], 60), atol=1e-9)
+    with pytest.raises(ValueError, match="must be finite"):
+        simulate_ensemble(loop, x0, np.zeros((3, 0)), n_samples=5)
+
+
+def test_nan_members_are_stopped_and_reported():
+    loop = SampledDataSystem(
+        plant_flow=lambda x, u, t: u, controller=lambda xc, y, t, k: (xc, np.where(y > 2, np.nan, 1.0)),
+        period=1.0, n_plant=1, n_controller=0, n_input=1,
+        plant_solution=lambda x, u, t, dt: x + u * dt)
+    run = simulate_ensemble(loop, np.array([[0.0], [-10.0]]), np.zeros((2, 0)), n_samples=6)
+    assert run.termination_cause[0] is TerminationCause.STATE_IS_NAN
+    assert run.end_time[0] == 4.0
+    assert run.termination_cause[1] is TerminationCause.T_REACHED_END_OF_TSPAN
+    np.testing.assert_allclose(run.plant_final[1], [-4.0])
+
+
+def test_workers_do_not_change_results(rng):
+    loop = _linear_loop(False)
+    x0 = rng.normal(size=(101, 2))
+    one = simulate_ensemble(loop, x0, np.zeros((101, 0)), n_samples=20)
+    two = simulate_ensemble(loop, x0, np.zeros((101, 0)), n_samples=20, workers=2)
+    np.testing.assert_array_equal(one.plant, two.plant)
+
+
+def test_observer_sees_every_sample_of_the_running_members():
+    seen = []
+    loop = _linear_loop(True)
+    simulate_ensemble(loop, np.ones((4, 2)), np.zeros((4, 0)), n_samples=5,
+                      observe=lambda k, t, xp, xc, members: seen.append((k, xp.shape, members[-1])))
+    assert [s[0] for s in seen] == list(range(6)) and seen[0][1] == (4, 2) and seen[0][2] == 3
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"plant0": np.zeros((2, 3))}, r"`plant0` must have shape \(B, 2\)"),
+        ({"controller0": np.zeros((3, 0))}, "same number of members"),
+        ({"n_samples": -1}, "`n_samples` must be an integer >= 0"),
+        ({"record_every": 0}, "`record_every`"),
+        ({"workers": 0}, "`workers`"),
+    ],
+)
+def test_bad_ensemble_arguments(kwargs, match):
+    args = {"plant0": np.zeros((2, 2)), "controller0": np.zeros((2, 0)), "n_samples": 3} | kwargs
+    with pytest.raises(ValueError, match=match):
+        simulate_ensemble(_linear_loop(True), args.pop("plant0"), args.pop("controller0"), **args)
+
+
+def test_bad_sampled_data_system():
+    with pytest.raises(ValueError, match="period must be > 0, got 0"):
+        SampledDataSystem(lambda x, u, t: u, lambda xc, y, t, k: (xc, y), 0, 1, 0, 1)
+    with pytest.raises(ValueError, match="plant_names has 2 names for 1 components"):
+        SampledDataSystem(lambda x, u, t: u, lambda xc, y, t, k: (xc, y), 1.0, 1, 0, 1,
+                          plant_names=("a", "b"))
+
+
+def test_component_major_layout_keeps_values_and_makes_components_contiguous(rng):
+    x = rng.normal(size=(5, 3))
+    y = as_component_major(x)
+    np.testing.assert_array_equal(x, y)
+    assert y[:, 1].flags.c_contiguous
+    z = stack_states([x[:, 0], x[:, 1], 2.0])
+    np.testing.assert_array_equal(z, np.stack([x[:, 0], x[:, 1], np.full(5, 2.0)], axis=-1))
