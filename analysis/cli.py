@@ -10,9 +10,9 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from analysis import cli_run
+from analysis import cli_discretisation, cli_gains, cli_run
 
-COMMANDS = (cli_run,)
+COMMANDS = (cli_run, cli_discretisation, cli_gains)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -5,23 +5,34 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from analysis import scenario_bouncing_ball  # noqa: F401 - registers its scenario
+from analysis import scenario_bouncing_ball, scenario_source_seeking  # noqa: F401 - registration
 from analysis.scenario import SCENARIOS, RunOptions, write_metrics
 
-DEFAULT_SCENARIO = "bouncing-ball"
+DEFAULT_SCENARIO = "fig3-8"
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
-        "run", help="run a scenario", description="Run a scenario; print its metrics, "
-        "write DIR/metrics.json and its figures."
+        "run",
+        help="run a scenario",
+        description="Run a scenario; print its metrics, write DIR/metrics.json and its figures.",
     )
-    parser.add_argument("scenario", nargs="?", default=DEFAULT_SCENARIO,
-                        help=f"scenario name (default {DEFAULT_SCENARIO}); see `hybridkit list`")
+    parser.add_argument(
+        "scenario",
+        nargs="?",
+        default=DEFAULT_SCENARIO,
+        help=f"scenario name (default {DEFAULT_SCENARIO}); see `hybridkit list`",
+    )
     parser.add_argument("--runs", type=int, default=None, help="number of runs")
-    parser.add_argument("--seed", type=int, default=0, help="base random seed (default 0)")
-    parser.add_argument("--out", type=Path, default=None,
-                        help="output directory (default hybridkit-out/SCENARIO)")
+    parser.add_argument(
+        "--seed",
+        type=int,
+        default=None,
+        help="seed of the run-to-run variation (default: the scenario's)",
+    )
+    parser.add_argument(
+        "--out", type=Path, default=None, help="output directory (default hybridkit-out/SCENARIO)"
+    )
     parser.add_argument("--model", choices=("continuous", "zoh"), default=None)
     parser.add_argument("--engine", choices=("ensemble", "simulate"), default=None)
     parser.set_defaults(handler=handle)
@@ -33,8 +44,9 @@ def handle(args: argparse.Namespace) -> int:
     if args.scenario not in SCENARIOS:
         raise ValueError(f"unknown scenario {args.scenario!r}; choose from {sorted(SCENARIOS)}")
     out = args.out if args.out is not None else Path("hybridkit-out") / args.scenario
-    options = RunOptions(out=out, runs=args.runs, seed=args.seed, model=args.model,
-                         engine=args.engine)
+    options = RunOptions(
+        out=out, runs=args.runs, seed=args.seed, model=args.model, engine=args.engine
+    )
     result = SCENARIOS[args.scenario].run(options)
     print(result.table)
     path = write_metrics(result, out)

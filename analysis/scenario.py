@@ -23,7 +23,15 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["SCENARIOS", "RunOptions", "Scenario", "ScenarioResult", "register", "write_metrics"]
+__all__ = [
+    "SCENARIOS",
+    "RunOptions",
+    "Scenario",
+    "ScenarioResult",
+    "jsonable",
+    "register",
+    "write_metrics",
+]
 
 
 @dataclass(frozen=True)
@@ -32,7 +40,7 @@ class RunOptions:
 
     out: Path
     runs: int | None = None
-    seed: int = 0
+    seed: int | None = None
     model: str | None = None
     engine: str | None = None
 
@@ -84,12 +92,12 @@ def register(scenario: Scenario) -> Scenario:
     return scenario
 
 
-def _jsonable(value: Any) -> Any:
+def jsonable(value: Any) -> Any:
     """NaN and inf become null (JSON has neither); numpy scalars become Python's."""
     if isinstance(value, Mapping):
-        return {str(k): _jsonable(v) for k, v in value.items()}
+        return {str(k): jsonable(v) for k, v in value.items()}
     if isinstance(value, (list, tuple, np.ndarray)):
-        return [_jsonable(v) for v in value]
+        return [jsonable(v) for v in value]
     if isinstance(value, (np.integer,)):
         return int(value)
     if isinstance(value, (float, np.floating)):
@@ -103,5 +111,5 @@ def write_metrics(result: ScenarioResult, out: Path) -> Path:
     """Write ``out / "metrics.json"`` (valid JSON: no NaN) and return its path."""
     out.mkdir(parents=True, exist_ok=True)
     path = out / "metrics.json"
-    path.write_text(json.dumps(_jsonable(result.to_json_dict()), indent=2) + "\n")
+    path.write_text(json.dumps(jsonable(result.to_json_dict()), indent=2) + "\n")
     return path

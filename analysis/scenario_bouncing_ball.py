@@ -29,8 +29,10 @@ def run(options: RunOptions) -> ScenarioResult:
     fig.savefig(figure, dpi=150)
     plt.close(fig)
     rows = [f"{'j':>3} {'t_j (simulated)':>18} {'t_j (analytic)':>18} {'error':>9}"]
-    rows += [f"{k + 1:>3} {ts:>18.12f} {te:>18.12f} {e:>9.1e}"
-             for k, (ts, te, e) in enumerate(zip(arc.jump_times, exact, error))]
+    rows += [
+        f"{k + 1:>3} {ts:>18.12f} {te:>18.12f} {e:>9.1e}"
+        for k, (ts, te, e) in enumerate(zip(arc.jump_times, exact, error))
+    ]
     record = {
         "seed": None,
         "outcome": arc.termination_cause.name,
@@ -39,11 +41,18 @@ def run(options: RunOptions) -> ScenarioResult:
     }
     return ScenarioResult(
         preset="bouncing-ball",
-        parameters={"gravity": ball.gravity, "restitution": ball.restitution,
-                    "height": ball.height, "j_span": N_JUMPS},
+        parameters={
+            "gravity": ball.gravity,
+            "restitution": ball.restitution,
+            "height": ball.height,
+            "j_span": N_JUMPS,
+        },
         runs=[record],
-        summary={"n_jumps": arc.n_jumps, "max_jump_time_error": float(error.max()),
-                 "zeno_time": ball.zeno_time},
+        summary={
+            "n_jumps": arc.n_jumps,
+            "max_jump_time_error": float(error.max()),
+            "zeno_time": ball.zeno_time,
+        },
         table="\n".join(rows),
         figures=[figure],
     )

@@ -152,6 +152,26 @@ class HybridArc:
         )
         return replace(self, t=self.t[keep], j=self.j[keep], x=self.x[keep], pieces=pieces)
 
+    def refine(self, points_per_step: int = 16) -> HybridArc:
+        """The arc with ``points_per_step - 1`` interpolated samples inside every
+        solver step that has a dense interpolant (for smooth plots); an arc
+        without interpolants is returned unchanged."""
+        if points_per_step < 1:
+            raise ValueError(f"points_per_step must be >= 1, got {points_per_step}")
+        if not self.pieces or points_per_step == 1:
+            return self
+        ts, js, xs = [self.t], [self.j], [self.x]
+        fractions = np.arange(1, points_per_step) / points_per_step
+        for p in self.pieces:
+            inner = p.t0 + fractions * (p.t1 - p.t0)
+            ts.append(inner)
+            js.append(np.full(inner.shape, p.j))
+            xs.append(np.array([p.interpolant(s) for s in inner]).reshape(-1, self.n_states))
+        t, j, x = np.concatenate(ts), np.concatenate(js), np.concatenate(xs)
+        rank = np.arange(t.shape[0])  # ties (a jump's two samples) keep their order
+        order = np.lexsort((rank, t, j))
+        return replace(self, t=t[order], j=j[order], x=x[order])
+
     # -- evaluation ------------------------------------------------------------
     def interpolate(self, t: float, j: int | None = None) -> np.ndarray:
         """The state at time ``t`` on flow interval ``j``.

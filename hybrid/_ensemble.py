@@ -15,6 +15,7 @@ carry its event tolerance, ~1e-13 s).
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
@@ -76,13 +77,17 @@ def _check(system, plant0, controller0, n_samples, record_every, workers):
         raise TypeError(f"`system` must be a SampledDataSystem, got {type(system).__name__}")
     plant0 = np.array(plant0, dtype=float)
     controller0 = np.array(controller0, dtype=float)
-    for name, value, n in (("plant0", plant0, system.n_plant),
-                           ("controller0", controller0, system.n_controller)):
+    for name, value, n in (
+        ("plant0", plant0, system.n_plant),
+        ("controller0", controller0, system.n_controller),
+    ):
         if value.ndim != 2 or value.shape[1] != n:
             raise ValueError(f"`{name}` must have shape (B, {n}), got {value.shape}")
     if plant0.shape[0] != controller0.shape[0]:
-        raise ValueError(f"`plant0` and `controller0` must have the same number of members, "
-                         f"got {plant0.shape[0]} and {controller0.shape[0]}")
+        raise ValueError(
+            f"`plant0` and `controller0` must have the same number of members, "
+            f"got {plant0.shape[0]} and {controller0.shape[0]}"
+        )
     if not np.all(np.isfinite(plant0)) or not np.all(np.isfinite(controller0)):
         raise ValueError("All initial states must be finite.")
     if not (isinstance(n_samples, (int, np.integer)) and n_samples >= 0):
@@ -189,12 +194,13 @@ def simulate_ensemble(
     plant0, controller0 = _check(system, plant0, controller0, n_samples, record_every, workers)
     B = plant0.shape[0]
     bounds = np.linspace(0, B, min(workers, max(B, 1)) + 1).astype(int)
-    chunks = [(a, b) for a, b in zip(bounds[:-1], bounds[1:]) if b > a]
+    chunks = [(a, b) for a, b in itertools.pairwise(bounds) if b > a]
 
     def run(chunk):
         a, b = chunk
-        return _run_chunk(system, plant0[a:b], controller0[a:b], t0, n_samples, record_every,
-                          observe, a)
+        return _run_chunk(
+            system, plant0[a:b], controller0[a:b], t0, n_samples, record_every, observe, a
+        )
 
     if len(chunks) > 1:
         with ThreadPoolExecutor(max_workers=len(chunks)) as pool:
@@ -203,8 +209,15 @@ def simulate_ensemble(
         parts = [run(chunks[0])] if chunks else []
     if not parts:
         empty = np.zeros((0, system.n_plant))
-        return EnsembleResult(np.zeros(0), None, empty, np.zeros((0, system.n_controller)),
-                              np.zeros((0, system.n_input)), np.zeros(0), np.zeros(0, object))
+        return EnsembleResult(
+            np.zeros(0),
+            None,
+            empty,
+            np.zeros((0, system.n_controller)),
+            np.zeros((0, system.n_input)),
+            np.zeros(0),
+            np.zeros(0, object),
+        )
     times = parts[0][0]
     plant = None if record_every is None else np.concatenate([p[1] for p in parts], axis=1)
     return EnsembleResult(

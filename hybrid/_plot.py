@@ -1,6 +1,7 @@
 """Plots of hybrid arcs in the HyEQ Toolbox's style (matplotlib; headless-safe).
 
-Flows are solid lines; each jump is a dashed line from the state before to the
+Flows are solid lines (drawn through the solver's interpolants where the arc
+has them, see :meth:`HybridArc.refine`); each jump is a dashed line from the state before to the
 state after it, with an open marker at the pre-jump point and a filled one at
 the post-jump point. Every function returns the Axes it drew on.
 """
@@ -77,6 +78,7 @@ def plot_flows(
     >>> ax = plot_flows(simulate(ball, [1.0, 0.0], (0, 3), 20), ["x0"])
     """
     ax = _axes(ax)
+    arc = arc.refine()
     for k in _component_indices(arc, components):
         _draw(ax, arc, arc.t, arc.x[:, k], arc.state_names[k], **kw)
     ax.set_xlabel("t")
@@ -110,6 +112,7 @@ def plot_phase(
 ) -> Any:
     """A 2-D phase plot of two components, jumps dashed."""
     ax = _axes(ax)
+    arc = arc.refine()
     i, k = _component_indices(arc, components)
     _draw(ax, arc, arc.x[:, i], arc.x[:, k], f"{arc.state_names[i]}-{arc.state_names[k]}", **kw)
     ax.set_xlabel(arc.state_names[i])

@@ -119,8 +119,11 @@ class SampledDataSystem:
         for name in ("plant_flow", "controller"):
             if not callable(getattr(self, name)):
                 raise TypeError(f"`{name}` must be callable, got {getattr(self, name)!r}")
-        for name, n in (("plant_names", self.n_plant), ("controller_names", self.n_controller),
-                        ("input_names", self.n_input)):
+        for name, n in (
+            ("plant_names", self.n_plant),
+            ("controller_names", self.n_controller),
+            ("input_names", self.n_input),
+        ):
             names = getattr(self, name)
             if names is not None and len(names) != n:
                 raise ValueError(f"{name} has {len(names)} names for {n} components")
@@ -141,12 +144,16 @@ class SampledDataSystem:
     @property
     def state_names(self) -> tuple[str, ...]:
         """Names of ``(xp, xc, u, tau)``, the state of :meth:`hybrid_system`."""
+
         def names(given, prefix, n):
             return tuple(given) if given is not None else tuple(f"{prefix}{i}" for i in range(n))
 
-        return (names(self.plant_names, "xp", self.n_plant)
-                + names(self.controller_names, "xc", self.n_controller)
-                + names(self.input_names, "u", self.n_input) + ("tau",))
+        return (
+            names(self.plant_names, "xp", self.n_plant)
+            + names(self.controller_names, "xc", self.n_controller)
+            + names(self.input_names, "u", self.n_input)
+            + ("tau",)
+        )
 
     def split(self, z: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """``(xp, xc, u, tau)`` of a hybrid-form state (or array of them, last axis)."""
@@ -184,11 +191,18 @@ class SampledDataSystem:
         def jump_map(z, t, j):
             xp, xc, _, _ = split(z)
             xc_next, u = self.controller(xc, self.measure(xp, t), t, j)
-            return np.concatenate([xp, np.asarray(xc_next, float).reshape(-1),
-                                   np.asarray(u, float).reshape(n_in), [0.0]])
+            return np.concatenate(
+                [
+                    xp,
+                    np.asarray(xc_next, float).reshape(-1),
+                    np.asarray(u, float).reshape(n_in),
+                    [0.0],
+                ]
+            )
 
         flow_solution = None
         if closed_form and self.plant_solution is not None:
+
             def flow_solution(z, t, j, dt):
                 xp, xc, u, tau = split(z)
                 return np.concatenate([self.plant_solution(xp, u, t, dt), xc, u, [tau + dt]])

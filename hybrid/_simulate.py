@@ -305,8 +305,12 @@ class _Run:
                     t_stop, x_stop, why = t_other, x_other, other_why
         return t_stop, x_stop, why
 
-    def flow(self, t, j, x, t_end, bar) -> tuple[float, np.ndarray, str]:
-        """Flow from ``(t, j, x)`` until a stop condition or ``t_end`` (rules R4, R5)."""
+    def flow(self, t, j, x, t_end, bar) -> tuple[float, np.ndarray, str | TerminationCause]:
+        """Flow from ``(t, j, x)`` until a stop condition or ``t_end`` (rules R4, R5).
+
+        Returns the end point and why the flow ended: a stop condition, ``t_end``,
+        or the cause that ends the whole solution (a failure, a NaN or inf).
+        """
         system = self.system
         if system.flow_solution is not None:
             stepper = _ClosedFormStepper(system.flow_solution, t, x, j, t_end, self.max_step)
@@ -329,11 +333,17 @@ class _Run:
             failure = stepper.step()
             if failure is not None:
                 self.message = failure
-                return stepper.t, stepper.x, failure
+                rate = np.asarray(system.f(stepper.x, stepper.t, j), dtype=float)
+                cause = _non_finite_cause(rate)  # the solver choked on a NaN/inf rate
+                if cause is not None:
+                    self.message = f"the flow map returned {rate} at t={stepper.t}"
+                    return stepper.t, stepper.x, cause
+                return stepper.t, stepper.x, TerminationCause.SOLVER_FAILED
             t_new, x_new = stepper.t, stepper.x
-            if _non_finite_cause(x_new) is not None:
+            cause = _non_finite_cause(x_new)
+            if cause is not None:
                 self.record(t_new, j, x_new)
-                return t_new, x_new, "non-finite"
+                return t_new, x_new, cause
             if stepper.step_size:
                 self.first_step = stepper.step_size
             hits = [(why, g) for why, g in guards if g.stop(x_new, t_new)]
@@ -387,16 +397,14 @@ class _Run:
                 t_start = t
                 t, x, why = self.flow(t, j, x, t_end, bar)
                 last_flow = t - t_start
-                if why == "non-finite":
-                    return self.arc(_non_finite_cause(x))
+                if isinstance(why, TerminationCause):
+                    return self.arc(why)
                 if why == _T_END:
                     in_c, in_d = True, D.contains(x, t, j)
                 elif why == _LEFT_C:
                     in_c, in_d = False, D.contains(x, t, j)
-                elif why == _ENTERED_D:
+                else:  # entered D
                     in_c, in_d = C.contains(x, t, j), True
-                else:
-                    return self.arc(TerminationCause.SOLVER_FAILED)
         finally:
             if bar is not None:
                 bar.close()

@@ -61,7 +61,8 @@ class BouncingBall:
         ``t_{k+1} - t_k = 2 e^k sqrt(2 g h) / g``."""
         v0 = math.sqrt(2.0 * self.gravity * self.height)
         gaps = 2.0 * self.restitution ** np.arange(1, n) * v0 / self.gravity
-        return math.sqrt(2.0 * self.height / self.gravity) + np.concatenate(([0.0], np.cumsum(gaps)))
+        first = math.sqrt(2.0 * self.height / self.gravity)
+        return first + np.concatenate(([0.0], np.cumsum(gaps)))
 
     @property
     def zeno_time(self) -> float:

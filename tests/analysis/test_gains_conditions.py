@@ -20,8 +20,8 @@ PI = math.pi
 
 
 def test_tanh_kappa_is_the_fixed_point_of_the_tanh_inequality():
-    assert TANH_KAPPA == pytest.approx(math.exp(-(TANH_KAPPA + 1)), abs=1e-15)
-    assert TANH_KAPPA == pytest.approx(0.2785, abs=1e-4)
+    assert pytest.approx(math.exp(-(TANH_KAPPA + 1)), abs=1e-15) == TANH_KAPPA
+    assert pytest.approx(0.2785, abs=1e-4) == TANH_KAPPA
     x = np.linspace(-50, 50, 20001)
     assert np.max(np.abs(x) - x * np.tanh(x)) <= TANH_KAPPA + 1e-12
 

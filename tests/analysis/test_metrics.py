@@ -61,8 +61,9 @@ def test_start_inside_and_radius_option():
 
 def test_convergence_is_max_distance_after_arrival():
     """Enter at 0.1 m, overshoot to 0.3 m, come back: convergence 0.3 (exact sample)."""
-    x = np.concatenate([np.linspace(1.0, 0.0, 101), np.linspace(0.0, -0.3, 31),
-                        np.linspace(-0.3, 0.0, 31)])
+    x = np.concatenate(
+        [np.linspace(1.0, 0.0, 101), np.linspace(0.0, -0.3, 31), np.linspace(-0.3, 0.0, 31)]
+    )
     p, t = np.c_[x, np.zeros_like(x)], np.arange(x.size) * 0.1
     assert convergence(t, p, SOURCE) == pytest.approx(0.3, rel=1e-15)
     assert final_distance(p, SOURCE) == pytest.approx(0.0, abs=1e-15)
@@ -91,8 +92,9 @@ def test_never_arriving_gives_none_and_timeout_or_stuck():
 
 def test_path_length_and_distance():
     assert path_length([[0.0, 0.0], [3.0, 4.0], [3.0, 0.0]]) == 9.0
-    np.testing.assert_allclose(distance_to_source([[3.0, 4.0], [1.0, 1.0]], (1.0, 0.0)),
-                               [math.hypot(2, 4), 1.0])
+    np.testing.assert_allclose(
+        distance_to_source([[3.0, 4.0], [1.0, 1.0]], (1.0, 0.0)), [math.hypot(2, 4), 1.0]
+    )
     # poses (n, 3) are accepted, heading ignored
     t, p = straight_run(0.5)
     poses = np.c_[p, np.full(len(p), 7.0)]
@@ -138,7 +140,8 @@ def test_ensemble_metrics_means_and_convergence_aggregate():
     m = ensemble_metrics(mixed, SOURCE)
     assert m.n_reached == 2 and m.convergence == pytest.approx(0.5)
     assert ensemble_metrics(mixed, SOURCE, convergence_aggregate="mean").convergence == (
-        pytest.approx(0.3))
+        pytest.approx(0.3)
+    )
     none = ensemble_metrics([straight_run(0.001)], SOURCE)
     assert none.time_to_source is none.path_length is none.convergence is None
     assert none.path_consistency is None

@@ -35,8 +35,8 @@ def test_interpolate_matches_the_analytic_parabola(ball_arc):
         s = t - t1
         expected = [v1 * s - 0.5 * GRAVITY * s**2, v1 - GRAVITY * s]
         np.testing.assert_allclose(ball_arc.interpolate(t, j=1), expected, atol=1e-9)
-    np.testing.assert_allclose(ball_arc.interpolate(0.2), [1 - 0.5 * GRAVITY * 0.04, -GRAVITY * 0.2],
-                               atol=1e-9)
+    expected = [1 - 0.5 * GRAVITY * 0.04, -GRAVITY * 0.2]
+    np.testing.assert_allclose(ball_arc.interpolate(0.2), expected, atol=1e-9)
 
 
 def test_interpolate_chooses_the_left_or_right_limit_at_a_jump(ball_arc):
@@ -84,3 +84,12 @@ def test_dataframe_has_named_columns(ball_arc):
 
 def test_termination_cause_message_says_what_to_do():
     assert "Increase `j_span`" in str(TerminationCause.J_REACHED_END_OF_JSPAN)
+
+
+def test_refine_inserts_interpolated_samples_on_the_parabola(ball_arc):
+    fine = ball_arc.refine(points_per_step=8)
+    assert len(fine) > len(ball_arc)
+    assert fine.n_jumps == ball_arc.n_jumps
+    np.testing.assert_allclose(fine.jump_times, ball_arc.jump_times)
+    first = fine.j == 0
+    np.testing.assert_allclose(fine.x[first, 0], 1 - 0.5 * GRAVITY * fine.t[first] ** 2, atol=1e-9)

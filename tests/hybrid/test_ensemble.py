@@ -66,9 +66,14 @@ def test_ensemble_of_a_zoh_loop_matches_control_c2d_at_every_sample(closed_form)
 def test_simulate_of_the_hybrid_form_matches_control_c2d_at_every_sample(closed_form):
     loop = _linear_loop(closed_form)
     x0 = np.array([1.0, -0.5])
-    arc = simulate(loop.hybrid_system(closed_form=closed_form),
-                   loop.hybrid_initial_state(x0, []), (0.0, 3.0 - 1e-9), 1000,
-                   rtol=1e-11, atol=1e-13)
+    arc = simulate(
+        loop.hybrid_system(closed_form=closed_form),
+        loop.hybrid_initial_state(x0, []),
+        (0.0, 3.0 - 1e-9),
+        1000,
+        rtol=1e-11,
+        atol=1e-13,
+    )
     pre = arc.x[arc.jump_indices, :2]  # the plant at each sample instant
     np.testing.assert_allclose(arc.jump_times, PERIOD * np.arange(len(pre)), atol=1e-11)
     np.testing.assert_allclose(pre, _exact_samples(x0, len(pre) - 1), atol=1e-9, rtol=0)
@@ -92,9 +97,11 @@ def test_members_that_stop_freeze_while_the_others_go_on():
     x0 = np.array([[0.0, 2.0], [0.0, 0.1], [np.inf, 0.0]])
     run = simulate_ensemble(loop, x0[:2], np.zeros((2, 0)), n_samples=60)
     causes = list(run.termination_cause)
-    assert causes == [TerminationCause.STATE_NOT_IN_C_UNION_D,
-                      TerminationCause.T_REACHED_END_OF_TSPAN]
-    k = int(round(run.end_time[0] / PERIOD))
+    assert causes == [
+        TerminationCause.STATE_NOT_IN_C_UNION_D,
+        TerminationCause.T_REACHED_END_OF_TSPAN,
+    ]
+    k = round(run.end_time[0] / PERIOD)
     assert run.plant[k - 1, 0, 0] <= 0.5 < run.plant[k, 0, 0]
     np.testing.assert_array_equal(run.plant[k:, 0], np.broadcast_to(run.plant[k, 0], (61 - k, 2)))
     np.testing.assert_allclose(run.plant[:, 1], _exact_samples(x0[1], 60), atol=1e-9)
@@ -104,9 +111,14 @@ def test_members_that_stop_freeze_while_the_others_go_on():
 
 def test_nan_members_are_stopped_and_reported():
     loop = SampledDataSystem(
-        plant_flow=lambda x, u, t: u, controller=lambda xc, y, t, k: (xc, np.where(y > 2, np.nan, 1.0)),
-        period=1.0, n_plant=1, n_controller=0, n_input=1,
-        plant_solution=lambda x, u, t, dt: x + u * dt)
+        plant_flow=lambda x, u, t: u,
+        controller=lambda xc, y, t, k: (xc, np.where(y > 2, np.nan, 1.0)),
+        period=1.0,
+        n_plant=1,
+        n_controller=0,
+        n_input=1,
+        plant_solution=lambda x, u, t, dt: x + u * dt,
+    )
     run = simulate_ensemble(loop, np.array([[0.0], [-10.0]]), np.zeros((2, 0)), n_samples=6)
     assert run.termination_cause[0] is TerminationCause.STATE_IS_NAN
     assert run.end_time[0] == 4.0
@@ -125,8 +137,13 @@ def test_workers_do_not_change_results(rng):
 def test_observer_sees_every_sample_of_the_running_members():
     seen = []
     loop = _linear_loop(True)
-    simulate_ensemble(loop, np.ones((4, 2)), np.zeros((4, 0)), n_samples=5,
-                      observe=lambda k, t, xp, xc, members: seen.append((k, xp.shape, members[-1])))
+    simulate_ensemble(
+        loop,
+        np.ones((4, 2)),
+        np.zeros((4, 0)),
+        n_samples=5,
+        observe=lambda k, t, xp, xc, members: seen.append((k, xp.shape, members[-1])),
+    )
     assert [s[0] for s in seen] == list(range(6)) and seen[0][1] == (4, 2) and seen[0][2] == 3
 
 
@@ -150,8 +167,9 @@ def test_bad_sampled_data_system():
     with pytest.raises(ValueError, match="period must be > 0, got 0"):
         SampledDataSystem(lambda x, u, t: u, lambda xc, y, t, k: (xc, y), 0, 1, 0, 1)
     with pytest.raises(ValueError, match="plant_names has 2 names for 1 components"):
-        SampledDataSystem(lambda x, u, t: u, lambda xc, y, t, k: (xc, y), 1.0, 1, 0, 1,
-                          plant_names=("a", "b"))
+        SampledDataSystem(
+            lambda x, u, t: u, lambda xc, y, t, k: (xc, y), 1.0, 1, 0, 1, plant_names=("a", "b")
+        )
 
 
 def test_component_major_layout_keeps_values_and_makes_components_contiguous(rng):

@@ -52,8 +52,9 @@ def test_zeno_ball_is_stopped_at_the_analytic_zeno_time():
 
 
 def test_zeno_guard_is_configurable():
-    arc = simulate(bouncing_ball(0.5), [1.0, 0.0], (0.0, 10.0), 100_000,
-                   zeno=ZenoGuard(max_jumps=10))
+    arc = simulate(
+        bouncing_ball(0.5), [1.0, 0.0], (0.0, 10.0), 100_000, zeno=ZenoGuard(max_jumps=10)
+    )
     assert arc.termination_cause is TerminationCause.ZENO_SUSPECTED
     default = simulate(bouncing_ball(0.5), [1.0, 0.0], (0.0, 10.0), 100_000)
     assert arc.n_jumps < default.n_jumps
@@ -169,23 +170,36 @@ def test_j_span_with_start_counter():
 
 
 def test_nan_from_a_jump_is_reported():
-    system = HybridSystem(lambda x: np.ones(1), lambda x: np.array([np.nan]),
-                          Everywhere(), Inequalities(lambda x: x[0] - 1.0))
+    system = HybridSystem(
+        lambda x: np.ones(1),
+        lambda x: np.array([np.nan]),
+        Everywhere(),
+        Inequalities(lambda x: x[0] - 1.0),
+    )
     arc = simulate(system, [0.0], (0.0, 5.0), 10)
     assert arc.termination_cause is TerminationCause.STATE_IS_NAN
     assert arc.t_final == pytest.approx(1.0, abs=1e-10)
 
 
 def test_infinite_state_from_a_jump_is_reported():
-    system = HybridSystem(lambda x: np.ones(1), lambda x: np.array([np.inf]),
-                          Everywhere(), Inequalities(lambda x: x[0] - 1.0))
+    system = HybridSystem(
+        lambda x: np.ones(1),
+        lambda x: np.array([np.inf]),
+        Everywhere(),
+        Inequalities(lambda x: x[0] - 1.0),
+    )
     arc = simulate(system, [0.0], (0.0, 5.0), 10)
     assert arc.termination_cause is TerminationCause.STATE_IS_INFINITE
 
 
 def test_nan_in_a_closed_form_flow_is_reported():
-    system = HybridSystem(lambda x: np.ones(1), lambda x: x, Everywhere(), Nowhere(),
-                          flow_solution=lambda x, t, j, dt: x + dt if x[0] + dt < 1 else x * np.nan)
+    system = HybridSystem(
+        lambda x: np.ones(1),
+        lambda x: x,
+        Everywhere(),
+        Nowhere(),
+        flow_solution=lambda x, t, j, dt: x + dt if x[0] + dt < 1 else x * np.nan,
+    )
     arc = simulate(system, [0.0], (0.0, 5.0), 10, max_step=0.3)
     assert arc.termination_cause is TerminationCause.STATE_IS_NAN
     assert arc.t_final == pytest.approx(1.2)
@@ -202,8 +216,10 @@ def test_solver_failure_is_reported_with_its_message():
     blow_up = HybridSystem(lambda x: x**2, lambda x: x, Everywhere(), Nowhere())
     with np.errstate(over="ignore", invalid="ignore"):
         arc = simulate(blow_up, [1.0], (0.0, 2.0), 10)
-    assert arc.termination_cause in (TerminationCause.SOLVER_FAILED,
-                                     TerminationCause.STATE_IS_INFINITE)
+    assert arc.termination_cause in (
+        TerminationCause.SOLVER_FAILED,
+        TerminationCause.STATE_IS_INFINITE,
+    )
     assert arc.t_final == pytest.approx(1.0, abs=1e-3)
     if arc.termination_cause is TerminationCause.SOLVER_FAILED:
         assert "step size" in arc.message
@@ -221,9 +237,13 @@ def test_closed_form_flow_solution_is_used():
         calls.append(dt)
         return x + dt
 
-    system = HybridSystem(lambda x: np.ones(1), lambda x: np.zeros(1),
-                          Inequalities(lambda x: 0.1 - x[0]), Inequalities(lambda x: x[0] - 0.1),
-                          flow_solution=phi)
+    system = HybridSystem(
+        lambda x: np.ones(1),
+        lambda x: np.zeros(1),
+        Inequalities(lambda x: 0.1 - x[0]),
+        Inequalities(lambda x: x[0] - 0.1),
+        flow_solution=phi,
+    )
     arc = simulate(system, [0.0], (0.0, 0.35), 10)
     np.testing.assert_allclose(arc.jump_times, [0.1, 0.2, 0.3], atol=1e-12)
     assert calls
@@ -231,8 +251,9 @@ def test_closed_form_flow_solution_is_used():
 
 def test_other_scipy_methods_work():
     for method in ("RK23", "DOP853", "Radau", "BDF", "LSODA"):
-        arc = simulate(bouncing_ball(0.8), [1.0, 0.0], (0.0, 3.0), 5, method=method,
-                       rtol=1e-10, atol=1e-12)
+        arc = simulate(
+            bouncing_ball(0.8), [1.0, 0.0], (0.0, 3.0), 5, method=method, rtol=1e-10, atol=1e-12
+        )
         np.testing.assert_allclose(arc.jump_times, ball_jump_times(5), atol=1e-7)
 
 

@@ -42,16 +42,21 @@ def test_flow_map_of_wrong_shape_is_caught_before_integration():
 
 
 def test_jump_map_of_wrong_shape_is_caught():
-    system = HybridSystem(lambda x: np.ones(1), lambda x: np.zeros(2), Everywhere(),
-                          Inequalities(lambda x: x[0]))
+    system = HybridSystem(
+        lambda x: np.ones(1), lambda x: np.zeros(2), Everywhere(), Inequalities(lambda x: x[0])
+    )
     with pytest.raises(ValueError, match=r"`jump_map` returned shape \(2,\)"):
         simulate(system, [0.0], (0, 1), 1)
 
 
 @pytest.mark.parametrize("field", ["flow_set", "jump_set"])
 def test_non_callable_set_is_rejected(field):
-    kwargs = {"flow_map": _never_called, "jump_map": _never_called,
-              "flow_set": Everywhere(), "jump_set": Nowhere()}
+    kwargs = {
+        "flow_map": _never_called,
+        "jump_map": _never_called,
+        "flow_set": Everywhere(),
+        "jump_set": Nowhere(),
+    }
     kwargs[field] = 3.0
     with pytest.raises(TypeError, match=f"`{field}` must be a hybrid set"):
         HybridSystem(**kwargs)

@@ -26,8 +26,13 @@ def test_gradient_matches_central_differences(field):
     rng = np.random.default_rng(0)
     x, y = rng.uniform(-4, 4, (2, 100))
     eps = 1e-6
-    fd = np.stack([(field.value(x + eps, y) - field.value(x - eps, y)) / (2 * eps),
-                   (field.value(x, y + eps) - field.value(x, y - eps)) / (2 * eps)], axis=-1)
+    fd = np.stack(
+        [
+            (field.value(x + eps, y) - field.value(x - eps, y)) / (2 * eps),
+            (field.value(x, y + eps) - field.value(x, y - eps)) / (2 * eps),
+        ],
+        axis=-1,
+    )
     g = field.gradient(x, y)
     assert g.shape == (100, 2)
     np.testing.assert_allclose(g, fd, rtol=1e-7, atol=1e-7 * np.abs(g).max())
@@ -64,10 +69,13 @@ def test_rotated_field_reduces_to_quadratic_and_rotates():
     x, y = np.random.default_rng(3).normal(size=(2, 20))
     np.testing.assert_allclose(
         RotatedQuadraticField(q_major=3.0, q_minor=0.5, angle=0.0).value(x, y),
-        QuadraticField(q_x=3.0, q_y=0.5).value(x, y), rtol=1e-14)
+        QuadraticField(q_x=3.0, q_y=0.5).value(x, y),
+        rtol=1e-14,
+    )
     rotated = RotatedQuadraticField(q_major=3.0, q_minor=0.5, angle=np.pi / 2)
-    np.testing.assert_allclose(rotated.value(x, y), QuadraticField(q_x=0.5, q_y=3.0).value(x, y),
-                               rtol=1e-13)
+    np.testing.assert_allclose(
+        rotated.value(x, y), QuadraticField(q_x=0.5, q_y=3.0).value(x, y), rtol=1e-13
+    )
 
 
 @pytest.mark.parametrize(

@@ -14,11 +14,20 @@ MISSING_TABLES = ["figA-3", "figA-5", "figA-9", "figA-11", "figA-13", "fig3-8"]
 
 # (preset, parameter, value) as printed in the thesis's tables
 PRINTED = [
-    ("fig3-7", "omega", 0.5), ("fig3-7", "c", 80.0), ("fig3-7", "V_c", 0.005),
-    ("figA-1", "omega", 0.25), ("figA-4", "c", 160.0), ("figA-6", "h", 0.5),
-    ("figA-7", "alpha", 3.6), ("figA-8", "alpha", 0.9), ("figA-10", "V_c", 0.05),
-    ("figA-12", "omega", 30.0), ("figA-12", "b", -0.25), ("figA-14", "omega", 10.0),
-    ("figA-15", "h", 5.0), ("figA-15", "omega", 20.0),
+    ("fig3-7", "omega", 0.5),
+    ("fig3-7", "c", 80.0),
+    ("fig3-7", "V_c", 0.005),
+    ("figA-1", "omega", 0.25),
+    ("figA-4", "c", 160.0),
+    ("figA-6", "h", 0.5),
+    ("figA-7", "alpha", 3.6),
+    ("figA-8", "alpha", 0.9),
+    ("figA-10", "V_c", 0.05),
+    ("figA-12", "omega", 30.0),
+    ("figA-12", "b", -0.25),
+    ("figA-14", "omega", 10.0),
+    ("figA-15", "h", 5.0),
+    ("figA-15", "omega", 20.0),
 ]
 # inferred preset -> (the preset it varies, the one parameter that differs, its value)
 INFERRED = {

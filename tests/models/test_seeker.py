@@ -1,4 +1,4 @@
-"""The Chapter 3 closed loops: the ensemble engine against `simulate`, sensor rate, continuous model."""
+"""Chapter 3 closed loops: ensemble engine vs `simulate`, sensor rate, continuous model."""
 
 import dataclasses
 
@@ -10,10 +10,12 @@ from models.seeker import continuous_seeker, zoh_controller_state, zoh_seeker
 from models.source_seeking import SourceSeekingParameters, initial_filter_state, measure
 from models.unicycle import unicycle_arc
 
-OSCILLATING = SourceSeekingParameters(sensor="oscillating", omega=20, h=1, c=80, alpha=1.8,
-                                      R=0.1, b=0.0, V_c=0.1)
-FIXED = SourceSeekingParameters(sensor="fixed", omega=0.5, h=1, c=80, alpha=1.8, R=0.1, b=0.5,
-                                V_c=0.005)
+OSCILLATING = SourceSeekingParameters(
+    sensor="oscillating", omega=20, h=1, c=80, alpha=1.8, R=0.1, b=0.0, V_c=0.1
+)
+FIXED = SourceSeekingParameters(
+    sensor="fixed", omega=0.5, h=1, c=80, alpha=1.8, R=0.1, b=0.5, V_c=0.005
+)
 POSES = np.array([[3.0, 3.0, -2.356], [-2.0, 4.0, 0.3], [4.0, -1.0, 3.0]])
 
 
@@ -55,11 +57,20 @@ def test_numerical_flow_agrees_with_the_exact_arc():
 
 
 def test_sensor_at_the_controller_rate_is_the_same_as_no_sensor_rate():
-    a = simulate_ensemble(zoh_seeker(FIXED), POSES, zoh_controller_state(POSES, FIXED),
-                          n_samples=200, record_every=None)
-    b = simulate_ensemble(zoh_seeker(FIXED, sensor_rate=40.0), POSES,
-                          zoh_controller_state(POSES, FIXED, sensor_rate=40.0), n_samples=200,
-                          record_every=None)
+    a = simulate_ensemble(
+        zoh_seeker(FIXED),
+        POSES,
+        zoh_controller_state(POSES, FIXED),
+        n_samples=200,
+        record_every=None,
+    )
+    b = simulate_ensemble(
+        zoh_seeker(FIXED, sensor_rate=40.0),
+        POSES,
+        zoh_controller_state(POSES, FIXED, sensor_rate=40.0),
+        n_samples=200,
+        record_every=None,
+    )
     np.testing.assert_allclose(a.plant_final, b.plant_final, atol=1e-12)
 
 
@@ -85,7 +96,7 @@ def test_continuous_seeker_heads_for_the_source():
 
 def test_noisy_sensor_needs_a_generator():
     noisy = dataclasses.replace(OSCILLATING, noise_std=0.01)
-    with pytest.raises(ValueError, match="noise_std is 0.01 > 0: pass rng"):
+    with pytest.raises(ValueError, match=r"noise_std is 0.01 > 0: pass rng"):
         zoh_seeker(noisy)
     with pytest.raises(ValueError, match="sensor_rate must be > 0 Hz, got -1"):
         zoh_seeker(OSCILLATING, sensor_rate=-1)

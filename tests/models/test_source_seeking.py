@@ -73,7 +73,7 @@ def _load_bench():
         ({"omega": -20.0}, r"omega must be > 0, got -20.0"),
         ({"noise_std": -1.0}, r"noise_std must be >= 0"),
         ({"c": math.inf}, r"c must be finite"),
-        ({"sensor": "rotating"}, r"sensor must be one of \('fixed', 'oscillating'\), got 'rotating'"),
+        ({"sensor": "rotating"}, r"sensor must be one of .*, got 'rotating'"),
         ({"discrete_filter_sign": "minus"}, r"discrete_filter_sign must be one of"),
     ],
 )
@@ -83,7 +83,7 @@ def test_bad_parameters_raise_clear_errors(change, message):
 
 
 def test_bad_parameter_types():
-    with pytest.raises(TypeError, match="alpha must be a real number, got '1.8' of type str"):
+    with pytest.raises(TypeError, match=r"alpha must be a real number, got '1\.8' of type str"):
         dataclasses.replace(BENCH_PARAMS, alpha="1.8")
     with pytest.raises(TypeError, match="field must have value"):
         dataclasses.replace(BENCH_PARAMS, field=None)
@@ -112,10 +112,11 @@ def test_sensor_positions():
 
 def test_measure_is_field_at_sensor_and_noise_needs_generator():
     pose = np.array([[3.0, 3.0, -3 * np.pi / 4], [1.0, 0.0, 0.0]])
-    np.testing.assert_allclose(measure(pose, 0.0, FIXED), [1 - 2 * (3 - 0.1 / 2**0.5) ** 2,
-                                                          1 - 1.1**2], rtol=1e-14)
+    np.testing.assert_allclose(
+        measure(pose, 0.0, FIXED), [1 - 2 * (3 - 0.1 / 2**0.5) ** 2, 1 - 1.1**2], rtol=1e-14
+    )
     noisy = dataclasses.replace(FIXED, noise_std=0.2)
-    with pytest.raises(ValueError, match="pass rng=numpy.random.default_rng"):
+    with pytest.raises(ValueError, match=r"pass rng=numpy\.random\.default_rng"):
         measure(pose, 0.0, noisy)
     draws = measure(np.zeros((20000, 3)), 0.0, noisy, np.random.default_rng(5))
     clean = measure(np.zeros(3), 0.0, FIXED)
@@ -130,7 +131,8 @@ def test_es_inputs_eq_3_1_4_and_3_1_8():
     v, om = es_inputs(xi, t, FIXED)
     np.testing.assert_allclose(v, 0.005 + 0.5 * xi, rtol=1e-15)
     np.testing.assert_allclose(
-        om, 1.8 * 0.5 * math.cos(0.5 * t) + 80 * xi * math.sin(0.5 * t), rtol=1e-15)
+        om, 1.8 * 0.5 * math.cos(0.5 * t) + 80 * xi * math.sin(0.5 * t), rtol=1e-15
+    )
     v, om = es_inputs(xi, t, BENCH_PARAMS)
     np.testing.assert_allclose(om, 80 * xi * math.sin(20 * t), rtol=1e-15)
     np.testing.assert_allclose(v, 0.1 + 0.0 * xi)
@@ -216,14 +218,22 @@ def test_averaged_heading_rate_with_continuous_filter(sensor):
     c R J1(alpha) Re(H(j omega)) grad J . e_perp, H(s) = s/(s+h).  Relative error < 1.5 %
     (the neglected terms are O(c) and O(transient e^{-h t}))."""
     omega, h, alpha, c = 10.0, 2.0, 0.5, 0.1
-    params = SourceSeekingParameters(sensor=sensor, omega=omega, h=h, c=c, alpha=alpha, R=0.1,
-                                     b=0.0, V_c=0.0)
+    params = SourceSeekingParameters(
+        sensor=sensor, omega=omega, h=h, c=c, alpha=alpha, R=0.1, b=0.0, V_c=0.0
+    )
     pose = np.array([2.0, 1.0, 0.0])
     z0 = np.append(pose, initial_filter_state(pose, params))
     period = 2 * np.pi / omega
     t1, t2 = 5 * period * 4, 5 * period * 8  # skip 4 time constants of the filter
-    sol = solve_ivp(continuous_closed_loop_rhs, (0.0, t2), z0, args=(params,), rtol=1e-10,
-                    atol=1e-12, t_eval=[t1, t2])
+    sol = solve_ivp(
+        continuous_closed_loop_rhs,
+        (0.0, t2),
+        z0,
+        args=(params,),
+        rtol=1e-10,
+        atol=1e-12,
+        t_eval=[t1, t2],
+    )
     th1, th2 = sol.y[2]
     rate = (th2 - th1) / (t2 - t1)
     theta_mean = 0.5 * (th1 + th2)
@@ -241,25 +251,26 @@ def test_averaged_heading_rate_with_continuous_filter(sensor):
 def test_continuous_rhs_equals_bench_rhs_b():
     bench, _ = _load_bench()
     rng = np.random.default_rng(7)
-    z = np.column_stack([rng.uniform(-6, 6, (40, 2)), rng.uniform(-4, 4, 40),
-                         rng.uniform(-40, 1, 40)])
+    z = np.column_stack(
+        [rng.uniform(-6, 6, (40, 2)), rng.uniform(-4, 4, 40), rng.uniform(-40, 1, 40)]
+    )
     t = rng.uniform(0, 300, 40)
     ours = np.array([continuous_closed_loop_rhs(ti, zi, BENCH_PARAMS) for ti, zi in zip(t, z)])
     ref = np.array([bench.rhs_B(ti, zi) for ti, zi in zip(t, z)])
     np.testing.assert_allclose(ours, ref, rtol=1e-12, atol=1e-12)
     # batched over a leading axis at one time
     batched = continuous_closed_loop_rhs(t[0], z, BENCH_PARAMS)
-    np.testing.assert_allclose(batched, [bench.rhs_B(t[0], zi) for zi in z], rtol=1e-12,
-                               atol=1e-12)
+    np.testing.assert_allclose(batched, [bench.rhs_B(t[0], zi) for zi in z], rtol=1e-12, atol=1e-12)
     assert initial_filter_state([6.0, 6.0, bench.TH0], BENCH_PARAMS) == pytest.approx(
-        bench.eta0(), rel=1e-15)
+        bench.eta0(), rel=1e-15
+    )
 
 
 def test_zoh_loop_of_model_functions_equals_bench():
     """measure -> Eq. 3-2.1 -> Eq. 3-1.4/3-1.8 -> saturation -> exact arc, 40 Hz, vs the
     benchmark's lock-step NumPy loop over 20 s: bitwise equal, because the operations are
     the same and in the same order (checked to hold over the full 300 s as well)."""
-    bench, zoh = _load_bench()
+    _, zoh = _load_bench()
     x0, y0, th0 = zoh.make_init(16)
     n_steps = 800
     ref = np.column_stack(zoh.simulate(x0, y0, th0, nsteps=n_steps))

@@ -15,8 +15,15 @@ from models.unicycle import (
 
 # (v, Omega) pairs: straight line, the series branch (|Omega dt/2| < 1e-4) on both
 # sides of its threshold, ordinary turns, the ROSbot's saturated turn rate, reverse.
-INPUTS = [(0.7, 0.0), (0.5, 1e-6), (0.5, 7.9e-3), (0.5, 8.1e-3), (1.0, 0.8), (0.3, -7.33),
-          (-0.4, 2.0)]
+INPUTS = [
+    (0.7, 0.0),
+    (0.5, 1e-6),
+    (0.5, 7.9e-3),
+    (0.5, 8.1e-3),
+    (1.0, 0.8),
+    (0.3, -7.33),
+    (-0.4, 2.0),
+]
 
 
 def test_limits_defaults_and_validation():
@@ -49,8 +56,14 @@ def test_rates_are_eq_3_1_2_and_broadcast():
 def test_arc_matches_rk45(v, omega, dt):
     """Exact ZOH arc vs RK45 at rtol = atol = 1e-12: agreement to 1e-9."""
     pose0 = np.array([0.3, -1.2, 2.5])
-    ref = solve_ivp(lambda t, p: unicycle_rates(p, v, omega), (0.0, dt), pose0,
-                    method="RK45", rtol=1e-12, atol=1e-12).y[:, -1]
+    ref = solve_ivp(
+        lambda t, p: unicycle_rates(p, v, omega),
+        (0.0, dt),
+        pose0,
+        method="RK45",
+        rtol=1e-12,
+        atol=1e-12,
+    ).y[:, -1]
     np.testing.assert_allclose(unicycle_arc(pose0, v, omega, dt), ref, rtol=0, atol=1e-9)
 
 
@@ -87,8 +100,13 @@ def test_arc_composes_like_a_flow():
 def test_lagged_unicycle_first_order_response():
     """Constant commands from rest: v_a(t) = v (1 - exp(-t/tau)); x(t) its integral."""
     lag, v, tau, t_end = ActuatorLag(0.2), 0.6, 0.2, 1.0
-    sol = solve_ivp(lambda t, s: lagged_unicycle_rates(s, v, 0.0, lag), (0.0, t_end),
-                    np.zeros(5), rtol=1e-11, atol=1e-12)
+    sol = solve_ivp(
+        lambda t, s: lagged_unicycle_rates(s, v, 0.0, lag),
+        (0.0, t_end),
+        np.zeros(5),
+        rtol=1e-11,
+        atol=1e-12,
+    )
     x, _, _, v_a, om_a = sol.y[:, -1]
     np.testing.assert_allclose(v_a, v * (1 - np.exp(-t_end / tau)), rtol=1e-8)
     np.testing.assert_allclose(x, v * (t_end - tau * (1 - np.exp(-t_end / tau))), rtol=1e-8)

@@ -1,0 +1,359 @@
+"""Hybrid automata: named modes with flows and invariants, edges with guards and resets.
+
+Compilation to a :class:`~hybrid.HybridSystem`
+----------------------------------------------
+The state is ``[x, q]``: the continuous state ``x`` (the same dimension in
+every mode) followed by the index ``q`` of the current mode in ``modes``
+(a float holding an integer; ``q' = 0``).
+
+- ``f(x, q) = (flow_q(x), 0)``.
+- ``C = {(x, q) : x in invariant_q}``; along a flow ``q`` is constant, so the
+  margin of ``C`` is the margin of the current mode's invariant.
+- ``D = {(x, q) : x in guard_e for some edge e leaving q}``; its margin is
+  the maximum of the margins of the guards of the edges leaving ``q``
+  (``-inf`` for a mode without edges).
+- ``g(x, q) = (reset_e(x), target_e)`` for the *first* edge ``e`` leaving
+  ``q``, in the order of ``edges``, whose guard contains ``x``: overlapping
+  guards are resolved by edge order.
+
+Invariants and guards are ordinary hybrid sets of ``x`` (functions of ``x``,
+``(x, t)`` or ``(x, t, j)``, with ``j`` the automaton's jump count); where
+they are :class:`~hybrid.Inequalities` the solver root-finds on them. A mode
+whose invariant is left with no guard enabled ends the solution with
+``STATE_NOT_IN_C_UNION_D``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import KW_ONLY, dataclass, field
+from typing import Any
+
+import numpy as np
+
+from hybrid._arc import HybridArc
+from hybrid._sets import Everywhere, HybridSet, as_set
+from hybrid._signature import as_xtj
+from hybrid._system import HybridSystem
+
+__all__ = ["Edge", "HybridAutomaton", "Mode", "plot_modes"]
+
+
+@dataclass(frozen=True, eq=False)
+class Mode:
+    """A mode of a :class:`HybridAutomaton`: ``x' = flow_map(x)`` while ``x`` is in ``invariant``.
+
+    Parameters
+    ----------
+    name
+        The mode's name, unique in the automaton.
+    flow_map
+        Of ``x``, ``(x, t)`` or ``(x, t, j)``.
+    invariant
+        The mode's flow set (default everywhere).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from hybrid import Inequalities, Mode
+    >>> heat = Mode("heat", lambda x: np.array([1.0]), Inequalities(lambda x: 22.0 - x[0]))
+    >>> heat.name
+    'heat'
+    """
+
+    name: str
+    flow_map: Callable[..., Any]
+    invariant: HybridSet | Callable[..., Any] = field(default_factory=Everywhere)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.name, str) or not self.name:
+            raise ValueError(f"a mode's `name` must be a non-empty string, got {self.name!r}")
+        as_xtj(self.flow_map, f"flow_map of mode {self.name!r}")
+        object.__setattr__(
+            self, "invariant", as_set(self.invariant, f"invariant of mode {self.name!r}")
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class Edge:
+    """A transition ``source -> target`` taken when ``x`` is in ``guard``, with ``x+ = reset(x)``.
+
+    Parameters
+    ----------
+    source, target
+        Mode names.
+    guard
+        The edge's jump set (any hybrid set of ``x``).
+    reset
+        Of ``x``, ``(x, t)`` or ``(x, t, j)``; ``None`` keeps ``x``.
+
+    Examples
+    --------
+    >>> from hybrid import Edge, Inequalities
+    >>> Edge("heat", "cool", Inequalities(lambda x: x[0] - 22.0)).target
+    'cool'
+    """
+
+    source: str
+    target: str
+    guard: HybridSet | Callable[..., Any]
+    reset: Callable[..., Any] | None = None
+
+    def __post_init__(self) -> None:
+        where = f"edge {self.source!r} -> {self.target!r}"
+        object.__setattr__(self, "guard", as_set(self.guard, f"guard of {where}"))
+        if self.reset is not None:
+            as_xtj(self.reset, f"reset of {where}")
+
+
+class _ModeFlowSet(HybridSet):
+    """``{(x, q) : x in invariant_q}``; the margin is the current invariant's."""
+
+    def __init__(self, invariants: list[HybridSet]) -> None:
+        self._inv = invariants
+        self._has_margin = all(s.has_margin for s in invariants)
+        self._everywhere = all(s.is_everywhere for s in invariants)
+
+    def contains(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> bool:
+        return self._inv[int(x[-1] + 0.5)].contains(x[:-1], t, j)
+
+    @property
+    def has_margin(self) -> bool:
+        return self._has_margin
+
+    def margin(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> float:
+        return self._inv[int(x[-1] + 0.5)].margin(x[:-1], t, j)
+
+    @property
+    def is_everywhere(self) -> bool:
+        return self._everywhere
+
+
+class _ModeJumpSet(HybridSet):
+    """``{(x, q) : x in the guard of some edge leaving q}``; margin the maximum of theirs."""
+
+    def __init__(self, guards: list[list[HybridSet]]) -> None:
+        self._guards = guards
+        self._has_margin = all(g.has_margin for gs in guards for g in gs)
+        self._nowhere = all(g.is_nowhere for gs in guards for g in gs)
+
+    def contains(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> bool:
+        xc = x[:-1]
+        return any(g.contains(xc, t, j) for g in self._guards[int(x[-1] + 0.5)])
+
+    @property
+    def has_margin(self) -> bool:
+        return self._has_margin
+
+    def margin(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> float:
+        xc = x[:-1]
+        return max((g.margin(xc, t, j) for g in self._guards[int(x[-1] + 0.5)]), default=-math.inf)
+
+    @property
+    def is_nowhere(self) -> bool:
+        return self._nowhere
+
+
+@dataclass(frozen=True, eq=False)
+class HybridAutomaton:
+    """Modes and edges compiled to a :class:`~hybrid.HybridSystem` with state ``[x, q]``.
+
+    The compilation (sets, margins, the edge-order rule for overlapping guards)
+    is described in the module docstring of :mod:`hybrid._automaton`.
+
+    Parameters
+    ----------
+    modes
+        The :class:`Mode` s; ``q`` is the index of a mode in this sequence.
+    edges
+        The :class:`Edge` s; where several guards leaving a mode hold, the first
+        in this sequence is taken.
+    initial_mode
+        Default mode of :meth:`initial_state` (default the first mode).
+    state_names
+        Names of the components of ``x`` (``"q"`` is appended).
+
+    Attributes
+    ----------
+    system : HybridSystem
+        The compiled system, for :func:`~hybrid.simulate`.
+
+    Examples
+    --------
+    A thermostat between 18 and 22 degrees:
+
+    >>> import numpy as np
+    >>> from hybrid import Edge, HybridAutomaton, Inequalities, Mode, simulate
+    >>> heat = Mode("heat", lambda x: np.array([2.0]), Inequalities(lambda x: 22.0 - x[0]))
+    >>> cool = Mode("cool", lambda x: np.array([-1.0]), Inequalities(lambda x: x[0] - 18.0))
+    >>> thermostat = HybridAutomaton(
+    ...     modes=[heat, cool],
+    ...     edges=[Edge("heat", "cool", Inequalities(lambda x: x[0] - 22.0)),
+    ...            Edge("cool", "heat", Inequalities(lambda x: 18.0 - x[0]))],
+    ...     state_names=["temperature"])
+    >>> arc = simulate(thermostat.system, thermostat.initial_state("heat", [20.0]), (0, 10), 10)
+    >>> thermostat.mode_sequence(arc)
+    ('heat', 'cool', 'heat', 'cool')
+    >>> np.round(arc.jump_times, 9).tolist()
+    [1.0, 5.0, 7.0]
+    """
+
+    modes: Sequence[Mode]
+    edges: Sequence[Edge] = ()
+    _: KW_ONLY
+    initial_mode: str | None = None
+    state_names: Sequence[str] | None = None
+    system: HybridSystem = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        modes, edges = tuple(self.modes), tuple(self.edges)
+        if not modes or not all(isinstance(m, Mode) for m in modes):
+            raise TypeError(f"`modes` must be a non-empty sequence of Mode, got {modes!r}")
+        if not all(isinstance(e, Edge) for e in edges):
+            raise TypeError(f"`edges` must be a sequence of Edge, got {edges!r}")
+        names = [m.name for m in modes]
+        repeated = sorted({n for n in names if names.count(n) > 1})
+        if repeated:
+            raise ValueError(f"mode names must be distinct; repeated: {repeated!r}")
+        index = {n: i for i, n in enumerate(names)}
+        for k, e in enumerate(edges):
+            for end in ("source", "target"):
+                if getattr(e, end) not in index:
+                    raise ValueError(
+                        f"edge {k} ({e.source!r} -> {e.target!r}): {end} {getattr(e, end)!r} is "
+                        f"not a mode; the modes are {', '.join(map(repr, names))}"
+                    )
+        if self.initial_mode is not None and self.initial_mode not in index:
+            raise ValueError(
+                f"`initial_mode` {self.initial_mode!r} is not a mode; the modes are "
+                f"{', '.join(map(repr, names))}"
+            )
+        object.__setattr__(self, "modes", modes)
+        object.__setattr__(self, "edges", edges)
+        object.__setattr__(self, "_index", index)
+
+        flows = [as_xtj(m.flow_map, f"flow_map of mode {m.name!r}") for m in modes]
+        outgoing: list[list[tuple[HybridSet, Callable[..., Any] | None, float]]] = [
+            [] for _ in modes
+        ]
+        for e in edges:
+            reset = None if e.reset is None else as_xtj(e.reset, "reset")
+            outgoing[index[e.source]].append((e.guard, reset, float(index[e.target])))
+        object.__setattr__(self, "_flows", flows)
+        object.__setattr__(self, "_outgoing", outgoing)
+
+        zero = np.zeros(1)
+
+        def flow_map(x, t, j):
+            return np.concatenate((flows[int(x[-1] + 0.5)](x[:-1], t, j), zero))
+
+        def jump_map(x, t, j):
+            q = int(x[-1] + 0.5)
+            xc = x[:-1]
+            for guard, reset, target in outgoing[q]:
+                if guard.contains(xc, t, j):
+                    new = xc if reset is None else reset(xc, t, j)
+                    return np.concatenate((np.asarray(new, dtype=float).reshape(-1), [target]))
+            raise RuntimeError(  # pragma: no cover - D.contains and this loop agree
+                f"no guard of an edge leaving mode {names[q]!r} holds at t={t}"
+            )
+
+        state_names = None
+        if self.state_names is not None:
+            object.__setattr__(self, "state_names", tuple(self.state_names))
+            state_names = (*self.state_names, "q")
+        object.__setattr__(
+            self,
+            "system",
+            HybridSystem(
+                flow_map=flow_map,
+                jump_map=jump_map,
+                flow_set=_ModeFlowSet([m.invariant for m in modes]),
+                jump_set=_ModeJumpSet([[g for g, _, _ in out] for out in outgoing]),
+                state_names=state_names,
+            ),
+        )
+
+    @property
+    def mode_names(self) -> tuple[str, ...]:
+        """The modes' names; ``q = k`` is ``mode_names[k]``."""
+        return tuple(m.name for m in self.modes)
+
+    def initial_state(self, mode: str | None = None, x: Any = ()) -> np.ndarray:
+        """The state ``[x, q]`` for starting in ``mode`` (default ``initial_mode``) at ``x``.
+
+        Raises
+        ------
+        ValueError
+            For an unknown mode, or an ``x`` of the wrong size (for ``state_names``
+            or for the mode's flow map).
+        """
+        mode = mode if mode is not None else (self.initial_mode or self.modes[0].name)
+        if mode not in self._index:
+            raise ValueError(
+                f"unknown mode {mode!r}; the modes are {', '.join(map(repr, self.mode_names))}"
+            )
+        x = np.array(x, dtype=float)
+        if x.ndim != 1:
+            raise ValueError(f"`x` must be 1-dimensional, got shape {x.shape}")
+        if self.state_names is not None and x.shape != (len(self.state_names),):
+            raise ValueError(
+                f"`x` has {x.size} components; the automaton's state {self.state_names} has "
+                f"{len(self.state_names)}"
+            )
+        q = self._index[mode]
+        dx = np.asarray(self._flows[q](x, 0.0, 0), dtype=float)
+        if dx.shape != x.shape:
+            raise ValueError(
+                f"the flow_map of mode {mode!r} returned shape {dx.shape} for x of shape {x.shape}"
+            )
+        return np.concatenate((x, [float(q)]))
+
+    def _q(self, arc: HybridArc) -> np.ndarray:
+        q = np.rint(arc.x[:, -1]).astype(int)
+        if len(q) and (q.min() < 0 or q.max() >= len(self.modes)):
+            raise ValueError("the arc's last component is not a mode index of this automaton")
+        return q
+
+    def modes_of(self, arc: HybridArc) -> np.ndarray:
+        """The mode name at every sample of ``arc``, shape ``(n_points,)``."""
+        return np.array(self.mode_names, dtype=object)[self._q(arc)]
+
+    def mode_sequence(self, arc: HybridArc) -> tuple[str, ...]:
+        """The mode of each flow interval ``j = j[0], ..., j[-1]`` of ``arc``, in order.
+
+        A self-loop edge (``source == target``) repeats the mode's name.
+        """
+        q = self._q(arc)
+        starts = np.concatenate(([0], arc.jump_indices + 1)) if len(arc) else np.array([], int)
+        return tuple(self.mode_names[q[i]] for i in starts)
+
+
+def plot_modes(arc: HybridArc, automaton: HybridAutomaton, *, ax: Any = None, **kw: Any) -> Any:
+    """The mode ``q`` versus ``t``, jumps dashed, the modes' names as y tick labels.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import numpy as np
+    >>> from hybrid import Edge, HybridAutomaton, Inequalities, Mode, plot_modes, simulate
+    >>> blink = HybridAutomaton(
+    ...     [Mode("on", lambda x: np.ones(1)), Mode("off", lambda x: np.ones(1))],
+    ...     [Edge("on", "off", Inequalities(lambda x: x[0] - 1.0), lambda x: np.zeros(1)),
+    ...      Edge("off", "on", Inequalities(lambda x: x[0] - 1.0), lambda x: np.zeros(1))])
+    >>> arc = simulate(blink.system, blink.initial_state("on", [0.0]), (0, 3.5), 10)
+    >>> [t.get_text() for t in plot_modes(arc, blink).get_yticklabels()]
+    ['on', 'off']
+    """
+    from hybrid._plot import _axes, _draw
+
+    ax = _axes(ax)
+    q = automaton._q(arc).astype(float)
+    _draw(ax, arc, arc.t, q, "mode", **kw)
+    ax.set_yticks(range(len(automaton.modes)))
+    ax.set_yticklabels(automaton.mode_names)
+    ax.set_xlabel("t")
+    ax.set_ylabel("mode")
+    return ax

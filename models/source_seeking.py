@@ -1,0 +1,386 @@
+"""Extremum-seeking source seeking of a unicycle (thesis Chapter 3), batched.
+
+Two sensor designs:
+
+* ``"fixed"`` (Eq. 3-1.3, 3-1.4): the sensor sits at distance ``R`` ahead of the
+  centre, ``r_s = r_c + R e^{j theta}``; the dither enters the vehicle through
+  ``Omega = alpha omega cos(omega t) + c xi sin(omega t)``.
+* ``"oscillating"`` (Eq. 3-1.6 to 3-1.8): the sensor swings on an arm,
+  ``r_s = r_c + R e^{j(theta + theta_s)}`` with ``theta_s = alpha sin(omega t)``;
+  ``Omega = c xi sin(omega t)``.
+
+Both use ``v = V_c + b xi`` (Eq. 3-1.4b; for the oscillating sensor the thesis's
+paper version, Appendix D Eq. 5b) and a high-pass filter ``xi = HPF[J]``.
+
+High-pass filter, continuous (Fig. 3-2): ``H(s) = s/(s + h)``, realised with
+one state ``eta`` (the low-pass part)::
+
+    xi = J - eta,    eta' = h xi        (so eta = h/(s+h) J,  xi = s/(s+h) J)
+
+High-pass filter, discrete (Eq. 3-2.1): ``H(z) = (z - 1)/(z - e^{-hT})`` is
+exactly the zero-order-hold discretisation of ``s/(s+h)`` (``control.c2d``),
+with difference equation ``y(n) = e^{-hT} y(n-1) + x(n) - x(n-1)``.  The thesis
+prints ``-e^{-hT} y(n-1)``, which is the difference equation of
+``(z-1)/(z+e^{-hT})`` instead: its pole also lies inside the unit circle, but
+at ``-e^{-hT}`` (near ``z = -1``), so it is no high-pass filter with cut-off
+``h``: a differentiator at low frequency (gain ~ ``|omega| T / 2``) with gain
+``2/(1 - e^{-hT})`` (80 for ``h = 1``, ``T = 1/40``) near the Nyquist frequency.
+``discrete_filter_sign="c2d"`` (default) uses ``+e^{-hT}``;
+``"thesis-printed"`` reproduces the printed sign.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from typing import Literal
+
+import numpy as np
+
+from ._validation import check_nonnegative, check_positive, check_real
+from .fields import QuadraticField, SignalField
+from .unicycle import (
+    ActuatorLag,
+    UnicycleLimits,
+    lagged_unicycle_rates,
+    saturate,
+    unicycle_rates,
+)
+
+__all__ = [
+    "SourceSeekingParameters",
+    "closed_loop_state_labels",
+    "continuous_closed_loop_rhs",
+    "continuous_hpf",
+    "discrete_hpf_coefficients",
+    "discrete_hpf_step",
+    "es_inputs",
+    "initial_filter_state",
+    "measure",
+    "sensor_angle",
+    "sensor_position",
+]
+
+SENSORS = ("fixed", "oscillating")
+FILTER_SIGNS = ("c2d", "thesis-printed")
+#: ROSbot velocity limits, Section 3-2.
+ROSBOT_LIMITS = UnicycleLimits()
+#: Field of the thesis's simulations, Section 3-3: Eq. 3-1.5 with f* = q_x = q_y = 1, source (0, 0).
+THESIS_FIELD = QuadraticField()
+
+
+@dataclass(frozen=True, kw_only=True)
+class SourceSeekingParameters:
+    """Tuning parameters of the source-seeking controller (thesis Chapter 3, Appendix A tables).
+
+    Parameters
+    ----------
+    sensor : {"fixed", "oscillating"}
+        Sensor design: Eq. 3-1.3/3-1.4 or Eq. 3-1.6 to 3-1.8.
+    omega : float
+        Dither frequency [rad/s], > 0.
+    h : float
+        High-pass filter cut-off [rad/s], > 0 (the thesis tables say "unitless").
+    c : float
+        Gain on the angular-gradient estimate ``xi sin(omega t)``.
+    alpha : float
+        Dither amplitude [rad]: of ``theta`` (fixed sensor, through
+        ``alpha omega cos(omega t)``) or of ``theta_s`` (oscillating sensor).
+    R : float
+        Distance of the sensor from the vehicle centre [m], >= 0.
+    b : float
+        Gain of the derivative-like forward-velocity feedback (Eq. 3-1.4b); may be < 0.
+    V_c : float
+        Constant forward velocity [m/s].
+    T : float
+        Sampling period of the discrete controller [s], > 0.  Default 1/40 (40 Hz, Section 3-2).
+    limits : UnicycleLimits
+        Saturation of the velocity inputs.  Default: ROSbot, 1.0 m/s and 7.33 rad/s.
+    field : SignalField
+        Signal field.  Default: Eq. 3-1.5 with ``f* = 1``, ``q_x = q_y = 1``, source at origin.
+    noise_std : float
+        Standard deviation of additive Gaussian measurement noise on ``J``, >= 0.  Default 0.
+    discrete_filter_sign : {"c2d", "thesis-printed"}
+        Sign of ``e^{-hT} y(n-1)`` in Eq. 3-2.1: ``"c2d"`` (``+``, the ZOH
+        discretisation of ``s/(s+h)``) or ``"thesis-printed"`` (``-``).
+    actuator_lag : ActuatorLag or None
+        Optional first-order lag of the velocities (not in the thesis).  Default None.
+
+    Examples
+    --------
+    >>> p = SourceSeekingParameters(sensor="oscillating", omega=20, h=1, c=80, alpha=1.8,
+    ...                             R=0.1, b=-0.25, V_c=0.05)
+    >>> round(p.filter_pole, 6)
+    0.97531
+    >>> SourceSeekingParameters(sensor="fixed", omega=0.5, h=-1.0, c=80, alpha=1.8,
+    ...                         R=0.1, b=0.5, V_c=0.005)
+    Traceback (most recent call last):
+    ...
+    ValueError: h must be > 0, got -1.0
+    """
+
+    sensor: Literal["fixed", "oscillating"]
+    omega: float
+    h: float
+    c: float
+    alpha: float
+    R: float
+    b: float
+    V_c: float
+    T: float = 1.0 / 40.0
+    limits: UnicycleLimits = ROSBOT_LIMITS
+    field: SignalField = THESIS_FIELD
+    noise_std: float = 0.0
+    discrete_filter_sign: Literal["c2d", "thesis-printed"] = "c2d"
+    actuator_lag: ActuatorLag | None = None
+
+    def __post_init__(self) -> None:
+        if self.sensor not in SENSORS:
+            raise ValueError(f"sensor must be one of {SENSORS}, got {self.sensor!r}")
+        if self.discrete_filter_sign not in FILTER_SIGNS:
+            raise ValueError(
+                f"discrete_filter_sign must be one of {FILTER_SIGNS}, "
+                f"got {self.discrete_filter_sign!r}"
+            )
+        checks = {
+            "omega": check_positive,
+            "h": check_positive,
+            "T": check_positive,
+            "R": check_nonnegative,
+            "noise_std": check_nonnegative,
+            "c": check_real,
+            "alpha": check_real,
+            "b": check_real,
+            "V_c": check_real,
+        }
+        for name, check in checks.items():
+            object.__setattr__(self, name, check(name, getattr(self, name)))
+        if not isinstance(self.limits, UnicycleLimits):
+            raise TypeError(f"limits must be a UnicycleLimits, got {type(self.limits).__name__}")
+        if not isinstance(self.field, SignalField):
+            raise TypeError(
+                "field must have value(x, y), gradient(x, y) and source, "
+                f"got {type(self.field).__name__}"
+            )
+        if self.actuator_lag is not None and not isinstance(self.actuator_lag, ActuatorLag):
+            raise TypeError(
+                "actuator_lag must be an ActuatorLag or None, "
+                f"got {type(self.actuator_lag).__name__}"
+            )
+
+    @property
+    def filter_pole(self) -> float:
+        """Coefficient ``p`` of ``y(n-1)`` in Eq. 3-2.1: ``e^{-hT}`` ("c2d") or ``-e^{-hT}``."""
+        pole = math.exp(-self.h * self.T)
+        return pole if self.discrete_filter_sign == "c2d" else -pole
+
+
+def sensor_angle(t, params: SourceSeekingParameters):
+    """Sensor arm angle ``theta_s`` relative to the heading.
+
+    ``alpha sin(omega t)`` for the oscillating sensor (Eq. 3-1.7); 0 for the fixed
+    sensor (Eq. 3-1.3).
+    """
+    if params.sensor == "fixed":
+        return np.zeros_like(np.asarray(t, dtype=float))
+    return params.alpha * np.sin(np.multiply(params.omega, t))
+
+
+def _sensor_xy(pose, t, params):
+    pose = np.asarray(pose, dtype=float)
+    angle = pose[..., 2] + sensor_angle(t, params)
+    return pose[..., 0] + params.R * np.cos(angle), pose[..., 1] + params.R * np.sin(angle)
+
+
+def sensor_position(pose, t, params: SourceSeekingParameters):
+    """Sensor position ``r_s``, Eq. 3-1.3 (fixed) or Eq. 3-1.6/3-1.7 (oscillating).
+
+    Parameters
+    ----------
+    pose : array_like, shape (..., 3)
+        ``(x, y, theta)`` of the vehicle centre.
+    t : float or array_like
+        Time [s], broadcastable against ``pose[..., 0]``.
+    params : SourceSeekingParameters
+
+    Returns
+    -------
+    ndarray, shape (..., 2)
+
+    Examples
+    --------
+    >>> p = SourceSeekingParameters(sensor="fixed", omega=0.5, h=1, c=80, alpha=1.8,
+    ...                             R=0.1, b=0.5, V_c=0.005)
+    >>> sensor_position([1.0, 2.0, 0.0], 0.0, p).tolist()
+    [1.1, 2.0]
+    """
+    return np.stack(_sensor_xy(pose, t, params), axis=-1)
+
+
+def measure(pose, t, params: SourceSeekingParameters, rng: np.random.Generator | None = None):
+    """Signal strength ``J = f(r_s)`` at the sensor (Section 3-2, virtual sensor).
+
+    Parameters
+    ----------
+    pose : array_like, shape (..., 3)
+    t : float or array_like
+    params : SourceSeekingParameters
+    rng : numpy.random.Generator, optional
+        Source of the measurement noise; required when ``params.noise_std > 0``.
+
+    Returns
+    -------
+    ndarray, shape (...)
+        ``f(r_s) + noise_std * N(0, 1)``.
+    """
+    value = params.field.value(*_sensor_xy(pose, t, params))
+    if params.noise_std > 0.0:
+        if rng is None:
+            raise ValueError(
+                f"noise_std is {params.noise_std!r} > 0: pass rng=numpy.random.default_rng(seed)"
+            )
+        value = value + rng.normal(0.0, params.noise_std, size=np.shape(value))
+    return value
+
+
+def es_inputs(xi, t, params: SourceSeekingParameters):
+    """Unsaturated velocity inputs of the extremum-seeking controller.
+
+    Fixed sensor, Eq. 3-1.4: ``Omega = alpha omega cos(omega t) + c xi sin(omega t)``.
+    Oscillating sensor, Eq. 3-1.8: ``Omega = c xi sin(omega t)``.
+    Both: ``v = V_c + b xi`` (Eq. 3-1.4b).
+
+    Parameters
+    ----------
+    xi : array_like, shape (...)
+        High-pass filtered measurement.
+    t : float or array_like
+        Time [s] (``k T`` in the sampled controller).
+    params : SourceSeekingParameters
+
+    Returns
+    -------
+    v, omega : ndarray, shape (...)
+    """
+    phase = np.multiply(params.omega, t)
+    omega = params.c * xi * np.sin(phase)
+    if params.sensor == "fixed":
+        omega = omega + params.alpha * params.omega * np.cos(phase)
+    return params.V_c + params.b * np.asarray(xi), omega
+
+
+def continuous_hpf(J, eta, params: SourceSeekingParameters):
+    """Continuous high-pass filter ``s/(s+h)`` of Fig. 3-2 in state form.
+
+    ``xi = J - eta`` and ``eta' = h xi``.
+
+    Returns
+    -------
+    xi, eta_dot : ndarray
+    """
+    xi = np.subtract(J, eta)
+    return xi, params.h * xi
+
+
+def initial_filter_state(pose, params: SourceSeekingParameters):
+    """Filter state at ``t = 0`` with zero output: ``eta(0) = J(r_s(0))``, so ``xi(0) = 0``.
+
+    The discrete counterpart is ``y(0) = 0`` with ``J(-1) := J(0)``.  Both are
+    the benchmark's convention; the thesis does not state the initialisation.
+    """
+    return measure(pose, 0.0, _noiseless(params))
+
+
+def _noiseless(params):
+    return params if params.noise_std == 0.0 else replace(params, noise_std=0.0)
+
+
+def discrete_hpf_coefficients(params: SourceSeekingParameters):
+    """Numerator and denominator of the discrete filter of Eq. 3-2.1, descending powers of z.
+
+    Returns
+    -------
+    num, den : ndarray, shape (2,)
+        ``[1, -1]`` and ``[1, -p]`` with ``p = params.filter_pole``; for the
+        default ``"c2d"`` sign this is ``(z - 1)/(z - e^{-hT})``, equal to
+        ``control.c2d(control.tf([1, 0], [1, h]), T, "zoh")``.
+    """
+    return np.array([1.0, -1.0]), np.array([1.0, -params.filter_pole])
+
+
+def discrete_hpf_step(y_prev, J, J_prev, params: SourceSeekingParameters, out=None):
+    """One step of the difference equation of Eq. 3-2.1: ``y(n) = p y(n-1) + J(n) - J(n-1)``.
+
+    ``p = e^{-hT}`` by default (``"c2d"``), ``-e^{-hT}`` with
+    ``discrete_filter_sign="thesis-printed"``.
+
+    Parameters
+    ----------
+    y_prev, J, J_prev : array_like, shape (...)
+    params : SourceSeekingParameters
+    out : ndarray, optional
+        Where to write ``y(n)``; may be ``y_prev`` (in-place update).
+
+    Returns
+    -------
+    ndarray
+
+    Examples
+    --------
+    >>> p = SourceSeekingParameters(sensor="fixed", omega=0.5, h=1, c=80, alpha=1.8,
+    ...                             R=0.1, b=0.5, V_c=0.005)
+    >>> round(float(discrete_hpf_step(1.0, 0.0, 0.0, p)), 6)
+    0.97531
+    """
+    y = np.multiply(y_prev, params.filter_pole, out=out)
+    y += J
+    y -= J_prev
+    return y
+
+
+def closed_loop_state_labels(params: SourceSeekingParameters) -> tuple[str, ...]:
+    """Names of the components of ``z`` in :func:`continuous_closed_loop_rhs`."""
+    if params.actuator_lag is None:
+        return ("x", "y", "theta", "eta")
+    return ("x", "y", "theta", "v_a", "omega_a", "eta")
+
+
+def continuous_closed_loop_rhs(t, z, params: SourceSeekingParameters):
+    """Right-hand side of the continuous closed loop of Fig. 3-2 (any sensor), batched.
+
+    ``z = (x, y, theta, eta)``: Eq. 3-1.2 driven by the saturated inputs of
+    :func:`es_inputs`, with ``xi = J(r_s) - eta`` and ``eta' = h xi``.  With an
+    actuator lag, ``z = (x, y, theta, v_a, omega_a, eta)`` (see
+    :func:`models.unicycle.lagged_unicycle_rates`).
+
+    Parameters
+    ----------
+    t : float
+    z : array_like, shape (..., 4) or (..., 6)
+    params : SourceSeekingParameters
+        ``noise_std`` must be 0: a noisy right-hand side is not an ODE.
+
+    Returns
+    -------
+    ndarray, same shape as ``z``
+
+    Examples
+    --------
+    >>> p = SourceSeekingParameters(sensor="oscillating", omega=20, h=1, c=80, alpha=1.8,
+    ...                             R=0.1, b=0.0, V_c=0.1)
+    >>> continuous_closed_loop_rhs(0.0, [3.0, 3.0, 0.0, -17.0], p).shape
+    (4,)
+    """
+    if params.noise_std > 0.0:
+        raise ValueError(
+            f"continuous_closed_loop_rhs is deterministic; noise_std must be 0, "
+            f"got {params.noise_std!r}"
+        )
+    z = np.asarray(z, dtype=float)
+    xi, eta_dot = continuous_hpf(measure(z[..., :3], t, params), z[..., -1], params)
+    v, omega = saturate(*es_inputs(xi, t, params), params.limits)
+    if params.actuator_lag is None:
+        plant = unicycle_rates(z[..., :3], v, omega)
+    else:
+        plant = lagged_unicycle_rates(z[..., :5], v, omega, params.actuator_lag)
+    return np.concatenate([plant, eta_dot[..., None]], axis=-1)

@@ -1,0 +1,231 @@
+"""Unicycle kinematics of the ROSbot (thesis Eq. 3-1.2), batched.
+
+Every function broadcasts over leading batch axes; a pose is an array whose
+*last* axis is ``(x, y, theta)``.  The same code therefore runs for one
+trajectory (shape ``(3,)``) and for an ensemble in lock-step (shape ``(N, 3)``).
+
+The optional first-order actuator lag is *not* part of the thesis: Eq. 3-1.2
+takes the commanded velocities as the velocities of the vehicle.  It is offered
+as an extension (off by default) that makes the commanded velocities reach the
+wheels through ``v_a' = (v - v_a) / tau``, ``Omega_a' = (Omega - Omega_a) / tau``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._validation import check_positive
+
+__all__ = [
+    "ActuatorLag",
+    "UnicycleLimits",
+    "lagged_unicycle_rates",
+    "saturate",
+    "unicycle_arc",
+    "unicycle_rates",
+]
+
+#: Below this half-turn angle ``Omega*dt/2`` the arc uses the series of sin(u)/u.
+_SMALL_HALF_TURN = 1e-4
+
+
+@dataclass(frozen=True)
+class UnicycleLimits:
+    """Velocity limits of the ROSbot (thesis Section 3-2, from the Husarion datasheet).
+
+    Parameters
+    ----------
+    v_max : float
+        Bound on the forward velocity, ``|v| <= v_max`` [m/s].  Default 1.0.
+    omega_max : float
+        Bound on the angular velocity, ``|Omega| <= omega_max`` [rad/s].  Default 7.33.
+
+    Examples
+    --------
+    >>> UnicycleLimits().omega_max
+    7.33
+    """
+
+    v_max: float = 1.0
+    omega_max: float = 7.33
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "v_max", check_positive("v_max", self.v_max))
+        object.__setattr__(self, "omega_max", check_positive("omega_max", self.omega_max))
+
+
+@dataclass(frozen=True)
+class ActuatorLag:
+    """First-order lag between commanded and actual velocities (extension, not in the thesis).
+
+    Parameters
+    ----------
+    tau : float
+        Time constant [s] of ``v_a' = (v - v_a)/tau`` and ``Omega_a' = (Omega - Omega_a)/tau``.
+    """
+
+    tau: float
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "tau", check_positive("tau", self.tau))
+
+
+def saturate(v, omega, limits: UnicycleLimits):
+    """Clip the velocity inputs to the ROSbot limits (thesis Section 3-2).
+
+    Parameters
+    ----------
+    v, omega : array_like
+        Forward [m/s] and angular [rad/s] velocity commands, broadcastable.
+    limits : UnicycleLimits
+        The bounds.
+
+    Returns
+    -------
+    v_sat, omega_sat : ndarray
+        ``clip(v, -v_max, v_max)`` and ``clip(omega, -omega_max, omega_max)``.
+
+    Examples
+    --------
+    >>> [float(u) for u in saturate(2.0, -10.0, UnicycleLimits())]
+    [1.0, -7.33]
+    """
+    return (
+        np.clip(v, -limits.v_max, limits.v_max),
+        np.clip(omega, -limits.omega_max, limits.omega_max),
+    )
+
+
+def unicycle_rates(pose, v, omega):
+    """Right-hand side of the unicycle, Eq. 3-1.2: ``r_c' = v e^{j theta}``, ``theta' = Omega``.
+
+    Parameters
+    ----------
+    pose : array_like, shape (..., 3)
+        ``(x, y, theta)``.
+    v, omega : array_like, shape (...)
+        Forward and angular velocity, broadcastable against ``pose[..., 0]``.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        ``(v cos theta, v sin theta, Omega)``.
+
+    Examples
+    --------
+    >>> unicycle_rates([0.0, 0.0, 0.0], 1.0, 0.5)
+    array([1. , 0. , 0.5])
+    """
+    pose = np.asarray(pose, dtype=float)
+    theta = pose[..., 2]
+    return np.stack(np.broadcast_arrays(v * np.cos(theta), v * np.sin(theta), omega), axis=-1)
+
+
+def unicycle_arc(pose, v, omega, dt, out=None):
+    """Exact solution of Eq. 3-1.2 over ``dt`` under constant ``(v, Omega)`` (zero-order hold).
+
+    With ``u = Omega dt / 2`` the vehicle moves along a circular arc (a straight
+    segment when ``Omega = 0``)::
+
+        x+ = x + v dt (sin u / u) cos(theta + u)
+        y+ = y + v dt (sin u / u) sin(theta + u)
+        theta+ = theta + Omega dt
+
+    ``sin(u)/u`` is replaced by ``1 - u**2/6`` for ``|u| < 1e-4`` (truncation
+    error below ``u**4/120 < 1e-18``), the same formula as the benchmark's
+    reference implementation.
+
+    Parameters
+    ----------
+    pose : array_like, shape (..., 3)
+        ``(x, y, theta)`` at the start of the interval.
+    v, omega : array_like, shape (...)
+        Held inputs.
+    dt : float or array_like
+        Interval length [s].
+    out : ndarray, shape (..., 3), optional
+        Where to write the result; may be ``pose`` itself (in-place update).
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        The pose at the end of the interval (``out`` if given).
+
+    Examples
+    --------
+    >>> p = unicycle_arc([0.0, 0.0, 0.0], 1.0, np.pi, 1.0)   # half circle of radius 1/pi
+    >>> np.allclose(p, [0.0, 2 / np.pi, np.pi])
+    True
+    """
+    pose = np.asarray(pose, dtype=float)
+    shape = np.broadcast_shapes(pose.shape[:-1], np.shape(v), np.shape(omega), np.shape(dt))
+    half = np.empty(shape)  # u = Omega dt / 2
+    np.multiply(omega, 0.5, out=half)
+    half *= dt
+    small = np.abs(half) < _SMALL_HALF_TURN
+    sinc = np.where(small, 1.0, half)
+    buf = np.sin(sinc, out=np.empty(shape))
+    np.divide(buf, sinc, out=sinc)
+    np.multiply(half, half, out=buf)
+    buf /= 6.0
+    np.subtract(1.0, buf, out=buf)
+    np.copyto(sinc, buf, where=small)
+    np.multiply(v, dt, out=buf)
+    sinc *= buf  # chord length v dt sin(u)/u
+    mid = np.add(pose[..., 2], half, out=np.empty(shape))
+    if out is None:
+        out = np.moveaxis(np.empty((3, *shape)), 0, -1)  # contiguous components
+    np.multiply(half, 2.0, out=buf)  # Omega dt, exactly
+    np.add(pose[..., 2], buf, out=out[..., 2])
+    np.cos(mid, out=buf)
+    buf *= sinc
+    np.add(pose[..., 0], buf, out=out[..., 0])
+    np.sin(mid, out=buf)
+    buf *= sinc
+    np.add(pose[..., 1], buf, out=out[..., 1])
+    return out
+
+
+def lagged_unicycle_rates(state, v_cmd, omega_cmd, lag: ActuatorLag):
+    """Unicycle with first-order actuator lag (extension of Eq. 3-1.2, not in the thesis).
+
+    State ``(x, y, theta, v_a, Omega_a)``: the vehicle moves with the *actual*
+    velocities ``(v_a, Omega_a)``, which follow the commands with time constant
+    ``tau``::
+
+        x' = v_a cos theta,  y' = v_a sin theta,  theta' = Omega_a,
+        v_a' = (v_cmd - v_a)/tau,  Omega_a' = (Omega_cmd - Omega_a)/tau.
+
+    Saturation (if any) is applied to the commands before they enter the lag, so
+    the actual velocities never exceed the limits either.
+
+    Parameters
+    ----------
+    state : array_like, shape (..., 5)
+    v_cmd, omega_cmd : array_like, shape (...)
+    lag : ActuatorLag
+
+    Returns
+    -------
+    ndarray, shape (..., 5)
+
+    Examples
+    --------
+    >>> lagged_unicycle_rates([0, 0, 0, 0.0, 0.0], 1.0, 0.0, ActuatorLag(0.5))
+    array([0., 0., 0., 2., 0.])
+    """
+    state = np.asarray(state, dtype=float)
+    v_a, omega_a = state[..., 3], state[..., 4]
+    inv_tau = 1.0 / lag.tau
+    return np.concatenate(
+        [
+            unicycle_rates(state[..., :3], v_a, omega_a),
+            np.stack(
+                np.broadcast_arrays((v_cmd - v_a) * inv_tau, (omega_cmd - omega_a) * inv_tau),
+                axis=-1,
+            ),
+        ],
+        axis=-1,
+    )

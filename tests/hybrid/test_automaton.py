@@ -1,0 +1,152 @@
+"""Hybrid automata: hand-computed mode sequences, the edge-order rule, margins, errors."""
+
+import math
+
+import matplotlib.axes
+import numpy as np
+import pytest
+
+from hybrid import (
+    Edge,
+    HybridAutomaton,
+    Indicator,
+    Inequalities,
+    Mode,
+    TerminationCause,
+    plot_modes,
+    simulate,
+)
+
+TIGHT = {"method": "DOP853", "rtol": 1e-12, "atol": 1e-14}
+
+
+def three_modes() -> HybridAutomaton:
+    """State (level, timer). rise: level' = 1 until level 2; hold: level' = 0 until the timer
+    reads 3, then the timer is reset; fall: level' = -2 until level 0, then both reset."""
+    return HybridAutomaton(
+        modes=[
+            Mode("rise", lambda x: np.array([1.0, 1.0]), Inequalities(lambda x: 2.0 - x[0])),
+            Mode("hold", lambda x: np.array([0.0, 1.0]), Inequalities(lambda x: 3.0 - x[1])),
+            Mode("fall", lambda x: np.array([-2.0, 1.0]), Inequalities(lambda x: x[0])),
+        ],
+        edges=[
+            Edge("rise", "hold", Inequalities(lambda x: x[0] - 2.0)),
+            Edge(
+                "hold", "fall", Inequalities(lambda x: x[1] - 3.0), lambda x: np.array([x[0], 0.0])
+            ),
+            Edge("fall", "rise", Inequalities(lambda x: -x[0]), lambda x: np.zeros(2)),
+        ],
+        state_names=["level", "timer"],
+    )
+
+
+def test_three_modes_reproduce_the_hand_computed_sequence():
+    # by hand: rise [0, 2], hold [2, 3] (timer 2 -> 3), fall [3, 4], then a cycle of
+    # rise 2 s, hold 1 s, fall 1 s from t = 4: jumps at 2, 3, 4, 6, 7, 8, 10
+    automaton = three_modes()
+    assert automaton.system.flow_set.has_margin and automaton.system.jump_set.has_margin
+    arc = simulate(automaton.system, automaton.initial_state("rise", [0.0, 0.0]), (0, 10.5), 20)
+    assert automaton.mode_sequence(arc) == ("rise", "hold", "fall") * 2 + ("rise", "hold")
+    np.testing.assert_allclose(arc.jump_times, [2, 3, 4, 6, 7, 8, 10], rtol=0, atol=1e-9)
+    assert arc.state_names == ("level", "timer", "q")
+    modes = automaton.modes_of(arc)
+    assert modes.shape == (len(arc),)
+    assert set(modes[arc.j == 2]) == {"fall"} and set(modes[arc.j == 3]) == {"rise"}
+    np.testing.assert_allclose(arc.x_final, [2.0, 2.5, 1.0], atol=1e-9)  # in hold
+
+
+def test_guards_are_root_found_on_nonlinear_flows():
+    grow = HybridAutomaton(
+        [Mode("grow", lambda x: x), Mode("done", lambda x: np.zeros(1))],
+        [Edge("grow", "done", Inequalities(lambda x: x[0] - 2.0))],
+    )
+    arc = simulate(grow.system, grow.initial_state("grow", [1.0]), (0, 3), 5, **TIGHT)
+    np.testing.assert_allclose(arc.jump_times, [math.log(2.0)], rtol=0, atol=1e-10)
+    assert grow.mode_sequence(arc) == ("grow", "done")
+
+
+def test_overlapping_guards_take_the_first_edge_in_order():
+    def automaton(order):
+        edges = {
+            "left": Edge("start", "left", Inequalities(lambda x: x[0] - 1.0)),
+            "right": Edge("start", "right", Inequalities(lambda x: x[0] - 1.0)),
+        }
+        modes = [Mode(n, lambda x: np.ones(1)) for n in ("start", "left", "right")]
+        return HybridAutomaton(modes, [edges[k] for k in order])
+
+    for order in (("left", "right"), ("right", "left")):
+        a = automaton(order)
+        arc = simulate(a.system, a.initial_state("start", [0.0]), (0, 2), 5)
+        assert a.mode_sequence(arc) == ("start", order[0])
+
+
+def test_mode_without_edges_ends_when_its_invariant_is_left():
+    trap = HybridAutomaton(
+        [
+            Mode("go", lambda x: np.ones(1)),
+            Mode("stuck", lambda x: np.array([-1.0]), Inequalities(lambda x: x[0])),
+        ],
+        [Edge("go", "stuck", Inequalities(lambda x: x[0] - 0.5))],
+    )
+    arc = simulate(trap.system, trap.initial_state("go", [0.0]), (0, 5), 5)
+    assert arc.termination_cause is TerminationCause.STATE_NOT_IN_C_UNION_D
+    np.testing.assert_allclose(arc.t_final, 1.0, atol=1e-9)
+    assert trap.mode_sequence(arc) == ("go", "stuck")
+
+
+def test_indicator_guards_work_by_bisection():
+    a = HybridAutomaton(
+        [Mode("a", lambda x: np.ones(1)), Mode("b", lambda x: np.zeros(1))],
+        [Edge("a", "b", Indicator(lambda x: x[0] >= 0.7))],
+    )
+    assert not a.system.jump_set.has_margin
+    arc = simulate(a.system, a.initial_state("a", [0.0]), (0, 2), 5)
+    np.testing.assert_allclose(arc.jump_times, [0.7], atol=1e-9)
+
+
+def test_time_dependent_flow_and_self_loop_repeat_the_mode():
+    bounce = HybridAutomaton(
+        [Mode("fly", lambda x, t: np.array([x[1], -9.81]), Inequalities(lambda x: x[0]))],
+        [
+            Edge(
+                "fly",
+                "fly",
+                Inequalities(lambda x: np.array([-x[0], -x[1]])),
+                lambda x: np.array([0.0, -0.8 * x[1]]),
+            )
+        ],
+        initial_mode="fly",
+    )
+    arc = simulate(bounce.system, bounce.initial_state(x=[1.0, 0.0]), (0, 3.0), 3)
+    assert bounce.mode_sequence(arc) == ("fly",) * 4
+    assert arc.termination_cause is TerminationCause.J_REACHED_END_OF_JSPAN
+
+
+def test_plot_modes_labels_the_modes_and_dashes_the_jumps():
+    automaton = three_modes()
+    arc = simulate(automaton.system, automaton.initial_state("rise", [0.0, 0.0]), (0, 5), 20)
+    ax = plot_modes(arc, automaton)
+    assert isinstance(ax, matplotlib.axes.Axes)
+    assert [t.get_text() for t in ax.get_yticklabels()] == ["rise", "hold", "fall"]
+    dashed = [ln for ln in ax.get_lines() if ln.get_linestyle() == "--"]
+    assert len(dashed) == arc.n_jumps == 3
+
+
+def test_construction_errors_name_the_mode_or_edge():
+    modes = [Mode("a", lambda x: x), Mode("b", lambda x: x)]
+    with pytest.raises(ValueError, match=r"edge 0 \('a' -> 'c'\): target 'c' is not a mode"):
+        HybridAutomaton(modes, [Edge("a", "c", Inequalities(lambda x: x[0]))])
+    with pytest.raises(ValueError, match=r"repeated: \['a'\]"):
+        HybridAutomaton([*modes, Mode("a", lambda x: x)])
+    with pytest.raises(ValueError, match=r"`initial_mode` 'z' is not a mode"):
+        HybridAutomaton(modes, initial_mode="z")
+    with pytest.raises(TypeError, match=r"guard of edge 'a' -> 'b'"):
+        Edge("a", "b", 3.0)
+    automaton = HybridAutomaton(modes, state_names=["p", "v"])
+    with pytest.raises(ValueError, match=r"unknown mode 'c'; the modes are 'a', 'b'"):
+        automaton.initial_state("c", [0.0, 0.0])
+    with pytest.raises(ValueError, match=r"`x` has 1 components"):
+        automaton.initial_state("a", [0.0])
+    bad = HybridAutomaton([Mode("m", lambda x: np.zeros(3))])
+    with pytest.raises(ValueError, match=r"flow_map of mode 'm' returned shape \(3,\)"):
+        bad.initial_state("m", [0.0, 0.0])

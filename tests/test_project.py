@@ -1,0 +1,48 @@
+"""Project-level gates: the layer contracts, the documentation build, the CLI entry point."""
+
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_layers_hold_as_import_linter_contracts():
+    lint = shutil.which("lint-imports")
+    if lint is None:
+        pytest.skip("import-linter is not installed (pip install '.[test]')")
+    result = subprocess.run([lint], cwd=ROOT, capture_output=True, text=True)
+    assert result.returncode == 0, result.stdout + result.stderr
+
+
+def test_documentation_builds_without_warnings(tmp_path):
+    mkdocs = shutil.which("mkdocs")
+    if mkdocs is None:
+        pytest.skip("mkdocs is not installed (pip install '.[docs]')")
+    result = subprocess.run([mkdocs, "build", "--strict", "--site-dir", str(tmp_path)],
+                            cwd=ROOT, capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr[-4000:]
+
+
+def test_hybridkit_run_writes_the_metrics_contract(tmp_path):
+    out = tmp_path / "ball"
+    result = subprocess.run(
+        [sys.executable, "-m", "analysis.cli", "run", "bouncing-ball", "--out", str(out)],
+        cwd=ROOT, capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert set(metrics) >= {"preset", "parameters", "runs", "summary"}
+    assert metrics["summary"]["n_jumps"] == 30
+    assert metrics["summary"]["max_jump_time_error"] < 1e-8
+    assert (out / "bouncing_ball.png").stat().st_size > 10_000
+
+
+def test_unknown_scenario_is_a_clear_error(tmp_path):
+    result = subprocess.run([sys.executable, "-m", "analysis.cli", "run", "fig9-9"],
+                            cwd=ROOT, capture_output=True, text=True)
+    assert result.returncode == 2
+    assert "unknown scenario 'fig9-9'; choose from" in result.stderr
