@@ -33,6 +33,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--out", type=Path, default=None, help="output directory (default hybridkit-out/SCENARIO)"
     )
+    parser.add_argument(
+        "--t-final",
+        type=float,
+        default=None,
+        dest="t_final",
+        help="horizon of each run in seconds (default: the scenario's)",
+    )
     parser.add_argument("--model", choices=("continuous", "zoh"), default=None)
     parser.add_argument("--engine", choices=("ensemble", "simulate"), default=None)
     parser.set_defaults(handler=handle)
@@ -45,7 +52,12 @@ def handle(args: argparse.Namespace) -> int:
         raise ValueError(f"unknown scenario {args.scenario!r}; choose from {sorted(SCENARIOS)}")
     out = args.out if args.out is not None else Path("hybridkit-out") / args.scenario
     options = RunOptions(
-        out=out, runs=args.runs, seed=args.seed, model=args.model, engine=args.engine
+        out=out,
+        runs=args.runs,
+        seed=args.seed,
+        model=args.model,
+        engine=args.engine,
+        t_final=args.t_final,
     )
     result = SCENARIOS[args.scenario].run(options)
     print(result.table)

@@ -43,10 +43,13 @@ class RunOptions:
     seed: int | None = None
     model: str | None = None
     engine: str | None = None
+    t_final: float | None = None
 
     def __post_init__(self) -> None:
         if self.runs is not None and self.runs < 1:
             raise ValueError(f"runs must be >= 1, got {self.runs}")
+        if self.t_final is not None and not self.t_final > 0:
+            raise ValueError(f"t_final must be > 0 s, got {self.t_final}")
 
 
 @dataclass(frozen=True)

@@ -30,9 +30,11 @@ _UNITS = {
 
 
 def preset_for(name: str, options: RunOptions) -> Preset:
-    """The preset ``name`` with the user's ``--runs`` and ``--seed``."""
+    """The preset ``name`` with the user's ``--runs``, ``--seed`` and ``--t-final``."""
     preset = get_preset(name)
     changes = {}
+    if options.t_final is not None:
+        changes["t_final"] = options.t_final
     if options.runs is not None:
         changes["n_runs"] = options.runs
     if options.seed is not None:

@@ -59,6 +59,7 @@ def run_preset(
     engine: str | None = None,
     period: float | None = None,
     max_step: float = math.inf,
+    rtol: float = 1e-8,
 ) -> SeekingRuns:
     """Simulate every run of ``preset``.
 
@@ -73,8 +74,12 @@ def run_preset(
     period
         Controller period of the ZOH model (default the preset's ``T`` = 1/40 s).
     max_step
-        Largest ODE step of the continuous model [s] (default: RK45 chooses,
-        at rtol 1e-6).
+        Largest ODE step of the continuous model [s] (default: RK45 chooses).
+    rtol
+        Relative tolerance of the continuous model (absolute: ``rtol / 100``).
+        The extremum-seeking loop amplifies integration error: at the solver's
+        default 1e-6, two exact renderings of the same loop differ by 0.09 m
+        after 30 s; at 1e-9 by 3e-6 m.
     """
     engine = _check(model, engine)
     params = preset.params if period is None else dataclasses.replace(preset.params, T=period)
@@ -85,7 +90,9 @@ def run_preset(
         runs = []
         for pose in poses:
             z0 = np.r_[pose, initial_filter_state(pose, params)]
-            arc = simulate(system, z0, (0.0, preset.t_final), 0, max_step=max_step)
+            arc = simulate(
+                system, z0, (0.0, preset.t_final), 0, max_step=max_step, rtol=rtol, atol=rtol / 100
+            )
             runs.append((arc.t, arc.x[:, :3]))
     elif engine == "ensemble":
         loop = zoh_seeker(params, rng=preset.noise_rng() if params.noise_std else None)

@@ -171,10 +171,12 @@ class SampledDataSystem:
         """This system as ``H = (C, f, D, g)`` with state ``(xp, xc, u, tau)``.
 
         The timer ``tau`` flows at rate 1 in ``C = {tau <= T} (∩ {alive >= 0})``
-        and the controller runs in ``D = {tau >= T}`` (∩ alive). The sample
-        index passed to the controller is the jump counter ``j`` (start with
-        ``j0 = 0``) and its time the jump time, so sample ``k`` happens at
-        ``t0 + kT`` up to the solver's event tolerance. With ``closed_form``
+        and the controller runs in ``D = {tau >= T}`` (∩ alive), where the jump
+        sets ``tau+ = tau - T`` (so the samples do not drift). The controller
+        receives the jump counter ``j`` as the sample index ``k`` (start with
+        ``j0 = 0``) and the nominal instant ``t0 + kT`` as its time, exactly as
+        in the ensemble engine; the jump itself is located within the solver's
+        event tolerance of that instant. With ``closed_form``
         and a ``plant_solution``, flows use it (agreeing with the ensemble
         engine to rounding); otherwise the solver integrates ``plant_flow``.
         """
@@ -189,14 +191,15 @@ class SampledDataSystem:
             return rate
 
         def jump_map(z, t, j):
-            xp, xc, _, _ = split(z)
-            xc_next, u = self.controller(xc, self.measure(xp, t), t, j)
+            xp, xc, _, tau = split(z)
+            t_k = t0 + j * T  # the nominal instant; the jump is located within event_tol of it
+            xc_next, u = self.controller(xc, self.measure(xp, t_k), t_k, j)
             return np.concatenate(
                 [
                     xp,
                     np.asarray(xc_next, float).reshape(-1),
                     np.asarray(u, float).reshape(n_in),
-                    [0.0],
+                    [tau - T],
                 ]
             )
 

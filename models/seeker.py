@@ -20,7 +20,17 @@ import math
 
 import numpy as np
 
-from hybrid import Everywhere, HybridSystem, Nowhere, SampledDataSystem, stack_states
+from hybrid import (
+    CompositeHybridSystem,
+    Everywhere,
+    HybridSubsystem,
+    HybridSystem,
+    Nowhere,
+    SampledDataSystem,
+    Saturation,
+    interconnect,
+    stack_states,
+)
 from models.source_seeking import (
     SourceSeekingParameters,
     closed_loop_state_labels,
@@ -32,7 +42,7 @@ from models.source_seeking import (
 )
 from models.unicycle import saturate, unicycle_arc, unicycle_rates
 
-__all__ = ["continuous_seeker", "zoh_controller_state", "zoh_seeker"]
+__all__ = ["composed_continuous_seeker", "continuous_seeker", "zoh_controller_state", "zoh_seeker"]
 
 #: Controller state of the ZOH loop: filter output y(k-1) and measurement J(k-1).
 ZOH_CONTROLLER_NAMES = ("y_prev", "J_prev")
@@ -145,4 +155,73 @@ def continuous_seeker(params: SourceSeekingParameters) -> HybridSystem:
         flow_set=Everywhere(),
         jump_set=Nowhere(),
         state_names=closed_loop_state_labels(params),
+    )
+
+
+def composed_continuous_seeker(params: SourceSeekingParameters) -> CompositeHybridSystem:
+    """The continuous loop of Fig. 3-2 composed block by block, as the figure draws it.
+
+    ``unicycle`` (Eq. 3-1.2, output the pose) -> ``sensor`` (Eq. 3-1.3 or
+    3-1.6, output ``J``) -> ``hpf`` (``s/(s+h)``: state ``eta``, output
+    ``xi = J - eta``) -> ``controller`` (Eq. 3-1.4 or 3-1.8, output the
+    commanded ``(v, Omega)``) -> ``saturation`` (the ROSbot's limits) -> back
+    to the unicycle. The same trajectories as :func:`continuous_seeker`, whose
+    single flow map fuses these blocks.
+
+    Examples
+    --------
+    >>> p = SourceSeekingParameters(sensor="oscillating", omega=20, h=1, c=80, alpha=1.8,
+    ...                             R=0.1, b=0.0, V_c=0.1)
+    >>> loop = composed_continuous_seeker(p)
+    >>> [s.name for s in loop.subsystems]
+    ['unicycle', 'sensor', 'hpf', 'controller', 'saturation']
+    """
+    limits = params.limits
+    blocks = [
+        HybridSubsystem(
+            lambda x, u: unicycle_rates(x, u[0], u[1]),
+            name="unicycle",
+            states=("x", "y", "theta"),
+            inputs={"u": 2},
+            outputs={"pose": 3},
+        ),
+        HybridSubsystem(
+            name="sensor",
+            inputs={"pose": 3},
+            outputs="J",
+            feedthrough=True,
+            output_map=lambda x, u, t: np.atleast_1d(measure(u, t, params)),
+        ),
+        HybridSubsystem(
+            lambda x, u: params.h * (u - x),
+            name="hpf",
+            states=("eta",),
+            inputs="J",
+            outputs="xi",
+            feedthrough=True,
+            output_map=lambda x, u: u - x,
+        ),
+        HybridSubsystem(
+            name="controller",
+            inputs="xi",
+            outputs={"u_raw": 2},
+            feedthrough=True,
+            output_map=lambda x, u, t: np.array(es_inputs(u[0], t, params)),
+        ),
+        Saturation(
+            ([-limits.v_max, -limits.omega_max], [limits.v_max, limits.omega_max]),
+            2,
+            input="u_raw",
+            output="u",
+        ),
+    ]
+    return interconnect(
+        blocks,
+        {
+            "sensor.pose": "unicycle.pose",
+            "hpf.J": "sensor.J",
+            "controller.xi": "hpf.xi",
+            "saturation.u_raw": "controller.u_raw",
+            "unicycle.u": "saturation.u",
+        },
     )

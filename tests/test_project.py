@@ -23,8 +23,12 @@ def test_documentation_builds_without_warnings(tmp_path):
     mkdocs = shutil.which("mkdocs")
     if mkdocs is None:
         pytest.skip("mkdocs is not installed (pip install '.[docs]')")
-    result = subprocess.run([mkdocs, "build", "--strict", "--site-dir", str(tmp_path)],
-                            cwd=ROOT, capture_output=True, text=True)
+    result = subprocess.run(
+        [mkdocs, "build", "--strict", "--site-dir", str(tmp_path)],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+    )
     assert result.returncode == 0, result.stderr[-4000:]
 
 
@@ -32,7 +36,10 @@ def test_hybridkit_run_writes_the_metrics_contract(tmp_path):
     out = tmp_path / "ball"
     result = subprocess.run(
         [sys.executable, "-m", "analysis.cli", "run", "bouncing-ball", "--out", str(out)],
-        cwd=ROOT, capture_output=True, text=True)
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+    )
     assert result.returncode == 0, result.stderr
     metrics = json.loads((out / "metrics.json").read_text())
     assert set(metrics) >= {"preset", "parameters", "runs", "summary"}
@@ -42,7 +49,32 @@ def test_hybridkit_run_writes_the_metrics_contract(tmp_path):
 
 
 def test_unknown_scenario_is_a_clear_error(tmp_path):
-    result = subprocess.run([sys.executable, "-m", "analysis.cli", "run", "fig9-9"],
-                            cwd=ROOT, capture_output=True, text=True)
+    result = subprocess.run(
+        [sys.executable, "-m", "analysis.cli", "run", "fig9-9"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+    )
     assert result.returncode == 2
     assert "unknown scenario 'fig9-9'; choose from" in result.stderr
+
+
+def test_benchmarks_run_as_a_smoke_test():
+    result = subprocess.run(
+        [
+            sys.executable,
+            "benchmarks/run.py",
+            "--quick",
+            "--no-update",
+            "timer40hz",
+            "bouncing_ball",
+        ],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+    )
+    assert result.returncode == 0, result.stderr
+    rows = [json.loads(line) for line in result.stdout.splitlines()]
+    assert [r["name"] for r in rows] == ["timer40hz", "bouncing_ball"]
+    assert all(r["value"] > 0 and r["baseline"] > 0 for r in rows)
+    assert rows[1]["error"] <= 1e-8

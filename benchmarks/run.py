@@ -1,0 +1,422 @@
+"""hybridkit's benchmarks; each prints one JSON object and updates docs/performance.md.
+
+    python benchmarks/run.py [NAME ...] [--quick] [--no-update]
+
+Every benchmark measures its baseline in the same run. ``value`` and
+``baseline`` are in ``unit``; ``ratio = value / baseline``, so for times lower
+is better and for rates (``traj-steps/s``) higher is better. The reference
+implementations in ``../shared/bench`` (a C program and a NumPy script) are
+used where that folder exists; the benchmarks that need them are skipped
+cleanly without it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import json
+import math
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from hybrid import (  # noqa: E402
+    HybridSystem,
+    Inequalities,
+    simulate,
+    simulate_ensemble,
+)
+from models.bouncing_ball import BouncingBall  # noqa: E402
+from models.seeker import (  # noqa: E402
+    composed_continuous_seeker,
+    continuous_seeker,
+    zoh_controller_state,
+    zoh_seeker,
+)
+from models.source_seeking import SourceSeekingParameters, initial_filter_state  # noqa: E402
+
+BENCH = ROOT.parent / "shared" / "bench"
+PERFORMANCE = ROOT / "docs" / "performance.md"
+RESULTS = ROOT / "benchmarks" / "results.json"
+START, END = "<!-- benchmarks:start -->", "<!-- benchmarks:end -->"
+
+#: The reference configuration of ../shared/bench (oscillating sensor).
+REFERENCE = SourceSeekingParameters(
+    sensor="oscillating", omega=20.0, h=1.0, c=80.0, alpha=1.8, R=0.1, b=0.0, V_c=0.1
+)
+
+
+class Skip(Exception):
+    """A benchmark that cannot run here (a reference implementation is missing)."""
+
+
+def _timed(fn: Callable[[], object], repeat: int) -> tuple[float, object]:
+    """Median wall time of ``repeat`` calls, and the last result."""
+    times, result = [], None
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        result = fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times), result
+
+
+def _record(name, value, unit, baseline, note, **extra):
+    return {
+        "name": name,
+        "value": value,
+        "unit": unit,
+        "baseline": baseline,
+        "ratio": value / baseline if baseline else None,
+        "note": note,
+        **extra,
+    }
+
+
+# -- the hybrid-system core ------------------------------------------------------
+def bench_timer40hz(quick: bool) -> dict:
+    """A 40 Hz timer for 300 s (12,000 jumps) vs a solve_ivp loop restarted at each event."""
+    T, t_end = 1 / 40, (30.0 if quick else 300.0)
+    timer = HybridSystem(
+        lambda x: np.ones(1),
+        lambda x: np.zeros(1),
+        Inequalities(lambda x: T - x[0]),
+        Inequalities(lambda x: x[0] - T),
+    )
+    ours, arc = _timed(lambda: simulate(timer, [0.0], (0.0, t_end), 10**6), 3)
+
+    def event(t, y):
+        return y[0] - T
+
+    event.terminal, event.direction = True, 1
+
+    def scipy_loop():
+        t, y, jumps = 0.0, np.zeros(1), 0
+        while t < t_end:
+            sol = solve_ivp(
+                lambda s, x: np.ones(1), (t, t_end), y, events=event, rtol=1e-6, atol=1e-9
+            )
+            t = sol.t[-1]
+            if sol.status != 1:
+                break
+            y, jumps = np.zeros(1), jumps + 1
+        return jumps
+
+    base, jumps = _timed(scipy_loop, 3)
+    return _record(
+        "timer40hz",
+        ours,
+        "s",
+        base,
+        f"{arc.n_jumps} jumps (loop: {jumps}); per jump {1e6 * ours / arc.n_jumps:.0f}"
+        f" µs vs {1e6 * base / max(jumps, 1):.0f} µs; target ratio <= 0.75",
+    )
+
+
+def bench_bouncing_ball(quick: bool) -> dict:
+    """30 bounces to a jump-time error <= 1e-8 vs a solve_ivp restart loop."""
+    ball = BouncingBall()
+    exact = ball.jump_times(30)
+    ours, arc = _timed(lambda: simulate(ball.system, ball.x0, (0.0, 10.0), 30), 21)
+    error = float(np.max(np.abs(arc.jump_times - exact)))
+
+    def ground(t, y):
+        return y[0]
+
+    ground.terminal, ground.direction = True, -1
+
+    def scipy_loop():
+        t, y, times = 0.0, ball.x0.copy(), []
+        while len(times) < 30:
+            sol = solve_ivp(
+                lambda s, x: [x[1], -ball.gravity],
+                (t, 10.0),
+                y,
+                events=ground,
+                rtol=1e-6,
+                atol=1e-9,
+            )
+            t, y = sol.t_events[0][0], sol.y_events[0][0].copy()
+            y[1] = -ball.restitution * y[1]
+            times.append(t)
+        return np.array(times)
+
+    base, times = _timed(scipy_loop, 21)
+    base_error = float(np.max(np.abs(times - exact)))
+    return _record(
+        "bouncing_ball",
+        1e3 * ours,
+        "ms",
+        1e3 * base,
+        f"jump-time error {error:.1e} (loop {base_error:.1e}); target <= 15 ms",
+        error=error,
+    )
+
+
+# -- the ensemble engine ----------------------------------------------------------
+def _reference_init(n: int) -> np.ndarray:
+    """The reference's initial states: seed 12345, x, y ~ U(4, 8), theta ~ U(-pi, pi)."""
+    rng = np.random.default_rng(12345)
+    x0, y0, th0 = rng.uniform(4.0, 8.0, n), rng.uniform(4.0, 8.0, n), rng.uniform(-np.pi, np.pi, n)
+    return np.stack([x0, y0, th0], axis=1)
+
+
+def _ensemble(poses: np.ndarray, n_steps: int, workers: int):
+    loop = zoh_seeker(REFERENCE)
+    return simulate_ensemble(
+        loop,
+        poses,
+        zoh_controller_state(poses, REFERENCE),
+        n_samples=n_steps,
+        record_every=None,
+        workers=workers,
+    )
+
+
+def _c_reference(poses: np.ndarray, n_steps: int) -> tuple[float, np.ndarray]:
+    source = BENCH / "zoh_ref.c"
+    gcc = shutil.which("gcc")
+    if not source.exists() or gcc is None:
+        raise Skip("the C reference (../shared/bench/zoh_ref.c) or gcc is not available")
+    with tempfile.TemporaryDirectory() as tmp:
+        exe, init, final = Path(tmp) / "zoh_ref", Path(tmp) / "init.bin", Path(tmp) / "final.bin"
+        subprocess.run([gcc, "-O2", "-o", str(exe), str(source), "-lm"], check=True)
+        poses.astype(np.float64).tofile(init)
+        out = subprocess.run(
+            [str(exe), str(init), str(final), str(n_steps), "3"],
+            check=True,
+            capture_output=True,
+            text=True,
+        ).stdout
+        walls = [
+            float(line.split("wall=")[1].split()[0]) for line in out.splitlines() if "wall=" in line
+        ]
+        return statistics.median(walls), np.fromfile(final).reshape(-1, 3)
+
+
+def bench_ensemble_zoh(quick: bool) -> list[dict]:
+    """Case C: 10,000 unicycles, 40 Hz controller, 12,000 steps; vs C -O2 and plain NumPy."""
+    n, steps = (2000, 2000) if quick else (10_000, 12_000)
+    poses = _reference_init(n)
+    c_time, c_final = _c_reference(poses, steps)
+    rate = n * steps
+    ours, result = _timed(lambda: _ensemble(poses, steps, 1), 1 if not quick else 2)
+    two, result2 = _timed(lambda: _ensemble(poses, steps, 2), 1 if not quick else 2)
+    same = float(np.mean(result.plant_final == c_final))
+    rows = [
+        _record(
+            "ensemble_zoh",
+            rate / ours,
+            "traj-steps/s",
+            rate / c_time,
+            f"{n} x {steps}, one core; {100 * same:.1f}% of final states bitwise equal to "
+            "the C reference; target ratio >= 0.6",
+        ),
+        _record(
+            "ensemble_zoh_2workers",
+            rate / two,
+            "traj-steps/s",
+            rate / c_time,
+            "two threads (workers=2) vs the single-thread C reference",
+            bitwise_equal_to_one_worker=bool(
+                np.array_equal(result.plant_final, result2.plant_final)
+            ),
+        ),
+    ]
+    numpy_ref = _numpy_reference()
+    if numpy_ref is not None:
+        t_np, _ = _timed(
+            lambda: numpy_ref.simulate(poses[:, 0], poses[:, 1], poses[:, 2], steps), 1
+        )
+        rows.append(
+            _record(
+                "ensemble_zoh_vs_numpy",
+                rate / ours,
+                "traj-steps/s",
+                rate / t_np,
+                "the same engine run vs the plain NumPy lock-step reference",
+            )
+        )
+    return rows
+
+
+def _numpy_reference():
+    """../shared/bench/zoh_numpy.py, whose `import models` means the reference's models.py."""
+    if not (BENCH / "zoh_numpy.py").exists():
+        return None
+    ours = sys.modules.get("models")
+
+    def load(name: str, path: Path):
+        spec = importlib.util.spec_from_file_location(name, path)
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+        return module
+
+    try:
+        sys.modules["models"] = load("models", BENCH / "models.py")
+        return load("bench_zoh_numpy", BENCH / "zoh_numpy.py")
+    finally:
+        sys.modules["models"] = ours
+
+
+# -- the continuous closed loop (case B) --------------------------------------------
+def _monolithic_rhs(t: float, z: np.ndarray) -> list[float]:
+    """Case B in one hand-written right-hand side (scalar math), the baseline."""
+    p = REFERENCE
+    x, y, th, eta = z
+    swt = math.sin(p.omega * t)
+    a = th + p.alpha * swt
+    sx, sy = x + p.R * math.cos(a), y + p.R * math.sin(a)
+    xi = 1.0 - sx * sx - sy * sy - eta
+    om = min(max(p.c * xi * swt, -7.33), 7.33)
+    v = min(max(p.V_c + p.b * xi, -1.0), 1.0)
+    return [v * math.cos(th), v * math.sin(th), om, p.h * xi]
+
+
+def bench_continuous_loop(quick: bool) -> list[dict]:
+    """Case B, 300 s from (6, 6): composed from subsystems, fused, and one scalar RHS."""
+    t_end = 30.0 if quick else 300.0
+    pose = np.array([6.0, 6.0, math.atan2(-6.0, -6.0)])
+    eta0 = float(initial_filter_state(pose, REFERENCE))
+    base, _ = _timed(lambda: solve_ivp(_monolithic_rhs, (0.0, t_end), [*pose, eta0]), 3)
+    composed = composed_continuous_seeker(REFERENCE)
+    z0 = composed.initial_state({"unicycle": pose, "hpf": [eta0]})
+    t_comp, _ = _timed(lambda: simulate(composed.system, z0, (0.0, t_end), 0), 1)
+    fused = continuous_seeker(REFERENCE)
+    t_fused, _ = _timed(lambda: simulate(fused, np.r_[pose, eta0], (0.0, t_end), 0), 1)
+    return [
+        _record(
+            "continuous_composed",
+            t_comp,
+            "s",
+            base,
+            f"{t_end:g} s, 5 subsystems under simulate vs one scalar RHS under solve_ivp; "
+            "target <= 1.0 s and ratio <= 1.6",
+        ),
+        _record(
+            "continuous_fused",
+            t_fused,
+            "s",
+            base,
+            "the same loop as one batched-numpy flow map (models.seeker.continuous_seeker)",
+        ),
+        _record("continuous_composed_vs_fused", t_comp, "s", t_fused, "cost of composition itself"),
+    ]
+
+
+# -- presets -----------------------------------------------------------------------
+def bench_preset(quick: bool) -> list[dict]:
+    """A 10-run Chapter 3 preset (fig3-8, 300 s) on each engine."""
+    import dataclasses
+
+    from analysis.seeking_runs import run_preset
+    from models.presets import get_preset
+
+    preset = get_preset("fig3-8")
+    if quick:
+        preset = dataclasses.replace(preset, t_final=20.0)
+    span = f"{preset.t_final:g} s"
+    ens, _ = _timed(lambda: run_preset(preset, model="zoh", engine="ensemble"), 3)
+    one = dataclasses.replace(preset, n_runs=1)
+    sim, _ = _timed(lambda: run_preset(one, model="zoh", engine="simulate"), 1)
+    cont, _ = _timed(lambda: run_preset(one, model="continuous"), 1)
+    return [
+        _record(
+            "preset_zoh_ensemble",
+            ens,
+            "s",
+            10 * sim,
+            f"fig3-8, 10 runs x {span} on the ensemble engine vs 10 x one run under simulate",
+        ),
+        _record("preset_zoh_simulate_1run", sim, "s", None, f"one {span} run, ZOH, simulate"),
+        _record(
+            "preset_continuous_1run",
+            cont,
+            "s",
+            None,
+            f"one {span} run, continuous model, RK45 at rtol 1e-8",
+        ),
+    ]
+
+
+BENCHMARKS: dict[str, Callable[[bool], dict | list[dict]]] = {
+    "timer40hz": bench_timer40hz,
+    "bouncing_ball": bench_bouncing_ball,
+    "ensemble_zoh": bench_ensemble_zoh,
+    "continuous_loop": bench_continuous_loop,
+    "preset": bench_preset,
+}
+
+
+def _fmt(v) -> str:
+    if v is None:
+        return "—"
+    return f"{v:.3g}" if abs(v) < 1e4 else f"{v:.3e}"
+
+
+def update_performance(rows: list[dict]) -> None:
+    """Merge ``rows`` into benchmarks/results.json and rewrite the table in docs/performance.md."""
+    stored = json.loads(RESULTS.read_text()) if RESULTS.exists() else {}
+    stored.update({r["name"]: r for r in rows})
+    RESULTS.write_text(json.dumps(stored, indent=2) + "\n")
+    lines = [
+        START,
+        "",
+        "| benchmark | value | baseline | ratio | unit | measured | note |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for r in stored.values():
+        lines.append(
+            f"| `{r['name']}` | {_fmt(r['value'])} | {_fmt(r['baseline'])} | "
+            f"{_fmt(r['ratio'])} | {r['unit']} | {r.get('date', '')} | {r['note']} |"
+        )
+    lines += ["", END]
+    text = PERFORMANCE.read_text()
+    head, _, rest = text.partition(START)
+    _, _, tail = rest.partition(END)
+    PERFORMANCE.write_text(head + "\n".join(lines) + tail)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument(
+        "names",
+        nargs="*",
+        choices=[*BENCHMARKS, []],
+        metavar="NAME",
+        help=f"benchmarks to run (default all): {', '.join(BENCHMARKS)}",
+    )
+    parser.add_argument("--quick", action="store_true", help="small sizes (a smoke test)")
+    parser.add_argument(
+        "--no-update", action="store_true", help="print only; do not touch docs/performance.md"
+    )
+    args = parser.parse_args(argv)
+    rows = []
+    for name in args.names or list(BENCHMARKS):
+        try:
+            produced = BENCHMARKS[name](args.quick)
+        except Skip as why:
+            print(json.dumps({"name": name, "skipped": str(why)}))
+            continue
+        for row in produced if isinstance(produced, list) else [produced]:
+            row["date"] = time.strftime("%Y-%m-%d")
+            row["quick"] = args.quick
+            print(json.dumps(row))
+            rows.append(row)
+    if rows and not args.no_update and not args.quick:
+        update_performance(rows)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
