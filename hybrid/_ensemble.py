@@ -72,7 +72,7 @@ class EnsembleResult:
         return self.t[keep], self.plant[keep, i]
 
 
-def _check(system, plant0, controller0, n_samples, record_every, workers):
+def _check(system, plant0, controller0, parameters, n_samples, record_every, workers):
     if not isinstance(system, SampledDataSystem):
         raise TypeError(f"`system` must be a SampledDataSystem, got {type(system).__name__}")
     plant0 = np.array(plant0, dtype=float)
@@ -88,6 +88,15 @@ def _check(system, plant0, controller0, n_samples, record_every, workers):
             f"`plant0` and `controller0` must have the same number of members, "
             f"got {plant0.shape[0]} and {controller0.shape[0]}"
         )
+    if system.n_parameters and parameters is None:
+        raise ValueError(f"the system needs `parameters` of shape (B, {system.n_parameters})")
+    if parameters is not None:
+        parameters = np.array(parameters, dtype=float)
+        if parameters.shape != (plant0.shape[0], system.n_parameters) or not system.n_parameters:
+            raise ValueError(
+                f"`parameters` must have shape ({plant0.shape[0]}, {system.n_parameters}) for a "
+                f"system with n_parameters={system.n_parameters}, got {parameters.shape}"
+            )
     if not np.all(np.isfinite(plant0)) or not np.all(np.isfinite(controller0)):
         raise ValueError("All initial states must be finite.")
     if not (isinstance(n_samples, (int, np.integer)) and n_samples >= 0):
@@ -96,13 +105,17 @@ def _check(system, plant0, controller0, n_samples, record_every, workers):
         raise ValueError(f"`record_every` must be None or an integer >= 1, got {record_every!r}")
     if not (isinstance(workers, int) and workers >= 1):
         raise ValueError(f"`workers` must be an integer >= 1, got {workers!r}")
-    return plant0, controller0
+    return plant0, controller0, parameters
 
 
-def _run_chunk(system, xp, xc, t0, n_samples, record_every, observe, offset):
+def _run_chunk(system, xp, xc, p, t0, n_samples, record_every, observe, offset):
     """Advance one chunk of members; returns its histories and final states."""
     B = xp.shape[0]
     xp, xc = as_component_major(xp), as_component_major(xc)
+    generic = system
+    if p is not None:  # members' parameters, re-bound whenever the batch is compacted
+        p = as_component_major(p)
+        system = generic.bind(p)
     T, advance, measure, alive = system.period, system.advance, system.measure, system.alive
     members = np.arange(B)  # original indices of the members still running
     final_p, final_c = xp.copy(), xc.copy()
@@ -138,6 +151,10 @@ def _run_chunk(system, xp, xc, t0, n_samples, record_every, observe, offset):
             members, xp, xc, u = members[ok], xp[ok], xc[ok], u[ok]
             if members.size == 0:
                 break
+            if p is not None:
+                p = p[ok]
+                system = generic.bind(p)
+                advance, measure, alive = system.advance, system.measure, system.alive
         if k == n_samples:
             break
         xc, u = system.controller(xc, measure(xp, t), t, k)
@@ -157,6 +174,7 @@ def simulate_ensemble(
     record_every: int | None = 1,
     observe: Observer | None = None,
     workers: int = 1,
+    parameters: np.ndarray | None = None,
 ) -> EnsembleResult:
     """Simulate ``B`` members of a sampled-data system in lock-step for ``n_samples`` periods.
 
@@ -178,6 +196,9 @@ def simulate_ensemble(
         Optional ``observe(k, t, xp, xc, members)``, called at every sample
         instant before the controller runs, with the states of the running
         members and their indices in the batch: a hook for running metrics.
+    parameters
+        One parameter vector per member, shape ``(B, n_parameters)``, for a
+        system with ``n_parameters > 0`` (a sweep over gains, say).
     workers
         Threads, each advancing a contiguous chunk of the batch (NumPy releases
         the GIL in its array loops, so two workers use two cores). Results do
@@ -191,15 +212,18 @@ def simulate_ensemble(
     --------
     See :class:`~hybrid.SampledDataSystem`.
     """
-    plant0, controller0 = _check(system, plant0, controller0, n_samples, record_every, workers)
+    plant0, controller0, parameters = _check(
+        system, plant0, controller0, parameters, n_samples, record_every, workers
+    )
     B = plant0.shape[0]
     bounds = np.linspace(0, B, min(workers, max(B, 1)) + 1).astype(int)
     chunks = [(a, b) for a, b in itertools.pairwise(bounds) if b > a]
 
     def run(chunk):
         a, b = chunk
+        p = None if parameters is None else parameters[a:b]
         return _run_chunk(
-            system, plant0[a:b], controller0[a:b], t0, n_samples, record_every, observe, a
+            system, plant0[a:b], controller0[a:b], p, t0, n_samples, record_every, observe, a
         )
 
     if len(chunks) > 1:

@@ -15,6 +15,7 @@ code.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -74,6 +75,12 @@ class SampledDataSystem:
         radius); it is part of the flow set of :meth:`hybrid_system`.
     substeps
         RK4 steps per period when there is no ``plant_solution``.
+    n_parameters
+        Length of a per-member parameter vector ``p`` (default 0: none). When
+        positive, every map takes ``p`` as its last argument (``f_p(xp, u, t,
+        p)``, ``kappa(xc, y, t, k, p)``, ...), with shape ``(..., n_parameters)``
+        like the states; :meth:`bind` fixes it, and
+        :func:`~hybrid.simulate_ensemble` takes one row per member.
     plant_names, controller_names, input_names
         Names for tables and plots.
 
@@ -103,6 +110,7 @@ class SampledDataSystem:
     output: Callable[..., Any] | None = None
     alive: Callable[..., Any] | None = None
     substeps: int = 4
+    n_parameters: int = 0
     plant_names: Sequence[str] | None = None
     controller_names: Sequence[str] | None = None
     input_names: Sequence[str] | None = None
@@ -110,7 +118,7 @@ class SampledDataSystem:
     def __post_init__(self) -> None:
         if not self.period > 0:
             raise ValueError(f"period must be > 0, got {self.period!r}")
-        for name in ("n_plant", "n_controller", "n_input"):
+        for name in ("n_plant", "n_controller", "n_input", "n_parameters"):
             value = getattr(self, name)
             if not (isinstance(value, (int, np.integer)) and value >= 0):
                 raise ValueError(f"{name} must be an integer >= 0, got {value!r}")
@@ -127,6 +135,35 @@ class SampledDataSystem:
             names = getattr(self, name)
             if names is not None and len(names) != n:
                 raise ValueError(f"{name} has {len(names)} names for {n} components")
+
+    def bind(self, parameters: np.ndarray) -> SampledDataSystem:
+        """This system with its per-member parameters fixed (shape ``(..., n_parameters)``).
+
+        Raises
+        ------
+        ValueError
+            If the system has no parameters or ``parameters`` has the wrong length.
+        """
+        p = np.asarray(parameters, dtype=float)
+        if self.n_parameters == 0:
+            raise ValueError("this system has no parameters (n_parameters = 0) to bind")
+        if p.ndim == 0 or p.shape[-1] != self.n_parameters:
+            raise ValueError(
+                f"parameters must have shape (..., {self.n_parameters}), got {p.shape}"
+            )
+
+        def with_p(fn):
+            return None if fn is None else (lambda *args: fn(*args, p))
+
+        return dataclasses.replace(
+            self,
+            plant_flow=with_p(self.plant_flow),
+            controller=with_p(self.controller),
+            plant_solution=with_p(self.plant_solution),
+            output=with_p(self.output),
+            alive=with_p(self.alive),
+            n_parameters=0,
+        )
 
     # -- pieces shared by both engines ----------------------------------------
     def measure(self, xp: np.ndarray, t: float) -> np.ndarray:
@@ -167,7 +204,9 @@ class SampledDataSystem:
         xc0 = np.asarray(xc0, dtype=float).reshape(self.n_controller)
         return np.concatenate([xp0, xc0, np.zeros(self.n_input), [self.period]])
 
-    def hybrid_system(self, t0: float = 0.0, *, closed_form: bool = True) -> HybridSystem:
+    def hybrid_system(
+        self, t0: float = 0.0, *, closed_form: bool = True, parameters: np.ndarray | None = None
+    ) -> HybridSystem:
         """This system as ``H = (C, f, D, g)`` with state ``(xp, xc, u, tau)``.
 
         The timer ``tau`` flows at rate 1 in ``C = {tau <= T} (∩ {alive >= 0})``
@@ -179,7 +218,12 @@ class SampledDataSystem:
         event tolerance of that instant. With ``closed_form``
         and a ``plant_solution``, flows use it (agreeing with the ensemble
         engine to rounding); otherwise the solver integrates ``plant_flow``.
+        A system with per-member parameters needs ``parameters`` (one member's).
         """
+        if parameters is not None or self.n_parameters:
+            if parameters is None:
+                raise ValueError(f"this system needs `parameters` of length {self.n_parameters}")
+            return self.bind(parameters).hybrid_system(t0, closed_form=closed_form)
         T, split, n_in = self.period, self.split, self.n_input
         names = self.state_names
 

@@ -179,3 +179,68 @@ def test_component_major_layout_keeps_values_and_makes_components_contiguous(rng
     assert y[:, 1].flags.c_contiguous
     z = stack_states([x[:, 0], x[:, 1], 2.0])
     np.testing.assert_array_equal(z, np.stack([x[:, 0], x[:, 1], np.full(5, 2.0)], axis=-1))
+
+
+def _gain_sweep_loop() -> SampledDataSystem:
+    """x' = A x + B u with u = -p K x: the gain scale p varies between members."""
+    return SampledDataSystem(
+        plant_flow=lambda x, u, t, p: x @ A.T + u @ B.T,
+        controller=lambda xc, y, t, k, p: (xc, -p[..., :1] * (y @ K.T)),
+        period=PERIOD,
+        n_plant=2,
+        n_controller=0,
+        n_input=1,
+        substeps=8,
+        n_parameters=1,
+    )
+
+
+def _exact_with_gain(x0, n, scale):
+    d = control.c2d(control.ss(A, B, np.eye(2), np.zeros((2, 1))), PERIOD, "zoh")
+    phi = np.asarray(d.A) - np.asarray(d.B) @ (scale * K)
+    out = [np.asarray(x0, float)]
+    for _ in range(n):
+        out.append(phi @ out[-1])
+    return np.array(out)
+
+
+def test_per_member_parameters_sweep_a_gain():
+    loop = _gain_sweep_loop()
+    scales = np.array([[0.5], [1.0], [2.0]])
+    x0 = np.tile([1.0, 0.0], (3, 1))
+    run = simulate_ensemble(loop, x0, np.zeros((3, 0)), n_samples=40, parameters=scales)
+    for i, (scale,) in enumerate(scales):
+        np.testing.assert_allclose(run.plant[:, i], _exact_with_gain(x0[i], 40, scale), atol=1e-9)
+    # the same member through simulate, its parameters bound
+    arc = simulate(
+        loop.hybrid_system(parameters=scales[2]),
+        loop.hybrid_initial_state(x0[2], []),
+        (0.0, 2.0 - 1e-9),
+        100,
+        method="DOP853",
+        rtol=1e-12,
+        atol=1e-14,
+    )
+    np.testing.assert_allclose(arc.x[arc.jump_indices, :2], run.plant[:40, 2], atol=1e-9)
+
+
+def test_parameters_follow_their_members_when_others_stop():
+    base = _gain_sweep_loop()
+    loop = SampledDataSystem(**{**base.__dict__, "alive": lambda x, t, p: 0.5 - x[..., 0]})
+    scales = np.array([[1.0], [2.0]])
+    x0 = np.array([[0.0, 2.0], [0.0, 0.1]])  # member 0 crosses x = 0.5 and stops
+    run = simulate_ensemble(loop, x0, np.zeros((2, 0)), n_samples=60, parameters=scales)
+    assert run.termination_cause[0] is TerminationCause.STATE_NOT_IN_C_UNION_D
+    np.testing.assert_allclose(run.plant[:, 1], _exact_with_gain(x0[1], 60, 2.0), atol=1e-9)
+
+
+def test_parameters_are_checked():
+    loop = _gain_sweep_loop()
+    with pytest.raises(ValueError, match=r"needs `parameters` of shape \(B, 1\)"):
+        simulate_ensemble(loop, np.ones((2, 2)), np.zeros((2, 0)), n_samples=3)
+    with pytest.raises(ValueError, match=r"`parameters` must have shape \(2, 1\)"):
+        simulate_ensemble(
+            loop, np.ones((2, 2)), np.zeros((2, 0)), n_samples=3, parameters=np.ones((3, 1))
+        )
+    with pytest.raises(ValueError, match="needs `parameters` of length 1"):
+        loop.hybrid_system()
