@@ -157,7 +157,25 @@ class _ClosedFormStepper:
 
 
 # -- validation ----------------------------------------------------------------
-def _check_options(priority, method, rtol, atol, max_step, event_tol, boundary_tol, zeno):
+@dataclass(frozen=True)
+class _Settings:
+    """The validated options of one :func:`simulate` call."""
+
+    method: type[OdeSolver]
+    priority: str
+    rtol: float
+    atol: float
+    max_step: float
+    event_tol: float
+    boundary_tol: float
+    zeno: ZenoGuard
+    dense_output: bool
+    progress: bool
+
+
+def _check_options(
+    priority, method, rtol, atol, max_step, event_tol, boundary_tol, zeno, dense_output, progress
+) -> _Settings:
     if priority not in ("jump", "flow"):
         raise ValueError(f"`priority` must be 'jump' or 'flow', got {priority!r}")
     if isinstance(method, str):
@@ -181,7 +199,18 @@ def _check_options(priority, method, rtol, atol, max_step, event_tol, boundary_t
             raise ValueError(f"`{name}` must be >= 0, got {value!r}")
     if not isinstance(zeno, ZenoGuard):
         raise TypeError(f"`zeno` must be a ZenoGuard, got {zeno!r}")
-    return method
+    return _Settings(
+        method,
+        priority,
+        rtol,
+        atol,
+        max_step,
+        event_tol,
+        boundary_tol,
+        zeno,
+        bool(dense_output),
+        bool(progress),
+    )
 
 
 def _check_spans(x0, t_span, j_span):
@@ -227,25 +256,8 @@ _LEFT_C, _ENTERED_D, _T_END = "left C", "entered D", "t_end"
 class _Run:
     """The state of one call of :func:`simulate`; owns the recorded samples."""
 
-    def __init__(
-        self,
-        system,
-        n,
-        method,
-        priority,
-        rtol,
-        atol,
-        max_step,
-        event_tol,
-        boundary_tol,
-        zeno,
-        dense_output,
-        progress,
-    ):
-        self.system, self.n, self.method, self.priority = system, n, method, priority
-        self.rtol, self.atol, self.max_step = rtol, atol, max_step
-        self.event_tol, self.boundary_tol, self.zeno = event_tol, boundary_tol, zeno
-        self.dense_output, self.progress = dense_output, progress
+    def __init__(self, system: HybridSystem, n: int, settings: _Settings) -> None:
+        self.system, self.n, self.opts = system, n, settings
         self.ts: list[float] = []
         self.js: list[int] = []
         self.xs: list[np.ndarray] = []
@@ -261,14 +273,14 @@ class _Run:
     def starts_in_c(self, x, t, j) -> bool:
         C = self.system.flow_set
         if C.has_margin:
-            return C.margin(x, t, j) >= -self.boundary_tol
+            return C.margin(x, t, j) >= -self.opts.boundary_tol
         return C.contains(x, t, j)
 
     def guards(self, t: float, j: int, x: np.ndarray) -> list[tuple[str, Guard]]:
         """The stop conditions of a flow from ``(t, j, x)`` (rule R4)."""
         C, D = self.system.flow_set, self.system.jump_set
         guards = []
-        if self.priority == "jump" and not D.is_nowhere:
+        if self.opts.priority == "jump" and not D.is_nowhere:
             value = (lambda x, t: D.margin(x, t, j)) if D.has_margin else None
             guards.append((_ENTERED_D, Guard(lambda x, t: D.contains(x, t, j), value)))
         if C.is_everywhere:
@@ -297,10 +309,10 @@ class _Run:
         ``[t_prev, t_first]``, and only if it holds at ``t_first`` already.
         """
         (why, guard), *others = hits
-        t_stop, x_stop = locate(guard, interpolant, t_prev, t_new, self.event_tol)
+        t_stop, x_stop = locate(guard, interpolant, t_prev, t_new, self.opts.event_tol)
         for other_why, other in others:
             if other.stop(x_stop, t_stop):
-                t_other, x_other = locate(other, interpolant, t_prev, t_stop, self.event_tol)
+                t_other, x_other = locate(other, interpolant, t_prev, t_stop, self.opts.event_tol)
                 if t_other < t_stop:
                     t_stop, x_stop, why = t_other, x_other, other_why
         return t_stop, x_stop, why
@@ -313,7 +325,7 @@ class _Run:
         """
         system = self.system
         if system.flow_solution is not None:
-            stepper = _ClosedFormStepper(system.flow_solution, t, x, j, t_end, self.max_step)
+            stepper = _ClosedFormStepper(system.flow_solution, t, x, j, t_end, self.opts.max_step)
         else:
             stepper = _ODEStepper(
                 system.f,
@@ -321,10 +333,10 @@ class _Run:
                 x,
                 j,
                 t_end,
-                self.method,
-                self.rtol,
-                self.atol,
-                self.max_step,
+                self.opts.method,
+                self.opts.rtol,
+                self.opts.atol,
+                self.opts.max_step,
                 self.first_step,
             )
         guards = self.guards(t, j, x)
@@ -347,10 +359,10 @@ class _Run:
             if stepper.step_size:
                 self.first_step = stepper.step_size
             hits = [(why, g) for why, g in guards if g.stop(x_new, t_new)]
-            interpolant = stepper.interpolant() if hits or self.dense_output else None
+            interpolant = stepper.interpolant() if hits or self.opts.dense_output else None
             if hits:
                 t_new, x_new, why = self.first_stop(hits, interpolant, t_prev, t_new)
-            if self.dense_output:
+            if self.opts.dense_output:
                 self.pieces.append(FlowPiece(j, t_prev, t_new, interpolant))
             self.record(t_new, j, x_new)
             if bar is not None:
@@ -370,16 +382,16 @@ class _Run:
         if in_d:
             _checked(system.g(x, t, j), n, "jump_map")
         instant_jumps, last_flow = 0, math.inf
-        bar = _progress_bar(t0, t_end) if self.progress else None
+        bar = _progress_bar(t0, t_end) if self.opts.progress else None
         try:
             while True:
-                jump = in_d if self.priority == "jump" else (in_d and not in_c)
+                jump = in_d if self.opts.priority == "jump" else (in_d and not in_c)
                 if jump:
                     if j >= j_end:
                         return self.arc(TerminationCause.J_REACHED_END_OF_JSPAN)
-                    short = last_flow <= self.zeno.min_flow * max(1.0, abs(t))
+                    short = last_flow <= self.opts.zeno.min_flow * max(1.0, abs(t))
                     instant_jumps = instant_jumps + 1 if short else 1
-                    if instant_jumps > self.zeno.max_jumps:
+                    if instant_jumps > self.opts.zeno.max_jumps:
                         return self.arc(TerminationCause.ZENO_SUSPECTED)
                     x = _checked(system.g(x, t, j), n, "jump_map")
                     j += 1
@@ -502,15 +514,9 @@ def simulate(
     """
     if not isinstance(system, HybridSystem):
         raise TypeError(f"`system` must be a HybridSystem, got {type(system).__name__}")
-    method_cls = _check_options(
-        priority, method, rtol, atol, max_step, event_tol, boundary_tol, zeno
-    )
-    x0, t0, t_end, j0, j_end = _check_spans(x0, t_span, j_span)
-    run = _Run(
-        system,
-        x0.shape[0],
-        method_cls,
+    settings = _check_options(
         priority,
+        method,
         rtol,
         atol,
         max_step,
@@ -520,4 +526,5 @@ def simulate(
         dense_output,
         progress,
     )
-    return run.run(x0, t0, t_end, j0, j_end)
+    x0, t0, t_end, j0, j_end = _check_spans(x0, t_span, j_span)
+    return _Run(system, x0.shape[0], settings).run(x0, t0, t_end, j0, j_end)
