@@ -120,7 +120,11 @@ def unicycle_rates(pose, v, omega):
     """
     pose = np.asarray(pose, dtype=float)
     theta = pose[..., 2]
-    return np.stack(np.broadcast_arrays(v * np.cos(theta), v * np.sin(theta), omega), axis=-1)
+    rates = np.empty((*np.broadcast_shapes(theta.shape, np.shape(v), np.shape(omega)), 3))
+    rates[..., 0] = v * np.cos(theta)
+    rates[..., 1] = v * np.sin(theta)
+    rates[..., 2] = omega
+    return rates
 
 
 def unicycle_arc(pose, v, omega, dt, out=None):
