@@ -28,7 +28,8 @@ from models.source_seeking import (
 )
 from models.unicycle import ActuatorLag, saturate, unicycle_arc
 
-BENCH = Path("/work/shared/bench")
+# the reference implementations, in shared/bench beside the repository
+BENCH = Path(__file__).resolve().parents[3] / "shared" / "bench"
 
 # The benchmark's oscillating-sensor configuration (bench/README.md).
 BENCH_PARAMS = SourceSeekingParameters(
@@ -42,7 +43,7 @@ FIXED = SourceSeekingParameters(
 def _load_bench():
     """Import bench/models.py and bench/zoh_numpy.py without clashing with our `models`."""
     if not (BENCH / "models.py").exists():
-        pytest.skip("benchmark reference folder /work/shared/bench is absent")
+        pytest.skip(f"the reference folder {BENCH} is absent")
     modules = {}
     saved = sys.modules.get("models")
     try:
