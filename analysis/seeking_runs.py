@@ -3,7 +3,8 @@
 ``model="zoh"`` is the 40 Hz implementation of Section 3-2, run either by the
 lock-step ensemble engine (``engine="ensemble"``, all runs at once) or by the
 event-driven solver on its hybrid form (``engine="simulate"``, one run at a
-time). ``model="continuous"`` is the scheme of Fig. 3-2 under the ODE solver.
+time). ``model="continuous"`` is the scheme of Fig. 3-2 under the ODE solver,
+all runs integrated together as one ODE (:func:`hybrid.replicate`).
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hybrid import simulate, simulate_ensemble
+from hybrid import replicate, simulate, simulate_ensemble, split_replicas
 from models.presets import Preset
 from models.seeker import continuous_seeker, zoh_controller_state, zoh_seeker
 from models.source_seeking import initial_filter_state
@@ -86,14 +87,14 @@ def run_preset(
     poses = preset.initial_poses()
     n_samples = round(preset.t_final / params.T)
     if model == "continuous":
-        system = continuous_seeker(params)
-        runs = []
-        for pose in poses:
-            z0 = np.r_[pose, initial_filter_state(pose, params)]
-            arc = simulate(
-                system, z0, (0.0, preset.t_final), 0, max_step=max_step, rtol=rtol, atol=rtol / 100
-            )
-            runs.append((arc.t, arc.x[:, :3]))
+        # all runs as one ODE: the batched flow map costs per call, not per run
+        n = len(poses)
+        z0 = np.concatenate([np.r_[pose, initial_filter_state(pose, params)] for pose in poses])
+        system = replicate(continuous_seeker(params), n)
+        arc = simulate(
+            system, z0, (0.0, preset.t_final), 0, max_step=max_step, rtol=rtol, atol=rtol / 100
+        )
+        runs = [(run.t, run.x[:, :3]) for run in split_replicas(arc, n)]
     elif engine == "ensemble":
         loop = zoh_seeker(params, rng=preset.noise_rng() if params.noise_std else None)
         result = simulate_ensemble(

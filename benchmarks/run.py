@@ -288,7 +288,10 @@ def bench_continuous_loop(quick: bool) -> list[dict]:
     t_end = 30.0 if quick else 300.0
     pose = np.array([6.0, 6.0, math.atan2(-6.0, -6.0)])
     eta0 = float(initial_filter_state(pose, REFERENCE))
-    base, _ = _timed(lambda: solve_ivp(_monolithic_rhs, (0.0, t_end), [*pose, eta0]), 3)
+    # the same tolerances as simulate's defaults (solve_ivp's own are 1e-3 / 1e-6)
+    base, _ = _timed(
+        lambda: solve_ivp(_monolithic_rhs, (0.0, t_end), [*pose, eta0], rtol=1e-6, atol=1e-9), 3
+    )
     composed = composed_continuous_seeker(REFERENCE)
     z0 = composed.initial_state({"unicycle": pose, "hpf": [eta0]})
     t_comp, _ = _timed(lambda: simulate(composed.system, z0, (0.0, t_end), 0), 1)
@@ -329,7 +332,8 @@ def bench_preset(quick: bool) -> list[dict]:
     ens, _ = _timed(lambda: run_preset(preset, model="zoh", engine="ensemble"), 3)
     one = dataclasses.replace(preset, n_runs=1)
     sim, _ = _timed(lambda: run_preset(one, model="zoh", engine="simulate"), 1)
-    cont, _ = _timed(lambda: run_preset(one, model="continuous"), 1)
+    cont_one, _ = _timed(lambda: run_preset(one, model="continuous"), 1)
+    cont, _ = _timed(lambda: run_preset(preset, model="continuous"), 1)
     return [
         _record(
             "preset_zoh_ensemble",
@@ -340,11 +344,12 @@ def bench_preset(quick: bool) -> list[dict]:
         ),
         _record("preset_zoh_simulate_1run", sim, "s", None, f"one {span} run, ZOH, simulate"),
         _record(
-            "preset_continuous_1run",
+            "preset_continuous",
             cont,
             "s",
-            None,
-            f"one {span} run, continuous model, RK45 at rtol 1e-8",
+            10 * cont_one,
+            f"fig3-8, 10 runs x {span}, continuous model (RK45, rtol 1e-8), replicated into "
+            "one ODE vs 10 x one run",
         ),
     ]
 

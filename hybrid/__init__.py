@@ -27,6 +27,8 @@ from hybrid._plot import plot_flows as plot_flows
 from hybrid._plot import plot_hybrid_time_domain as plot_hybrid_time_domain
 from hybrid._plot import plot_jumps as plot_jumps
 from hybrid._plot import plot_phase as plot_phase
+from hybrid._replicate import replicate as replicate
+from hybrid._replicate import split_replicas as split_replicas
 from hybrid._sampled import SampledDataSystem as SampledDataSystem
 from hybrid._sets import Complement as Complement
 from hybrid._sets import Everywhere as Everywhere
@@ -76,7 +78,9 @@ __all__ = [
     "plot_jumps",
     "plot_modes",
     "plot_phase",
+    "replicate",
     "simulate",
     "simulate_ensemble",
+    "split_replicas",
     "stack_states",
 ]

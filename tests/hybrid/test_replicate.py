@@ -1,0 +1,42 @@
+"""Replicated pure-flow systems against their copies integrated one by one."""
+
+import numpy as np
+import pytest
+
+from hybrid import Everywhere, HybridSystem, Nowhere, replicate, simulate, split_replicas
+from tests.hybrid.examples import bouncing_ball
+
+
+def _oscillator() -> HybridSystem:
+    """x'' = -x with the state last, so the flow map broadcasts over a batch."""
+    return HybridSystem(
+        flow_map=lambda x: np.stack([x[..., 1], -x[..., 0]], axis=-1),
+        jump_map=lambda x: x,
+        flow_set=Everywhere(),
+        jump_set=Nowhere(),
+        state_names=("q", "p"),
+    )
+
+
+def test_replicas_follow_the_analytic_solution_of_each_copy():
+    x0 = np.array([[1.0, 0.0], [0.0, 2.0], [-0.5, 0.5]])
+    arc = simulate(replicate(_oscillator(), 3), x0.ravel(), (0.0, 5.0), 0, rtol=1e-10,
+                   atol=1e-12)
+    parts = split_replicas(arc, 3)
+    for x, part in zip(x0, parts):
+        t = part.t
+        exact = np.stack([x[0] * np.cos(t) + x[1] * np.sin(t),
+                          -x[0] * np.sin(t) + x[1] * np.cos(t)], axis=-1)
+        np.testing.assert_allclose(part.x, exact, atol=1e-8)
+        assert part.state_names == ("q", "p")
+    assert arc.state_names[:3] == ("q[0]", "p[0]", "q[1]")
+
+
+def test_only_pure_flows_replicate():
+    with pytest.raises(ValueError, match="only a pure-flow system"):
+        replicate(bouncing_ball(), 2)
+    with pytest.raises(ValueError, match="n must be an integer >= 1, got 0"):
+        replicate(_oscillator(), 0)
+    arc = simulate(_oscillator(), [1.0, 0.0], (0.0, 1.0), 0)
+    with pytest.raises(ValueError, match="does not split into 3 copies"):
+        split_replicas(arc, 3)
