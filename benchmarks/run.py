@@ -17,7 +17,6 @@ import importlib.util
 import json
 import math
 import shutil
-import statistics
 import subprocess
 import sys
 import tempfile
@@ -61,14 +60,17 @@ class Skip(Exception):
     """A benchmark that cannot run here (a reference implementation is missing)."""
 
 
-def _timed(fn: Callable[[], object], repeat: int) -> tuple[float, object]:
-    """Median wall time of ``repeat`` calls, and the last result."""
+def _timed(fn: Callable[[], object], repeat: int, number: int = 1) -> tuple[float, object]:
+    """Wall time of one call: the best of ``repeat`` rounds of ``number`` calls (the
+    timeit convention: the minimum is the run least disturbed by the rest of the
+    machine), and the last result."""
     times, result = [], None
     for _ in range(repeat):
         t0 = time.perf_counter()
-        result = fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times), result
+        for _ in range(number):
+            result = fn()
+        times.append((time.perf_counter() - t0) / number)
+    return min(times), result
 
 
 def _record(name, value, unit, baseline, note, **extra):
@@ -127,7 +129,7 @@ def bench_bouncing_ball(quick: bool) -> dict:
     """30 bounces to a jump-time error <= 1e-8 vs a solve_ivp restart loop."""
     ball = BouncingBall()
     exact = ball.jump_times(30)
-    ours, arc = _timed(lambda: simulate(ball.system, ball.x0, (0.0, 10.0), 30), 21)
+    ours, arc = _timed(lambda: simulate(ball.system, ball.x0, (0.0, 10.0), 30), 7, 20)
     error = float(np.max(np.abs(arc.jump_times - exact)))
 
     def ground(t, y):
@@ -151,7 +153,7 @@ def bench_bouncing_ball(quick: bool) -> dict:
             times.append(t)
         return np.array(times)
 
-    base, times = _timed(scipy_loop, 21)
+    base, times = _timed(scipy_loop, 7, 20)
     base_error = float(np.max(np.abs(times - exact)))
     return _record(
         "bouncing_ball",
@@ -201,7 +203,7 @@ def _c_reference(poses: np.ndarray, n_steps: int) -> tuple[float, np.ndarray]:
         walls = [
             float(line.split("wall=")[1].split()[0]) for line in out.splitlines() if "wall=" in line
         ]
-        return statistics.median(walls), np.fromfile(final).reshape(-1, 3)
+        return min(walls), np.fromfile(final).reshape(-1, 3)
 
 
 def bench_ensemble_zoh(quick: bool) -> list[dict]:

@@ -305,16 +305,23 @@ class _Run:
     def first_stop(self, hits, interpolant, t_prev, t_new) -> tuple[float, np.ndarray, str]:
         """The earliest of the stops seen at the end of a step (rule R5).
 
-        The first is located on ``[t_prev, t_new]``; each further one only on
-        ``[t_prev, t_first]``, and only if it holds at ``t_first`` already.
+        The first is located on ``[t_prev, t_new]``. A further one that holds at
+        ``t_first`` but not ``2 event_tol`` before it is simultaneous (within the
+        tolerance) and the first is kept; one that held earlier still is
+        located on ``[t_prev, t_first]``.
         """
+        tol = self.opts.event_tol
         (why, guard), *others = hits
-        t_stop, x_stop = locate(guard, interpolant, t_prev, t_new, self.opts.event_tol)
+        t_stop, x_stop = locate(guard, interpolant, t_prev, t_new, tol)
         for other_why, other in others:
-            if other.stop(x_stop, t_stop):
-                t_other, x_other = locate(other, interpolant, t_prev, t_stop, self.opts.event_tol)
-                if t_other < t_stop:
-                    t_stop, x_stop, why = t_other, x_other, other_why
+            if not other.stop(x_stop, t_stop):
+                continue
+            probe = max(t_prev, t_stop - 2.0 * tol)
+            if not other.stop(interpolant(probe), probe):
+                continue
+            t_other, x_other = locate(other, interpolant, t_prev, probe, tol)
+            if t_other < t_stop:
+                t_stop, x_stop, why = t_other, x_other, other_why
         return t_stop, x_stop, why
 
     def flow(self, t, j, x, t_end, bar) -> tuple[float, np.ndarray, str | TerminationCause]:
