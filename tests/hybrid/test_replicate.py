@@ -20,13 +20,13 @@ def _oscillator() -> HybridSystem:
 
 def test_replicas_follow_the_analytic_solution_of_each_copy():
     x0 = np.array([[1.0, 0.0], [0.0, 2.0], [-0.5, 0.5]])
-    arc = simulate(replicate(_oscillator(), 3), x0.ravel(), (0.0, 5.0), 0, rtol=1e-10,
-                   atol=1e-12)
+    arc = simulate(replicate(_oscillator(), 3), x0.ravel(), (0.0, 5.0), 0, rtol=1e-10, atol=1e-12)
     parts = split_replicas(arc, 3)
     for x, part in zip(x0, parts):
         t = part.t
-        exact = np.stack([x[0] * np.cos(t) + x[1] * np.sin(t),
-                          -x[0] * np.sin(t) + x[1] * np.cos(t)], axis=-1)
+        exact = np.stack(
+            [x[0] * np.cos(t) + x[1] * np.sin(t), -x[0] * np.sin(t) + x[1] * np.cos(t)], axis=-1
+        )
         np.testing.assert_allclose(part.x, exact, atol=1e-8)
         assert part.state_names == ("q", "p")
     assert arc.state_names[:3] == ("q[0]", "p[0]", "q[1]")

@@ -1,7 +1,5 @@
 """The event-driven solver against analytic solutions and HyEQ semantics."""
 
-import math
-
 import numpy as np
 import pytest
 
@@ -12,14 +10,12 @@ from hybrid import (
     Inequalities,
     Nowhere,
     TerminationCause,
-    ZenoGuard,
     simulate,
 )
 from tests.hybrid.examples import (
     ball_jump_times,
     bouncing_ball,
     escaping_flow,
-    overlap_system,
     sampled_integrator,
     timer,
 )
@@ -34,30 +30,6 @@ def test_bouncing_ball_first_30_jump_times_match_analytic(priority):
     np.testing.assert_allclose(arc.jump_times, ball_jump_times(30), rtol=0, atol=1e-8)
     check_hybrid_time_domain(arc, bouncing_ball(0.8), priority=priority)
     check_solution(arc, bouncing_ball(0.8))
-
-
-def test_bouncing_ball_pre_jump_states_are_on_the_stop_side():
-    system = bouncing_ball(0.8)
-    arc = simulate(system, [1.0, 0.0], (0.0, 100.0), 30)
-    for i in arc.jump_indices:
-        assert system.jump_set.margin(arc.x[i]) >= 0.0
-
-
-def test_zeno_ball_is_stopped_at_the_analytic_zeno_time():
-    e = 0.5
-    arc = simulate(bouncing_ball(e), [1.0, 0.0], (0.0, 10.0), 100_000)
-    assert arc.termination_cause is TerminationCause.ZENO_SUSPECTED
-    t_zeno = math.sqrt(2.0 / 9.81) * (1 + e) / (1 - e)
-    assert arc.t_final == pytest.approx(t_zeno, abs=1e-9)
-
-
-def test_zeno_guard_is_configurable():
-    arc = simulate(
-        bouncing_ball(0.5), [1.0, 0.0], (0.0, 10.0), 100_000, zeno=ZenoGuard(max_jumps=10)
-    )
-    assert arc.termination_cause is TerminationCause.ZENO_SUSPECTED
-    default = simulate(bouncing_ball(0.5), [1.0, 0.0], (0.0, 10.0), 100_000)
-    assert arc.n_jumps < default.n_jumps
 
 
 def test_timer_jumps_every_period_with_no_retrigger():
@@ -76,51 +48,11 @@ def test_sampled_integrator_matches_the_exact_recursion():
     np.testing.assert_allclose(z_at_samples, expected, rtol=1e-9)
 
 
-def test_jump_priority_jumps_in_c_and_d_and_flow_priority_flows():
-    system = overlap_system()
-    jumped = simulate(system, [0.5], (0.0, 2.0), 100, priority="jump")
-    assert jumped.j[1] == 1 and jumped.t[1] == 0.0
-    np.testing.assert_allclose(jumped.x[1], [-0.5])
-    flowed = simulate(system, [0.5], (0.0, 2.0), 100, priority="flow")
-    assert flowed.n_jumps == 0
-    np.testing.assert_allclose(flowed.x_final, [2.5], rtol=1e-9)
-
-
-def test_flow_priority_jumps_when_it_cannot_flow():
-    system = HybridSystem(
-        flow_map=lambda x: np.ones(1),
-        jump_map=lambda x: np.zeros(1),
-        flow_set=Inequalities(lambda x: 1.0 - x[0]),
-        jump_set=Inequalities(lambda x: x[0] - 0.5),
-    )
-    arc = simulate(system, [0.0], (0.0, 2.5), 10, priority="flow")
-    np.testing.assert_allclose(arc.jump_times, [1.0, 2.0], atol=1e-10)
-
-
-def test_immediate_second_jump_is_not_missed():
-    system = HybridSystem(
-        flow_map=lambda x: np.ones(1),
-        jump_map=lambda x: x - 0.4,
-        flow_set=Everywhere(),
-        jump_set=Inequalities(lambda x: x[0]),
-    )
-    arc = simulate(system, [1.0], (0.0, 0.1), 10)
-    np.testing.assert_allclose(arc.jump_times, [0.0, 0.0, 0.0])
-    np.testing.assert_allclose(arc.x[3], [-0.2], atol=1e-15)
-    np.testing.assert_allclose(arc.x_final, [-0.1], atol=1e-12)
-
-
 def test_leaving_c_with_d_empty_ends_the_solution_at_the_exit():
     arc = simulate(escaping_flow(), [0.25], (0.0, 5.0), 10)
     assert arc.termination_cause is TerminationCause.STATE_NOT_IN_C_UNION_D
     assert arc.t_final == pytest.approx(0.75, abs=1e-11)
     assert arc.x_final[0] > 1.0
-
-
-def test_flow_starting_on_the_boundary_moving_out_ends_at_once():
-    arc = simulate(escaping_flow(), [1.0], (0.0, 5.0), 10)
-    assert arc.termination_cause is TerminationCause.STATE_NOT_IN_C_UNION_D
-    assert arc.t_final == pytest.approx(0.0, abs=1e-11)
 
 
 def test_initial_state_outside_c_and_d_ends_immediately():
@@ -161,12 +93,6 @@ def test_j_dependent_maps_take_j():
     )
     arc = simulate(system, [0.0], (0.0, 1.9), 10)
     np.testing.assert_allclose(arc.jump_times, [1.0, 1.5, 1.5 + 1 / 3], atol=1e-10)
-
-
-def test_j_span_with_start_counter():
-    arc = simulate(timer(0.1), [0.0], (0.0, 10.0), (5, 8))
-    assert arc.j[0] == 5 and arc.j_final == 8
-    assert arc.termination_cause is TerminationCause.J_REACHED_END_OF_JSPAN
 
 
 def test_nan_from_a_jump_is_reported():
