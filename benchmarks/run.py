@@ -229,7 +229,7 @@ def bench_ensemble_zoh(quick: bool) -> list[dict]:
             rate / two,
             "traj-steps/s",
             rate / c_time,
-            "two threads (workers=2) vs the single-thread C reference",
+            "two processes (workers=2) vs the single-thread C reference",
             bitwise_equal_to_one_worker=bool(
                 np.array_equal(result.plant_final, result2.plant_final)
             ),

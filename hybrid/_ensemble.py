@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import multiprocessing
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
@@ -164,6 +165,35 @@ def _run_chunk(system, xp, xc, p, t0, n_samples, record_every, observe, offset):
     return np.array(times), plant, final_p, final_c, final_u, end_time, cause
 
 
+_JOB: tuple | None = None  # what forked workers run, set just before the fork
+
+
+def _run_part(chunk: tuple[int, int], job: tuple | None = None):
+    system, plant0, controller0, parameters, t0, n_samples, record_every, observe = job or _JOB
+    a, b = chunk
+    p = None if parameters is None else parameters[a:b]
+    return _run_chunk(
+        system, plant0[a:b], controller0[a:b], p, t0, n_samples, record_every, observe, a
+    )
+
+
+def _run_chunks(job: tuple, chunks: list[tuple[int, int]]) -> list:
+    """Run the chunks: in this process, in forked processes, or in threads."""
+    global _JOB
+    if len(chunks) <= 1:
+        return [_run_part(c, job) for c in chunks]
+    observe = job[-1]
+    if observe is None and "fork" in multiprocessing.get_all_start_methods():
+        _JOB = job
+        try:
+            with multiprocessing.get_context("fork").Pool(len(chunks)) as pool:
+                return pool.map(_run_part, chunks)
+        finally:
+            _JOB = None
+    with ThreadPoolExecutor(max_workers=len(chunks)) as pool:
+        return list(pool.map(lambda c: _run_part(c, job), chunks))
+
+
 def simulate_ensemble(
     system: SampledDataSystem,
     plant0: np.ndarray,
@@ -200,9 +230,11 @@ def simulate_ensemble(
         One parameter vector per member, shape ``(B, n_parameters)``, for a
         system with ``n_parameters > 0`` (a sweep over gains, say).
     workers
-        Threads, each advancing a contiguous chunk of the batch (NumPy releases
-        the GIL in its array loops, so two workers use two cores). Results do
-        not depend on it.
+        Processes, each advancing a contiguous chunk of the batch (forked, so
+        the system's closures need no pickling; where ``fork`` is not
+        available, and whenever ``observe`` is given, threads are used
+        instead, which scale poorly because most array calls are short).
+        Results do not depend on it.
 
     Returns
     -------
@@ -219,18 +251,8 @@ def simulate_ensemble(
     bounds = np.linspace(0, B, min(workers, max(B, 1)) + 1).astype(int)
     chunks = [(a, b) for a, b in itertools.pairwise(bounds) if b > a]
 
-    def run(chunk):
-        a, b = chunk
-        p = None if parameters is None else parameters[a:b]
-        return _run_chunk(
-            system, plant0[a:b], controller0[a:b], p, t0, n_samples, record_every, observe, a
-        )
-
-    if len(chunks) > 1:
-        with ThreadPoolExecutor(max_workers=len(chunks)) as pool:
-            parts = list(pool.map(run, chunks))
-    else:
-        parts = [run(chunks[0])] if chunks else []
+    job = (system, plant0, controller0, parameters, t0, n_samples, record_every, observe)
+    parts = _run_chunks(job, chunks)
     if not parts:
         empty = np.zeros((0, system.n_plant))
         return EnsembleResult(

@@ -172,10 +172,9 @@ def unicycle_arc(pose, v, omega, dt, out=None):
     sinc = np.where(small, 1.0, half)
     buf = np.sin(sinc, out=np.empty(shape))
     np.divide(buf, sinc, out=sinc)
-    np.multiply(half, half, out=buf)
-    buf /= 6.0
-    np.subtract(1.0, buf, out=buf)
-    np.copyto(sinc, buf, where=small)
+    if small.any():  # the series, only where a turn is tiny (rare)
+        tiny = half[small]
+        sinc[small] = 1.0 - tiny * tiny / 6.0
     np.multiply(v, dt, out=buf)
     sinc *= buf  # chord length v dt sin(u)/u
     mid = np.add(pose[..., 2], half, out=np.empty(shape))
