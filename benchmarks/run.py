@@ -212,8 +212,8 @@ def bench_ensemble_zoh(quick: bool) -> list[dict]:
     poses = _reference_init(n)
     c_time, c_final = _c_reference(poses, steps)
     rate = n * steps
-    ours, result = _timed(lambda: _ensemble(poses, steps, 1), 1 if not quick else 2)
-    two, result2 = _timed(lambda: _ensemble(poses, steps, 2), 1 if not quick else 2)
+    ours, result = _timed(lambda: _ensemble(poses, steps, 1), 3)
+    two, result2 = _timed(lambda: _ensemble(poses, steps, 2), 3)
     same = float(np.mean(result.plant_final == c_final))
     rows = [
         _record(
@@ -238,7 +238,7 @@ def bench_ensemble_zoh(quick: bool) -> list[dict]:
     numpy_ref = _numpy_reference()
     if numpy_ref is not None:
         t_np, _ = _timed(
-            lambda: numpy_ref.simulate(poses[:, 0], poses[:, 1], poses[:, 2], steps), 1
+            lambda: numpy_ref.simulate(poses[:, 0], poses[:, 1], poses[:, 2], steps), 3
         )
         rows.append(
             _record(
