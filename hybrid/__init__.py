@@ -22,6 +22,7 @@ from hybrid._interconnect import CompositeHybridSystem as CompositeHybridSystem
 from hybrid._interconnect import HybridSubsystem as HybridSubsystem
 from hybrid._interconnect import interconnect as interconnect
 from hybrid._layout import as_component_major as as_component_major
+from hybrid._layout import component_last as component_last
 from hybrid._layout import stack_states as stack_states
 from hybrid._plot import plot_flows as plot_flows
 from hybrid._plot import plot_hybrid_time_domain as plot_hybrid_time_domain
@@ -72,6 +73,7 @@ __all__ = [
     "ZenoGuard",
     "ZeroOrderHold",
     "as_component_major",
+    "component_last",
     "interconnect",
     "plot_flows",
     "plot_hybrid_time_domain",

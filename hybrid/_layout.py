@@ -15,7 +15,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-__all__ = ["as_component_major", "stack_states"]
+__all__ = ["as_component_major", "component_last", "stack_states"]
 
 
 def stack_states(components: Sequence[np.ndarray]) -> np.ndarray:
@@ -31,11 +31,20 @@ def stack_states(components: Sequence[np.ndarray]) -> np.ndarray:
     >>> x.shape, x[:, 1].flags.c_contiguous
     ((4, 2), True)
     """
-    arrays = np.broadcast_arrays(*components)
-    return np.moveaxis(np.stack(arrays, axis=0), 0, -1)
+    shape = np.broadcast_shapes(*(np.shape(c) for c in components))
+    stacked = np.empty((len(components), *shape))
+    for k, c in enumerate(components):
+        stacked[k] = c
+    return component_last(stacked)
+
+
+def component_last(stacked: np.ndarray) -> np.ndarray:
+    """The ``(..., n)`` view of a component-major array of shape ``(n, ...)``."""
+    # .T is the cheap spelling of moveaxis(stacked, 0, -1) for one batch axis
+    return stacked.T if stacked.ndim <= 2 else np.moveaxis(stacked, 0, -1)
 
 
 def as_component_major(x: np.ndarray) -> np.ndarray:
     """A copy of ``x`` (shape ``(..., n)``) laid out with contiguous components."""
     x = np.asarray(x, dtype=float)
-    return np.moveaxis(np.ascontiguousarray(np.moveaxis(x, -1, 0)), 0, -1)
+    return component_last(np.ascontiguousarray(np.moveaxis(x, -1, 0)))

@@ -16,6 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hybrid import component_last
+
 from ._validation import check_positive
 
 __all__ = [
@@ -179,7 +181,7 @@ def unicycle_arc(pose, v, omega, dt, out=None):
     sinc *= buf  # chord length v dt sin(u)/u
     mid = np.add(pose[..., 2], half, out=np.empty(shape))
     if out is None:
-        out = np.moveaxis(np.empty((3, *shape)), 0, -1)  # contiguous components
+        out = component_last(np.empty((3, *shape)))  # contiguous components
     np.multiply(half, 2.0, out=buf)  # Omega dt, exactly
     np.add(pose[..., 2], buf, out=out[..., 2])
     np.cos(mid, out=buf)
