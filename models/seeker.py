@@ -28,6 +28,7 @@ from hybrid import (
     Nowhere,
     SampledDataSystem,
     Saturation,
+    component_last,
     interconnect,
     stack_states,
 )
@@ -94,6 +95,7 @@ def zoh_seeker(
     if sensor_rate is not None and not sensor_rate > 0:
         raise ValueError(f"sensor_rate must be > 0 Hz, got {sensor_rate!r}")
     limits, T = params.limits, params.T
+    names = ZOH_CONTROLLER_NAMES if sensor_rate is None else (*ZOH_CONTROLLER_NAMES, "v", "Omega")
 
     def sense(xc, pose, t, k):
         """J at the controller's instant, or at the latest sensor instant before it."""
@@ -106,13 +108,19 @@ def zoh_seeker(
 
     def controller(xc, pose, t, k):
         J = sense(xc, pose, t, k)
-        y = np.zeros_like(J) if k == 0 else discrete_hpf_step(xc[..., 0], J, xc[..., 1], params)
-        v, omega = saturate(*es_inputs(y, t, params), limits)
-        u = stack_states((v, omega))
-        memory = (y, J) if sensor_rate is None else (y, J, u[..., 0], u[..., 1])
-        return stack_states(memory), u
+        # the new controller state and input, written in place (component-major)
+        memory = np.empty((len(names), *np.shape(J)))
+        y, memory[1] = memory[0, ...], J  # [0, ...]: a view, 0-d for one member
+        if k == 0:
+            y[...] = 0.0
+        else:
+            discrete_hpf_step(xc[..., 0], J, xc[..., 1], params, out=y)
+        u = np.empty((2, *np.shape(J)))
+        saturate(*es_inputs(y, t, params), limits, out=(u[0, ...], u[1, ...]))
+        if sensor_rate is not None:
+            memory[2:] = u
+        return component_last(memory), component_last(u)
 
-    names = ZOH_CONTROLLER_NAMES if sensor_rate is None else (*ZOH_CONTROLLER_NAMES, "v", "Omega")
     return SampledDataSystem(
         plant_flow=lambda pose, u, t: unicycle_rates(pose, u[..., 0], u[..., 1]),
         plant_solution=lambda pose, u, t, dt: unicycle_arc(pose, u[..., 0], u[..., 1], dt),

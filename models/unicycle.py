@@ -74,7 +74,7 @@ class ActuatorLag:
         object.__setattr__(self, "tau", check_positive("tau", self.tau))
 
 
-def saturate(v, omega, limits: UnicycleLimits):
+def saturate(v, omega, limits: UnicycleLimits, out=None):
     """Clip the velocity inputs to the ROSbot limits (thesis Section 3-2).
 
     Parameters
@@ -83,6 +83,8 @@ def saturate(v, omega, limits: UnicycleLimits):
         Forward [m/s] and angular [rad/s] velocity commands, broadcastable.
     limits : UnicycleLimits
         The bounds.
+    out : (ndarray, ndarray), optional
+        Where to write ``v_sat`` and ``omega_sat``.
 
     Returns
     -------
@@ -94,9 +96,10 @@ def saturate(v, omega, limits: UnicycleLimits):
     >>> [float(u) for u in saturate(2.0, -10.0, UnicycleLimits())]
     [1.0, -7.33]
     """
+    v_out, omega_out = (None, None) if out is None else out
     return (
-        np.clip(v, -limits.v_max, limits.v_max),
-        np.clip(omega, -limits.omega_max, limits.omega_max),
+        np.clip(v, -limits.v_max, limits.v_max, out=v_out),
+        np.clip(omega, -limits.omega_max, limits.omega_max, out=omega_out),
     )
 
 
