@@ -31,8 +31,11 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from hybrid import (  # noqa: E402
+    HybridSubsystem,
     HybridSystem,
     Inequalities,
+    Saturation,
+    interconnect,
     simulate,
     simulate_ensemble,
 )
@@ -285,6 +288,58 @@ def _monolithic_rhs(t: float, z: np.ndarray) -> list[float]:
     return [v * math.cos(th), v * math.sin(th), om, p.h * xi]
 
 
+def _scalar_composite():
+    """Case B composed of five subsystems whose maps are scalar math like the baseline's."""
+    p = REFERENCE
+
+    def sensor(x, u, t):
+        a = u[2] + p.alpha * math.sin(p.omega * t)
+        sx, sy = u[0] + p.R * math.cos(a), u[1] + p.R * math.sin(a)
+        return np.array([1.0 - sx * sx - sy * sy])
+
+    blocks = [
+        HybridSubsystem(
+            lambda x, u: np.array([u[0] * math.cos(x[2]), u[0] * math.sin(x[2]), u[1]]),
+            name="unicycle",
+            states=3,
+            inputs={"u": 2},
+            outputs={"pose": 3},
+        ),
+        HybridSubsystem(
+            name="sensor", inputs={"pose": 3}, outputs="J", feedthrough=True, output_map=sensor
+        ),
+        HybridSubsystem(
+            lambda x, u: p.h * (u - x),
+            name="hpf",
+            states=1,
+            inputs="J",
+            outputs="xi",
+            feedthrough=True,
+            output_map=lambda x, u: u - x,
+        ),
+        HybridSubsystem(
+            name="controller",
+            inputs="xi",
+            outputs={"u_raw": 2},
+            feedthrough=True,
+            output_map=lambda x, u, t: np.array(
+                [p.V_c + p.b * u[0], p.c * u[0] * math.sin(p.omega * t)]
+            ),
+        ),
+        Saturation(([-1.0, -7.33], [1.0, 7.33]), 2, input="u_raw", output="u"),
+    ]
+    return interconnect(
+        blocks,
+        {
+            "sensor.pose": "unicycle.pose",
+            "hpf.J": "sensor.J",
+            "controller.xi": "hpf.xi",
+            "saturation.u_raw": "controller.u_raw",
+            "unicycle.u": "saturation.u",
+        },
+    )
+
+
 def bench_continuous_loop(quick: bool) -> list[dict]:
     """Case B, 300 s from (6, 6): composed from subsystems, fused, and one scalar RHS."""
     t_end = 30.0 if quick else 300.0
@@ -299,6 +354,9 @@ def bench_continuous_loop(quick: bool) -> list[dict]:
     t_comp, _ = _timed(lambda: simulate(composed.system, z0, (0.0, t_end), 0), 1)
     fused = continuous_seeker(REFERENCE)
     t_fused, _ = _timed(lambda: simulate(fused, np.r_[pose, eta0], (0.0, t_end), 0), 1)
+    scalar = _scalar_composite()
+    z0 = scalar.initial_state({"unicycle": pose, "hpf": [eta0]})
+    t_scalar, _ = _timed(lambda: simulate(scalar.system, z0, (0.0, t_end), 0), 1)
     return [
         _record(
             "continuous_composed",
@@ -315,7 +373,21 @@ def bench_continuous_loop(quick: bool) -> list[dict]:
             base,
             "the same loop as one batched-numpy flow map (models.seeker.continuous_seeker)",
         ),
-        _record("continuous_composed_vs_fused", t_comp, "s", t_fused, "cost of composition itself"),
+        _record(
+            "continuous_composed_vs_fused",
+            t_comp,
+            "s",
+            t_fused,
+            "cost of composition itself, with the batched model code",
+        ),
+        _record(
+            "continuous_composed_scalar_maps",
+            t_scalar,
+            "s",
+            base,
+            "the five subsystems with scalar-math maps like the baseline's: the "
+            "framework's own cost of composition",
+        ),
     ]
 
 

@@ -575,11 +575,12 @@ class CompositeHybridSystem:
         buf = self._buffer(x, t)
         return [buf[idx] if idx is not None else _EMPTY for idx in self._in_index]
 
-    def _flow_map(self, x: np.ndarray, t: float) -> np.ndarray:
-        us = self._inputs(x, t)
+    def _flow_map(self, x: np.ndarray, t: float, j: int) -> np.ndarray:
+        # (x, t, j): the solver calls it as it is, without an adapter
+        buf = self._buffer(x, t)
         out = np.zeros(self._n)
-        for xsl, f, _, i in self._flows:
-            out[xsl] = f(x[xsl], us[i], t)
+        for xsl, f, idx, _ in self._flows:
+            out[xsl] = f(x[xsl], buf[idx] if idx is not None else _EMPTY, t)
         return out
 
     def _jump_map(self, x: np.ndarray, t: float) -> np.ndarray:
