@@ -351,12 +351,12 @@ def bench_continuous_loop(quick: bool) -> list[dict]:
     )
     composed = composed_continuous_seeker(REFERENCE)
     z0 = composed.initial_state({"unicycle": pose, "hpf": [eta0]})
-    t_comp, _ = _timed(lambda: simulate(composed.system, z0, (0.0, t_end), 0), 1)
+    t_comp, _ = _timed(lambda: simulate(composed.system, z0, (0.0, t_end), 0), 3)
     fused = continuous_seeker(REFERENCE)
-    t_fused, _ = _timed(lambda: simulate(fused, np.r_[pose, eta0], (0.0, t_end), 0), 1)
+    t_fused, _ = _timed(lambda: simulate(fused, np.r_[pose, eta0], (0.0, t_end), 0), 3)
     scalar = _scalar_composite()
     z0 = scalar.initial_state({"unicycle": pose, "hpf": [eta0]})
-    t_scalar, _ = _timed(lambda: simulate(scalar.system, z0, (0.0, t_end), 0), 1)
+    t_scalar, _ = _timed(lambda: simulate(scalar.system, z0, (0.0, t_end), 0), 3)
     return [
         _record(
             "continuous_composed",
