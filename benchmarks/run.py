@@ -347,7 +347,7 @@ def bench_continuous_loop(quick: bool) -> list[dict]:
     eta0 = float(initial_filter_state(pose, REFERENCE))
     # the same tolerances as simulate's defaults (solve_ivp's own are 1e-3 / 1e-6)
     base, _ = _timed(
-        lambda: solve_ivp(_monolithic_rhs, (0.0, t_end), [*pose, eta0], rtol=1e-6, atol=1e-9), 3
+        lambda: solve_ivp(_monolithic_rhs, (0.0, t_end), [*pose, eta0], rtol=1e-6, atol=1e-9), 5
     )
     composed = composed_continuous_seeker(REFERENCE)
     z0 = composed.initial_state({"unicycle": pose, "hpf": [eta0]})
@@ -356,7 +356,7 @@ def bench_continuous_loop(quick: bool) -> list[dict]:
     t_fused, _ = _timed(lambda: simulate(fused, np.r_[pose, eta0], (0.0, t_end), 0), 3)
     scalar = _scalar_composite()
     z0 = scalar.initial_state({"unicycle": pose, "hpf": [eta0]})
-    t_scalar, _ = _timed(lambda: simulate(scalar.system, z0, (0.0, t_end), 0), 3)
+    t_scalar, _ = _timed(lambda: simulate(scalar.system, z0, (0.0, t_end), 0), 5)
     return [
         _record(
             "continuous_composed",

@@ -425,6 +425,7 @@ class CompositeHybridSystem:
             MappingProxyType({k: v for k, v in conn.items() if not v.startswith(_EXT)}),
         )
         set_("_out_slot", out_slot)
+        set_("_conn_all", dict(conn))
         template = np.zeros(pos)
         for sl, v in template_fill:
             template[sl] = v
@@ -477,7 +478,7 @@ class CompositeHybridSystem:
         set_(
             "system",
             HybridSystem(
-                flow_map=self._flow_map,
+                flow_map=_compile_flow_map(self),
                 jump_map=self._jump_map,
                 flow_set=_CompositeFlowSet(self, c_active),
                 jump_set=_CompositeJumpSet(self, d_active),
@@ -574,14 +575,6 @@ class CompositeHybridSystem:
     def _inputs(self, x: np.ndarray, t: float) -> list[np.ndarray]:
         buf = self._buffer(x, t)
         return [buf[idx] if idx is not None else _EMPTY for idx in self._in_index]
-
-    def _flow_map(self, x: np.ndarray, t: float, j: int) -> np.ndarray:
-        # (x, t, j): the solver calls it as it is, without an adapter
-        buf = self._buffer(x, t)
-        out = np.zeros(self._n)
-        for xsl, f, idx, _ in self._flows:
-            out[xsl] = f(x[xsl], buf[idx] if idx is not None else _EMPTY, t)
-        return out
 
     def _jump_map(self, x: np.ndarray, t: float) -> np.ndarray:
         us = self._inputs(x, t)
@@ -736,6 +729,92 @@ class CompositeHybridSystem:
         sl = self._out_slot[name]
         rows = [self._buffer(x, t)[sl] for x, t in zip(arc.x, arc.t)]
         return np.array(rows).reshape(len(arc), sl.stop - sl.start)
+
+
+def _call(fn_name: str, n_args: int, x: str, u: str) -> str:
+    """The call of a user map written with the arguments it takes (no adapter)."""
+    return f"{fn_name}({', '.join((x, u, 't')[:n_args])})"
+
+
+def _compile_flow_map(c: CompositeHybridSystem) -> Callable[[np.ndarray, float, int], np.ndarray]:
+    """The composite's flow map as straight-line code, generated once.
+
+    The flow map is the hot path (several calls per solver step), so instead
+    of walking the signal buffer it is written out like a hand-composed
+    right-hand side: each output is a local array, each input the source's
+    array (a slice of it, or a concatenation for several signals), each user
+    map called with the arguments it takes. The source is kept in
+    ``c._flow_source``; sets, jumps and ``signal`` use the buffer.
+    """
+    subs, conn = c.subsystems, c._conn_all
+    ns: dict[str, Any] = {
+        "zeros": np.zeros,
+        "asarray": np.asarray,
+        "EMPTY": _EMPTY,
+        "concatenate": np.concatenate,
+    }
+    lines = ["def flow_map(x, t, j):"]
+    region: list[tuple[slice, str]] = []  # buffer slot range -> local array holding it
+    for k, s in enumerate(subs):
+        if s.output_names:
+            first, last = (
+                c._out_slot[f"{s.name}.{n}"] for n in (s.output_names[0], s.output_names[-1])
+            )
+            region.append((slice(first.start, last.stop), f"y{k}"))
+    for m, (sl, fn) in enumerate(c._exo_steps):
+        ns[f"w{m}"] = fn
+        lines.append(f"    e{m} = asarray(w{m}(t), dtype=float)")
+        region.append((sl, f"e{m}"))
+    called = [sl for sl, _ in c._exo_steps]
+    constants = [c._out_slot[key] for key in conn.values() if key.startswith(_EXT)]
+    for m, sl in enumerate(sl for sl in constants if sl not in called):
+        ns[f"k{m}"] = c._template[sl].copy()  # a constant external input
+        region.append((sl, f"k{m}"))
+
+    def source(sl: slice) -> str:
+        for r, name in region:
+            if r.start <= sl.start and sl.stop <= r.stop:
+                if (sl.start, sl.stop) == (r.start, r.stop):
+                    return name
+                return f"{name}[{sl.start - r.start}:{sl.stop - r.start}]"
+        raise AssertionError(f"no source for buffer slots {sl}")  # pragma: no cover
+
+    def inputs(s: HybridSubsystem) -> str:
+        parts = [source(c._out_slot[conn[f"{s.name}.{sig}"]]) for sig in s.input_names]
+        if not parts:
+            return "EMPTY"
+        return parts[0] if len(parts) == 1 else f"concatenate(({', '.join(parts)},))"
+
+    def span(k: int) -> str:
+        return f"{c._x_slices[k].start}:{c._x_slices[k].stop}"
+
+    def state(k: int) -> str:
+        return f"x{k}" if subs[k].n_states else "EMPTY"
+
+    lines += [f"    x{k} = x[{span(k)}]" for k, s in enumerate(subs) if s.n_states]
+
+    for k in c._plan_index:
+        s = subs[k]
+        if s.output_map is None:
+            lines.append(f"    y{k} = {state(k)}")
+            continue
+        ns[f"h{k}"] = s.output_map
+        n = arity(s.output_map, "output_map")
+        u = inputs(s) if n >= 2 else "EMPTY"
+        lines.append(f"    y{k} = asarray({_call(f'h{k}', n, state(k), u)}, dtype=float)")
+    lines.append(f"    out = zeros({c._n})")
+    for k, s in enumerate(subs):
+        if s.flow_map is None or not s.n_states:
+            continue
+        ns[f"f{k}"] = s.flow_map
+        n = arity(s.flow_map, "flow_map")
+        u = inputs(s) if n >= 2 else "EMPTY"
+        lines.append(f"    out[{span(k)}] = {_call(f'f{k}', n, state(k), u)}")
+    lines.append("    return out")
+    source_code = "\n".join(lines)
+    exec(compile(source_code, f"<composite flow map of {', '.join(c.names)}>", "exec"), ns)
+    object.__setattr__(c, "_flow_source", source_code)
+    return ns["flow_map"]
 
 
 def _external(conn: dict[str, str]) -> set[str]:

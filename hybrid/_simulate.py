@@ -242,7 +242,9 @@ def _checked(value: Any, n: int, name: str) -> np.ndarray:
 
 
 def _non_finite_cause(x: np.ndarray) -> TerminationCause | None:
-    if np.all(np.isfinite(x)):
+    # x.x is finite iff every entry is (or it overflowed: then look at each); one
+    # dot product is the cheapest test per step for the small states of one arc
+    if math.isfinite(x @ x) or np.all(np.isfinite(x)):
         return None
     if np.any(np.isnan(x)):
         return TerminationCause.STATE_IS_NAN
