@@ -173,11 +173,15 @@ def unicycle_arc(pose, v, omega, dt, out=None):
     half = np.empty(shape)  # u = Omega dt / 2
     np.multiply(omega, 0.5, out=half)
     half *= dt
-    small = np.abs(half) < _SMALL_HALF_TURN
-    sinc = np.where(small, 1.0, half)
-    buf = np.sin(sinc, out=np.empty(shape))
-    np.divide(buf, sinc, out=sinc)
-    if small.any():  # the series, only where a turn is tiny (rare)
+    buf = np.abs(half, out=np.empty(shape))  # |u|; then scratch
+    sinc = np.empty(shape)
+    if buf.min(initial=np.inf) >= _SMALL_HALF_TURN:  # the usual case: no tiny turn
+        np.sin(half, out=sinc)
+        sinc /= half
+    else:  # the series where a turn is tiny
+        small = buf < _SMALL_HALF_TURN
+        np.copyto(sinc, np.where(small, 1.0, half))
+        np.divide(np.sin(sinc, out=buf), sinc, out=sinc)
         tiny = half[small]
         sinc[small] = 1.0 - tiny * tiny / 6.0
     np.multiply(v, dt, out=buf)
