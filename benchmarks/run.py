@@ -41,8 +41,10 @@ from hybrid import (  # noqa: E402
 )
 from models.bouncing_ball import BouncingBall  # noqa: E402
 from models.seeker import (  # noqa: E402
+    FIG_3_2_CONNECTIONS,
     composed_continuous_seeker,
     continuous_seeker,
+    high_pass_subsystem,
     zoh_controller_state,
     zoh_seeker,
 )
@@ -308,15 +310,7 @@ def _scalar_composite():
         HybridSubsystem(
             name="sensor", inputs={"pose": 3}, outputs="J", feedthrough=True, output_map=sensor
         ),
-        HybridSubsystem(
-            lambda x, u: p.h * (u - x),
-            name="hpf",
-            states=1,
-            inputs="J",
-            outputs="xi",
-            feedthrough=True,
-            output_map=lambda x, u: u - x,
-        ),
+        high_pass_subsystem(p.h),
         HybridSubsystem(
             name="controller",
             inputs="xi",
@@ -328,16 +322,7 @@ def _scalar_composite():
         ),
         Saturation(([-1.0, -7.33], [1.0, 7.33]), 2, input="u_raw", output="u"),
     ]
-    return interconnect(
-        blocks,
-        {
-            "sensor.pose": "unicycle.pose",
-            "hpf.J": "sensor.J",
-            "controller.xi": "hpf.xi",
-            "saturation.u_raw": "controller.u_raw",
-            "unicycle.u": "saturation.u",
-        },
-    )
+    return interconnect(blocks, FIG_3_2_CONNECTIONS)
 
 
 def bench_continuous_loop(quick: bool) -> list[dict]:

@@ -43,7 +43,24 @@ from models.source_seeking import (
 )
 from models.unicycle import saturate, unicycle_arc, unicycle_rates
 
-__all__ = ["composed_continuous_seeker", "continuous_seeker", "zoh_controller_state", "zoh_seeker"]
+__all__ = [
+    "FIG_3_2_CONNECTIONS",
+    "composed_continuous_seeker",
+    "continuous_seeker",
+    "high_pass_subsystem",
+    "zoh_controller_state",
+    "zoh_seeker",
+]
+
+#: The signals of Fig. 3-2 between the blocks ``unicycle``, ``sensor``, ``hpf``,
+#: ``controller`` and ``saturation`` (destination first, as ``interconnect`` takes them).
+FIG_3_2_CONNECTIONS = {
+    "sensor.pose": "unicycle.pose",
+    "hpf.J": "sensor.J",
+    "controller.xi": "hpf.xi",
+    "saturation.u_raw": "controller.u_raw",
+    "unicycle.u": "saturation.u",
+}
 
 #: Controller state of the ZOH loop: filter output y(k-1) and measurement J(k-1).
 ZOH_CONTROLLER_NAMES = ("y_prev", "J_prev")
@@ -200,15 +217,7 @@ def composed_continuous_seeker(params: SourceSeekingParameters) -> CompositeHybr
             feedthrough=True,
             output_map=lambda x, u, t: np.atleast_1d(measure(u, t, params)),
         ),
-        HybridSubsystem(
-            lambda x, u: params.h * (u - x),
-            name="hpf",
-            states=("eta",),
-            inputs="J",
-            outputs="xi",
-            feedthrough=True,
-            output_map=lambda x, u: u - x,
-        ),
+        high_pass_subsystem(params.h),
         HybridSubsystem(
             name="controller",
             inputs="xi",
@@ -223,13 +232,18 @@ def composed_continuous_seeker(params: SourceSeekingParameters) -> CompositeHybr
             output="u",
         ),
     ]
-    return interconnect(
-        blocks,
-        {
-            "sensor.pose": "unicycle.pose",
-            "hpf.J": "sensor.J",
-            "controller.xi": "hpf.xi",
-            "saturation.u_raw": "controller.u_raw",
-            "unicycle.u": "saturation.u",
-        },
+    return interconnect(blocks, FIG_3_2_CONNECTIONS)
+
+
+def high_pass_subsystem(h: float) -> HybridSubsystem:
+    """The high-pass filter ``s/(s+h)`` of Fig. 3-2 as a block: state ``eta``, input
+    ``J``, output ``xi = J - eta``, ``eta' = h xi``."""
+    return HybridSubsystem(
+        lambda x, u: h * (u - x),
+        name="hpf",
+        states=("eta",),
+        inputs="J",
+        outputs="xi",
+        feedthrough=True,
+        output_map=lambda x, u: u - x,
     )
