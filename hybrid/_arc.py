@@ -20,7 +20,7 @@ __all__ = ["FlowPiece", "HybridArc"]
 
 @dataclass(frozen=True)
 class FlowPiece:
-    """The dense interpolant of one solver step on flow interval ``j``."""
+    """The dense interpolant of one solver step on flow interval ``j``, from ``t0`` to ``t1``."""
 
     j: int
     t0: float

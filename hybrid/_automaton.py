@@ -333,6 +333,17 @@ class HybridAutomaton:
 def plot_modes(arc: HybridArc, automaton: HybridAutomaton, *, ax: Any = None, **kw: Any) -> Any:
     """The mode ``q`` versus ``t``, jumps dashed, the modes' names as y tick labels.
 
+    Parameters
+    ----------
+    arc
+        A solution of ``automaton.system``.
+    automaton
+        The automaton, for its modes' names.
+    ax
+        Axes to draw on (default: a new figure's).
+    **kw
+        Passed to matplotlib's ``plot`` for the flows.
+
     Examples
     --------
     >>> import matplotlib

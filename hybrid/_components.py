@@ -230,6 +230,11 @@ def MovingAverage(
         Size of the signal.
     initial
         The value the buffer is filled with before the first sample (default 0).
+    first_sample
+        Time of the first sample.
+    name, input, output
+        The block's name in a composite and the names of its input and output
+        signals.
 
     Examples
     --------
@@ -278,6 +283,11 @@ def Saturation(
     ----------
     limits
         ``(lower, upper)``, each a number or an ``n``-vector, ``lower <= upper``.
+    n
+        Size of the signal.
+    name, input, output
+        The block's name in a composite and the names of its input and output
+        signals.
 
     Examples
     --------
@@ -317,6 +327,9 @@ def Gain(
     ----------
     K
         A matrix ``(p, m)``, or a number (then ``n`` gives the signal size).
+    name, input, output
+        The block's name in a composite and the names of its input and output
+        signals.
 
     Examples
     --------

@@ -46,6 +46,8 @@ class EnsembleResult:
         a stopped member's row repeats its last state.
     plant_final, controller_final : ndarray, shape (B, n)
         States when each member stopped (or at the end).
+    input_final : ndarray, shape (B, n_input)
+        The input each member held last.
     end_time : ndarray, shape (B,)
         When each member stopped.
     termination_cause : ndarray of TerminationCause, shape (B,)

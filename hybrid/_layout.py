@@ -39,7 +39,7 @@ def stack_states(components: Sequence[np.ndarray]) -> np.ndarray:
 
 
 def component_last(stacked: np.ndarray) -> np.ndarray:
-    """The ``(..., n)`` view of a component-major array of shape ``(n, ...)``."""
+    """The ``(..., n)`` view of ``stacked``, a component-major array of shape ``(n, ...)``."""
     # .T is the cheap spelling of moveaxis(stacked, 0, -1) for one batch axis
     return stacked.T if stacked.ndim <= 2 else np.moveaxis(stacked, 0, -1)
 

@@ -66,6 +66,17 @@ def plot_flows(
 ) -> Any:
     """Components of ``x`` versus ``t``, jumps dashed.
 
+    Parameters
+    ----------
+    arc
+        The hybrid arc (drawn through its interpolants if it has them).
+    components
+        Indices or state names to draw (default: all).
+    ax
+        Axes to draw on (default: a new figure's).
+    **kw
+        Passed to matplotlib's ``plot`` for the flows.
+
     Examples
     --------
     >>> import matplotlib
@@ -89,7 +100,13 @@ def plot_flows(
 def plot_jumps(
     arc: HybridArc, components: Sequence[int | str] | None = None, *, ax: Any = None, **kw: Any
 ) -> Any:
-    """Components of ``x`` versus the jump counter ``j``."""
+    """Components of ``x`` versus the jump counter ``j``.
+
+    Parameters
+    ----------
+    arc, components, ax, **kw
+        As for :func:`plot_flows`.
+    """
     ax = _axes(ax)
     for k in _component_indices(arc, components):
         _draw(ax, arc, arc.j.astype(float), arc.x[:, k], arc.state_names[k], **kw)
@@ -99,7 +116,13 @@ def plot_jumps(
 
 
 def plot_hybrid_time_domain(arc: HybridArc, *, ax: Any = None, **kw: Any) -> Any:
-    """The hybrid time domain: ``j`` versus ``t`` (flows horizontal, jumps vertical)."""
+    """The hybrid time domain: ``j`` versus ``t`` (flows horizontal, jumps vertical).
+
+    Parameters
+    ----------
+    arc, ax, **kw
+        As for :func:`plot_flows`.
+    """
     ax = _axes(ax)
     _draw(ax, arc, arc.t, arc.j.astype(float), "domain", **kw)
     ax.set_xlabel("t")
@@ -110,7 +133,15 @@ def plot_hybrid_time_domain(arc: HybridArc, *, ax: Any = None, **kw: Any) -> Any
 def plot_phase(
     arc: HybridArc, components: tuple[int | str, int | str] = (0, 1), *, ax: Any = None, **kw: Any
 ) -> Any:
-    """A 2-D phase plot of two components, jumps dashed."""
+    """A 2-D phase plot of two components, jumps dashed.
+
+    Parameters
+    ----------
+    arc, ax, **kw
+        As for :func:`plot_flows`.
+    components
+        The two components (indices or names) on the horizontal and vertical axes.
+    """
     ax = _axes(ax)
     arc = arc.refine()
     i, k = _component_indices(arc, components)
