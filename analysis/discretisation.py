@@ -31,6 +31,8 @@ class DiscretisationComparison:
 
     Attributes
     ----------
+    preset : Preset
+        The preset compared (a copy).
     labels : tuple of str
         ``"continuous"`` first, then ``"zoh T=..."`` per period.
     runs, metrics : dict
@@ -100,6 +102,23 @@ def compare_discretisation(
     preset: Preset, periods: Sequence[float] = DEFAULT_PERIODS, *, n_grid: int = 601
 ) -> DiscretisationComparison:
     """Run ``preset`` continuously and with a ZOH at each of ``periods``; compare.
+
+    Parameters
+    ----------
+    preset : Preset
+        The scenario: parameters, initial poses, horizon ``t_final`` and seed.
+    periods : sequence of float
+        Controller periods [s] of the ZOH runs, each > 0; default
+        ``(1/40, 1/100, 1/400)`` (the thesis's 40 Hz and two faster rates).
+    n_grid : int
+        Number of points of the common time grid on ``[0, preset.t_final]``
+        on which the drift is measured; default 601.
+
+    Returns
+    -------
+    DiscretisationComparison
+        Runs and Section 3-3 metrics per model, and the drift of each ZOH
+        model from the continuous one.
 
     Raises
     ------

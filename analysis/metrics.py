@@ -184,7 +184,31 @@ def path_length(positions):
 
 
 def path_length_to_source(t, positions, source, *, radius=RADIUS):
-    """Distance travelled until first arriving within ``radius`` (Section 3-3), or None."""
+    """Distance travelled until first arriving within ``radius`` (Section 3-3), or None.
+
+    Parameters
+    ----------
+    t : array_like, shape (n,)
+        Sample times, non-decreasing.
+    positions : array_like, shape (n, 2)
+        Positions of the vehicle (or poses ``(n, 3)``; the first two columns are used).
+    source : (float, float)
+        Source position ``r*``.
+    radius : float
+        Arrival radius [m]; default :data:`RADIUS` (0.1, the thesis's).
+
+    Returns
+    -------
+    float or None
+        Length [m] of the polyline through the samples up to the arrival point
+        (located as in :func:`time_to_source`); None if the run never arrives.
+
+    Examples
+    --------
+    >>> t = np.linspace(0.0, 10.0, 11)
+    >>> round(path_length_to_source(t, np.c_[1.0 - 0.1 * t, 0.0 * t], (0.0, 0.0)), 12)
+    0.9
+    """
     t, positions = _check_run(t, positions)
     arrival = _arrival(t, positions, source, radius)
     if arrival is None:
@@ -194,6 +218,17 @@ def path_length_to_source(t, positions, source, *, radius=RADIUS):
 
 def convergence(t, positions, source, *, radius=RADIUS):
     """Maximum distance to the source after first arriving within ``radius`` (Section 3-3).
+
+    Parameters
+    ----------
+    t : array_like, shape (n,)
+        Sample times, non-decreasing.
+    positions : array_like, shape (n, 2)
+        Positions of the vehicle (or poses ``(n, 3)``; the first two columns are used).
+    source : (float, float)
+        Source position ``r*``.
+    radius : float
+        Arrival radius [m]; default :data:`RADIUS` (0.1, the thesis's).
 
     Returns
     -------
@@ -209,7 +244,25 @@ def convergence(t, positions, source, *, radius=RADIUS):
 
 
 def final_distance(positions, source):
-    """Distance to the source at the last sample."""
+    """Distance to the source at the last sample.
+
+    Parameters
+    ----------
+    positions : array_like, shape (n, 2)
+        Positions of the vehicle (or poses ``(n, 3)``); only the last row is used.
+    source : (float, float)
+        Source position ``r*``.
+
+    Returns
+    -------
+    float
+        ``|r(t_n) - r*|`` [m].
+
+    Examples
+    --------
+    >>> final_distance([[0.0, 0.0], [3.0, 4.0]], (0.0, 0.0))
+    5.0
+    """
     return float(distance_to_source(np.asarray(positions, dtype=float)[-1], source))
 
 
@@ -365,6 +418,28 @@ class RunMetrics:
 
 def run_metrics(t, positions, source, *, radius=RADIUS, stuck_window=30.0, stuck_progress=0.05):
     """All per-run metrics of Section 3-3 (see the module docstring).
+
+    Parameters
+    ----------
+    t : array_like, shape (n,)
+        Sample times, non-decreasing.
+    positions : array_like, shape (n, 2)
+        Positions of the vehicle (or poses ``(n, 3)``; the first two columns are used).
+    source : (float, float)
+        Source position ``r*``.
+    radius : float
+        Arrival radius [m]; default :data:`RADIUS` (0.1, the thesis's).
+    stuck_window : float
+        Final window [s] of :func:`classify_outcome`; default 30.
+    stuck_progress : float
+        Progress [m] that :func:`classify_outcome` requires in that window;
+        default 0.05.
+
+    Returns
+    -------
+    RunMetrics
+        Time to source, path length to source and convergence (None if the
+        run never arrives), final distance, total path length and outcome.
 
     Examples
     --------

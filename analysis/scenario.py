@@ -36,7 +36,31 @@ __all__ = [
 
 @dataclass(frozen=True)
 class RunOptions:
-    """What the user asked for; ``None`` means the scenario's own default."""
+    """What the user asked for; ``None`` means the scenario's own default.
+
+    The options of ``hybridkit run``; a scenario ignores those that do not
+    apply to it.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        Output directory of ``metrics.json`` and the figures (created if needed).
+    runs : int or None
+        Number of runs, >= 1.
+    seed : int or None
+        Seed of the run-to-run variation.
+    model : str or None
+        ``"zoh"`` or ``"continuous"`` (see :func:`analysis.seeking_runs.run_preset`).
+    engine : str or None
+        ``"ensemble"`` or ``"simulate"`` (see :func:`analysis.seeking_runs.run_preset`).
+    t_final : float or None
+        Horizon of each run [s], > 0.
+
+    Raises
+    ------
+    ValueError
+        If ``runs < 1`` or ``t_final <= 0``.
+    """
 
     out: Path
     runs: int | None = None
@@ -54,7 +78,26 @@ class RunOptions:
 
 @dataclass(frozen=True)
 class ScenarioResult:
-    """Everything a run produced: the metrics.json content, a table, figure paths."""
+    """Everything a run produced: the metrics.json content, a table, figure paths.
+
+    Parameters
+    ----------
+    preset : str
+        Name of the scenario or preset that ran (``"preset"`` in ``metrics.json``).
+    parameters : Mapping[str, Any]
+        The parameters the runs used.
+    runs : list of dict
+        One record per run (``seed``, ``outcome``, ...; see the module docstring).
+    summary : Mapping[str, Any]
+        Aggregates over the runs.
+    table : str
+        Aligned text that the command line prints.
+    thesis : Mapping[str, Any] or None
+        The values the thesis reports for the same configuration; default None
+        (none reported).
+    figures : list of pathlib.Path
+        Paths of the figures written; default empty.
+    """
 
     preset: str
     parameters: Mapping[str, Any]
@@ -77,7 +120,17 @@ class ScenarioResult:
 
 @dataclass(frozen=True)
 class Scenario:
-    """A named, runnable scenario."""
+    """A named, runnable scenario.
+
+    Parameters
+    ----------
+    name : str
+        Name given to ``hybridkit run``, unique in :data:`SCENARIOS`.
+    description : str
+        One-line description, printed by ``hybridkit list``.
+    run : Callable[[RunOptions], ScenarioResult]
+        Runs the scenario with the user's options.
+    """
 
     name: str
     description: str
@@ -96,7 +149,24 @@ def register(scenario: Scenario) -> Scenario:
 
 
 def jsonable(value: Any) -> Any:
-    """NaN and inf become null (JSON has neither); numpy scalars become Python's."""
+    """NaN and inf become null (JSON has neither); numpy scalars become Python's.
+
+    Parameters
+    ----------
+    value : Any
+        Converted recursively: mappings become dicts with ``str`` keys; lists,
+        tuples and numpy arrays become lists; other values pass unchanged.
+
+    Returns
+    -------
+    Any
+        ``value`` in a form ``json.dumps`` writes as valid JSON.
+
+    Examples
+    --------
+    >>> jsonable({"d": np.float64(0.5), 1: [np.int64(2), math.nan, np.inf]})
+    {'d': 0.5, '1': [2, None, None]}
+    """
     if isinstance(value, Mapping):
         return {str(k): jsonable(v) for k, v in value.items()}
     if isinstance(value, (list, tuple, np.ndarray)):
@@ -111,7 +181,21 @@ def jsonable(value: Any) -> Any:
 
 
 def write_metrics(result: ScenarioResult, out: Path) -> Path:
-    """Write ``out / "metrics.json"`` (valid JSON: no NaN) and return its path."""
+    """Write ``out / "metrics.json"`` (valid JSON: no NaN) and return its path.
+
+    Parameters
+    ----------
+    result : ScenarioResult
+        What the scenario produced; its :meth:`ScenarioResult.to_json_dict`
+        content is written, through :func:`jsonable`.
+    out : pathlib.Path
+        Output directory, created if needed.
+
+    Returns
+    -------
+    pathlib.Path
+        ``out / "metrics.json"``.
+    """
     out.mkdir(parents=True, exist_ok=True)
     path = out / "metrics.json"
     path.write_text(json.dumps(jsonable(result.to_json_dict()), indent=2) + "\n")

@@ -31,7 +31,20 @@ def _source(ax: Any, source: tuple[float, float]) -> None:
 
 
 def plot_trajectories(runs: SeekingRuns, *, ax: Any = None) -> Any:
-    """(a) All trajectories of the geometric centre in the plane."""
+    """(a) All trajectories of the geometric centre in the plane.
+
+    Parameters
+    ----------
+    runs : SeekingRuns
+        The runs of a preset (:func:`analysis.seeking_runs.run_preset`).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on; default None, a new figure's axes.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _axes(ax)
     for i, (_, poses) in enumerate(runs.runs):
         ax.plot(poses[:, 0], poses[:, 1], linewidth=0.8, label=f"run {i + 1}" if i < 1 else None)
@@ -44,7 +57,20 @@ def plot_trajectories(runs: SeekingRuns, *, ax: Any = None) -> Any:
 
 
 def plot_distances(runs: SeekingRuns, *, ax: Any = None) -> Any:
-    """(b) Distance of the geometric centre to the source versus time, every run."""
+    """(b) Distance of the geometric centre to the source versus time, every run.
+
+    Parameters
+    ----------
+    runs : SeekingRuns
+        The runs of a preset (:func:`analysis.seeking_runs.run_preset`).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on; default None, a new figure's axes.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _axes(ax)
     sx, sy = runs.source
     for t, poses in runs.runs:
@@ -62,6 +88,21 @@ def plot_mean_trajectory(runs: SeekingRuns, *, ax: Any = None, n_samples: int = 
 
     Runs are aligned in time on a common grid (the shortest run's span); the
     band is drawn as circles of radius ``sqrt(var_x + var_y)`` along the mean.
+
+    Parameters
+    ----------
+    runs : SeekingRuns
+        The runs of a preset (:func:`analysis.seeking_runs.run_preset`).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on; default None, a new figure's axes.
+    n_samples : int
+        Number of points of the common time grid from 0 to the shortest run's
+        final time; default 301.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
     """
     ax = _axes(ax)
     span = min(t[-1] for t, _ in runs.runs)

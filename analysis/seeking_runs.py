@@ -28,7 +28,22 @@ ENGINES = ("ensemble", "simulate")
 
 @dataclass(frozen=True)
 class SeekingRuns:
-    """Trajectories of a preset's runs: ``runs[i] = (t, poses)`` with poses ``(n, 3)``."""
+    """Trajectories of a preset's runs: ``runs[i] = (t, poses)`` with poses ``(n, 3)``.
+
+    Made by :func:`run_preset`; ``source`` is the source of the preset's field.
+
+    Parameters
+    ----------
+    preset : Preset
+        The preset that was run.
+    model : str
+        ``"zoh"`` (the 40 Hz loop of Section 3-2) or ``"continuous"`` (Fig. 3-2).
+    engine : str
+        Engine that ran it, ``"ensemble"`` or ``"simulate"`` (resolved: never None).
+    runs : tuple of (t, poses)
+        One entry per initial pose: sample times ``t`` (n,) [s] and poses
+        ``(x, y, theta)`` (n, 3) of the vehicle centre.
+    """
 
     preset: Preset
     model: str

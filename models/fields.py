@@ -197,7 +197,20 @@ class GaussianField:
 
 @runtime_checkable
 class SignalField(Protocol):
-    """What the sensor needs from a field: ``value``, ``gradient`` and ``source``."""
+    """What the sensor needs from a field: ``value``, ``gradient`` and ``source``.
+
+    A :class:`typing.Protocol`, checked with ``isinstance`` (it is
+    runtime-checkable); it is never instantiated, and the ``*args, **kwargs``
+    of its signature are the placeholder constructor that ``typing`` gives
+    every protocol (calling it raises ``TypeError``).  Any object with
+    ``value(x, y)``, ``gradient(x, y)`` and a ``source`` attribute conforms,
+    e.g. :class:`QuadraticField`.
+
+    Examples
+    --------
+    >>> isinstance(QuadraticField(), SignalField)
+    True
+    """
 
     @property
     def source(self) -> tuple[float, float]: ...

@@ -159,7 +159,23 @@ def zoh_controller_state(
     zero held input ``(v, Omega)`` with a ``sensor_rate``; shape ``(..., 2)`` or ``(..., 4)``.
 
     With ``J(-1) := J(0)`` the first filter output is ``y(0) = 0`` (the
-    benchmark's convention; the thesis does not state one).
+    filter starts at rest, as in the benchmarks' reference implementations; the
+    thesis does not state an initialisation).
+
+    Parameters
+    ----------
+    poses : ndarray, shape (..., 3)
+        Initial ``(x, y, theta)`` of each vehicle (one row per ensemble member).
+    params : SourceSeekingParameters
+        The parameters given to :func:`zoh_seeker`; ``J(0)`` is measured
+        without noise.
+    sensor_rate : float or None
+        As in :func:`zoh_seeker`; with a rate, the state also holds the input.
+        Default None.
+
+    Returns
+    -------
+    ndarray, shape (..., 2) or (..., 4)
     """
     J0 = initial_filter_state(poses, params)
     zero = np.zeros_like(J0)
@@ -173,6 +189,16 @@ def continuous_seeker(params: SourceSeekingParameters) -> HybridSystem:
     State ``(x, y, theta, eta)`` (with an actuator lag ``(x, y, theta, v_a,
     Omega_a, eta)``); start the filter with
     :func:`models.source_seeking.initial_filter_state` so that ``xi(0) = 0``.
+
+    Parameters
+    ----------
+    params : SourceSeekingParameters
+        Tuning, field and limits; ``params.noise_std`` must be 0 (the flow map
+        is :func:`models.source_seeking.continuous_closed_loop_rhs`).
+
+    Returns
+    -------
+    HybridSystem
     """
     return HybridSystem(
         flow_map=lambda z, t: continuous_closed_loop_rhs(t, z, params),
@@ -192,6 +218,17 @@ def composed_continuous_seeker(params: SourceSeekingParameters) -> CompositeHybr
     commanded ``(v, Omega)``) -> ``saturation`` (the ROSbot's limits) -> back
     to the unicycle. The same trajectories as :func:`continuous_seeker`, whose
     single flow map fuses these blocks.
+
+    Parameters
+    ----------
+    params : SourceSeekingParameters
+        Tuning, field and limits; the ``sensor`` block measures without noise,
+        so ``params.noise_std`` must be 0.
+
+    Returns
+    -------
+    CompositeHybridSystem
+        The blocks interconnected by :data:`FIG_3_2_CONNECTIONS`.
 
     Examples
     --------

@@ -180,6 +180,19 @@ def sensor_angle(t, params: SourceSeekingParameters):
 
     ``alpha sin(omega t)`` for the oscillating sensor (Eq. 3-1.7); 0 for the fixed
     sensor (Eq. 3-1.3).
+
+    Parameters
+    ----------
+    t : float or array_like
+        Time [s].
+    params : SourceSeekingParameters
+        ``params.sensor`` selects the design; ``params.alpha`` [rad] and
+        ``params.omega`` [rad/s] set the swing.
+
+    Returns
+    -------
+    ndarray, shape of ``t``
+        ``theta_s`` [rad].
     """
     if params.sensor == "fixed":
         return np.zeros_like(np.asarray(t, dtype=float))
@@ -274,6 +287,15 @@ def continuous_hpf(J, eta, params: SourceSeekingParameters):
 
     ``xi = J - eta`` and ``eta' = h xi``.
 
+    Parameters
+    ----------
+    J : array_like, shape (...)
+        Measurement ``J(r_s)``.
+    eta : array_like, shape (...)
+        Filter state (the low-pass part ``h/(s+h) J``).
+    params : SourceSeekingParameters
+        Only the cut-off ``params.h`` [rad/s] is used.
+
     Returns
     -------
     xi, eta_dot : ndarray
@@ -286,7 +308,21 @@ def initial_filter_state(pose, params: SourceSeekingParameters):
     """Filter state at ``t = 0`` with zero output: ``eta(0) = J(r_s(0))``, so ``xi(0) = 0``.
 
     The discrete counterpart is ``y(0) = 0`` with ``J(-1) := J(0)``.  Both are
-    the benchmark's convention; the thesis does not state the initialisation.
+    the convention of the reference implementations in the benchmarks (a filter
+    that starts at rest); the thesis does not state the initialisation.
+
+    Parameters
+    ----------
+    pose : array_like, shape (..., 3)
+        Initial ``(x, y, theta)`` of the vehicle centre.
+    params : SourceSeekingParameters
+        Sensor design and field; ``params.noise_std`` is ignored (the initial
+        state uses the noiseless measurement).
+
+    Returns
+    -------
+    ndarray, shape (...)
+        ``eta(0)``.
     """
     return measure(pose, 0.0, _noiseless(params))
 
@@ -339,7 +375,20 @@ def discrete_hpf_step(y_prev, J, J_prev, params: SourceSeekingParameters, out=No
 
 
 def closed_loop_state_labels(params: SourceSeekingParameters) -> tuple[str, ...]:
-    """Names of the components of ``z`` in :func:`continuous_closed_loop_rhs`."""
+    """Names of the components of ``z`` in :func:`continuous_closed_loop_rhs`.
+
+    Parameters
+    ----------
+    params : SourceSeekingParameters
+        Only ``params.actuator_lag`` matters: with a lag the state gains
+        ``v_a`` and ``omega_a``.
+
+    Returns
+    -------
+    tuple of str
+        ``("x", "y", "theta", "eta")``, or
+        ``("x", "y", "theta", "v_a", "omega_a", "eta")`` with an actuator lag.
+    """
     if params.actuator_lag is None:
         return ("x", "y", "theta", "eta")
     return ("x", "y", "theta", "v_a", "omega_a", "eta")

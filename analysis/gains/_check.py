@@ -39,6 +39,18 @@ class Fix:
     """A change of one parameter, others fixed, that makes one failing condition hold.
 
     The new value must satisfy ``value RELATION required``.
+
+    Attributes
+    ----------
+    parameter : str
+        Name of the parameter to change (one of :data:`TUNABLE`).
+    current : float
+        Its value in the parameter set checked.
+    required : float
+        The nearest value at which the condition holds (its boundary).
+    relation : {">", ">=", "<", "<="}
+        How the new value compares with ``required``: strict when the
+        condition is strict, ``>``/``>=`` when the value must rise.
     """
 
     parameter: str
@@ -68,6 +80,34 @@ class ConditionResult:
     ``lhs``/``rhs``/``margin`` are ``None`` when the condition is not
     applicable (C-2.1 without obstacle parameters) and never NaN.
     ``gradient`` maps each parameter the margin depends on to d(margin)/d(parameter).
+
+    Attributes
+    ----------
+    id : str
+        The thesis label, e.g. ``"C-1.2a"``.
+    description : str
+        What the inequality guarantees.
+    formula : str
+        The inequality in plain text, as implemented for the reading checked.
+    relation : {"<=", "<", ">"}
+        How ``lhs`` and ``rhs`` compare when the condition holds.
+    lhs, rhs : float or None
+        The two sides, evaluated.
+    margin : float or None
+        Positive when the condition holds.
+    holds : bool or None
+        The verdict; None when degenerate.
+    degenerate : str or None
+        Why no verdict is possible (or why the condition does not apply).
+    applicable : bool
+        False for C-2.1 when the set has no obstacle parameters.
+    gradient : Mapping[str, float]
+        d(margin)/d(parameter) per parameter the margin depends on.
+    fixes : tuple of Fix
+        For a failing condition, the single-parameter changes that make it hold.
+    quantities : Mapping[str, float]
+        Auxiliary quantities defined with this condition: ``xi_z``, ``G_z``,
+        ``xi_psi``, ``G_psi`` with C-1.1 and ``G_obs`` with C-2.1; empty otherwise.
     """
 
     id: str
@@ -114,7 +154,19 @@ class ConditionResult:
 
 @dataclass(frozen=True)
 class GainReport:
-    """Every condition of Appendix C for one parameter set and reading."""
+    """Every condition of Appendix C for one parameter set and reading.
+
+    Made by :func:`check`; ``report["C-1.2a"]`` looks a condition up by id.
+
+    Attributes
+    ----------
+    parameters : GainParameters
+        The parameter set checked.
+    reading : str
+        The reading of the printed formulas (see :func:`conditions`).
+    results : tuple of ConditionResult
+        One per condition, in the order of :data:`CONDITION_IDS`.
+    """
 
     parameters: GainParameters
     reading: str

@@ -108,6 +108,20 @@ class ConditionSet:
     ``function(p)`` returns ``lhs``, ``rhs``, ``margin`` (8 x 1 each), the
     Jacobian of the margins w.r.t. ``p`` (8 x 18) and the auxiliary quantities
     (``xi_z, G_z, xi_psi, G_psi, G_obs``).
+
+    Attributes
+    ----------
+    reading : str
+        The reading of the printed formulas.
+    conditions : tuple of Condition
+        In the order of :data:`CONDITION_IDS`.
+    quantities : dict of str to casadi.SX
+        The auxiliary quantities ``xi_z``, ``G_z``, ``xi_psi``, ``G_psi``, ``G_obs``.
+    symbols : casadi.SX
+        The parameter vector ``p`` (18 x 1), one symbol per name of
+        :data:`PARAMETER_NAMES`, in that order.
+    function : casadi.Function
+        ``p`` -> ``lhs``, ``rhs``, ``margin``, ``jacobian``, ``quantities``.
     """
 
     reading: str

@@ -62,6 +62,22 @@ def parse_value(key: str, value: Any) -> float:
     Accepts numbers and strings holding a number or a multiple of pi:
     ``"0.25pi"``, ``"7/36 pi"``, ``"pi"``, ``"-0.5*pi"``.
 
+    Parameters
+    ----------
+    key : str
+        Name of the parameter (or TOML key), used only in error messages.
+    value : Any
+        An ``int``, ``float`` or ``str`` (``bool`` is rejected).
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is neither a number nor such a string.
+
     Examples
     --------
     >>> parse_value("psi_range", "7/36pi") == 7 / 36 * math.pi

@@ -91,6 +91,26 @@ def admissible_range(
     ``v_L``: their conditions are monotone), the piece reaching highest is
     returned.
 
+    Parameters
+    ----------
+    params : GainParameters
+        The parameter set; every parameter but ``name`` stays fixed.
+    name : str
+        The parameter to vary, one of :data:`PARAMETER_NAMES` that appears in
+        an applicable condition.
+    reading : {"derived", "conservative", "literal"}, keyword-only
+        How to read the misprinted formulas (see :func:`conditions`); default
+        ``"derived"``.
+
+    Returns
+    -------
+    AdmissibleRange
+
+    Raises
+    ------
+    ValueError
+        If no applicable condition involves ``name``.
+
     Examples
     --------
     >>> from analysis.gains import load_parameters
@@ -123,6 +143,19 @@ def admissible_maxima(
     """Admissible ranges of ``k_z``, ``k_psi`` and (with obstacle parameters) ``k_obs``.
 
     The largest admissible gain is each range's ``upper`` end.
+
+    Parameters
+    ----------
+    params : GainParameters
+        The parameter set; ``k_obs`` is included when it has obstacle parameters.
+    reading : {"derived", "conservative", "literal"}, keyword-only
+        How to read the misprinted formulas (see :func:`conditions`); default
+        ``"derived"``.
+
+    Returns
+    -------
+    dict of str to AdmissibleRange
+        Keyed by gain name, as :func:`admissible_range` gives them.
     """
     names = ["k_z", "k_psi"] + (["k_obs"] if params.has_obstacle else [])
     return {name: admissible_range(params, name, reading=reading) for name in names}
@@ -133,6 +166,19 @@ def max_leader_speed(params: GainParameters, *, reading: Reading = "derived") ->
 
     In every reading only C-1.2a and C-1.2b involve ``v_L``:
     ``v_L <= v_F xi_z - k_z G_z`` and ``v_L <= omega_F z_min - v_F xi_psi - k_psi G_psi z_min``.
+
+    Parameters
+    ----------
+    params : GainParameters
+        The parameter set; all but ``v_L`` stay fixed.
+    reading : {"derived", "conservative", "literal"}, keyword-only
+        How to read the misprinted formulas (see :func:`conditions`); default
+        ``"derived"``.
+
+    Returns
+    -------
+    AdmissibleRange
+        :func:`admissible_range` of ``v_L`` [m/s].
     """
     return admissible_range(params, "v_L", reading=reading)
 
@@ -211,6 +257,30 @@ def feasible_region(
     reading: Reading = "derived",
 ) -> FeasibleRegion:
     """Evaluate every condition over the grid ``x_values`` x ``y_values``.
+
+    Grid points where the parameter set is invalid (e.g. ``z_min > z_d``) get a
+    NaN margin and count as infeasible.
+
+    Parameters
+    ----------
+    params : GainParameters
+        The parameter set; all parameters but the two varied stay fixed.
+    x_name, y_name : str
+        The two parameters varied, distinct names from :data:`PARAMETER_NAMES`.
+    x_values, y_values : array_like, shape (nx,), (ny,)
+        Their values on the grid.
+    reading : {"derived", "conservative", "literal"}, keyword-only
+        How to read the misprinted formulas (see :func:`conditions`); default
+        ``"derived"``.
+
+    Returns
+    -------
+    FeasibleRegion
+
+    Raises
+    ------
+    ValueError
+        If a name is unknown or both names are the same.
 
     Examples
     --------
