@@ -12,7 +12,20 @@ N_JUMPS = 30
 
 
 def run(options: RunOptions) -> ScenarioResult:
-    """Simulate 30 bounces, compare with the analytic jump times, plot the arc."""
+    """Simulate 30 bounces, compare with the analytic jump times, plot the arc.
+
+    Raises
+    ------
+    ValueError
+        For an option the scenario has no use for (it is deterministic, one run).
+    """
+    for option in ("runs", "seed", "model", "engine", "t_final"):
+        if getattr(options, option) is not None:
+            flag = option.replace("_", "-")
+            raise ValueError(
+                f"the bouncing-ball scenario takes no --{flag}, got {flag}="
+                f"{getattr(options, option)!r}"
+            )
     import matplotlib.pyplot as plt
 
     ball = BouncingBall()

@@ -78,3 +78,24 @@ def test_benchmarks_run_as_a_smoke_test():
     assert [r["name"] for r in rows] == ["timer40hz", "bouncing_ball"]
     assert all(r["value"] > 0 and r["baseline"] > 0 for r in rows)
     assert rows[1]["error"] <= 1e-8
+
+
+def test_an_option_a_scenario_does_not_use_is_refused(tmp_path):
+    result = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "analysis.cli",
+            "run",
+            "bouncing-ball",
+            "--model",
+            "zoh",
+            "--out",
+            str(tmp_path),
+        ],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+    )
+    assert result.returncode == 2
+    assert "the bouncing-ball scenario takes no --model, got model='zoh'" in result.stderr
