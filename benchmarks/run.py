@@ -190,7 +190,9 @@ def _ensemble(poses: np.ndarray, n_steps: int, workers: int):
     )
 
 
-def _c_reference(poses: np.ndarray, n_steps: int) -> tuple[float, np.ndarray]:
+def _c_reference(poses: np.ndarray, *n_steps: int) -> tuple[float, list[np.ndarray]]:
+    """Best wall time of the C reference over ``n_steps[0]`` steps, and its final states
+    after each of ``n_steps``."""
     source = BENCH / "zoh_ref.c"
     gcc = shutil.which("gcc")
     if not source.exists() or gcc is None:
@@ -199,35 +201,48 @@ def _c_reference(poses: np.ndarray, n_steps: int) -> tuple[float, np.ndarray]:
         exe, init, final = Path(tmp) / "zoh_ref", Path(tmp) / "init.bin", Path(tmp) / "final.bin"
         subprocess.run([gcc, "-O2", "-o", str(exe), str(source), "-lm"], check=True)
         poses.astype(np.float64).tofile(init)
-        out = subprocess.run(
-            [str(exe), str(init), str(final), str(n_steps), "3"],
-            check=True,
-            capture_output=True,
-            text=True,
-        ).stdout
-        walls = [
-            float(line.split("wall=")[1].split()[0]) for line in out.splitlines() if "wall=" in line
-        ]
-        return min(walls), np.fromfile(final).reshape(-1, 3)
+        walls, finals = [], []
+        for steps in n_steps:
+            out = subprocess.run(
+                [str(exe), str(init), str(final), str(steps), "3"],
+                check=True,
+                capture_output=True,
+                text=True,
+            ).stdout
+            walls.append(
+                [float(ln.split("wall=")[1].split()[0]) for ln in out.splitlines() if "wall=" in ln]
+            )
+            finals.append(np.fromfile(final).reshape(-1, 3))
+        return min(walls[0]), finals
+
+
+def _median_distance(poses: np.ndarray) -> float:
+    return float(np.median(np.hypot(poses[:, 0], poses[:, 1])))
 
 
 def bench_ensemble_zoh(quick: bool) -> list[dict]:
-    """Case C: 10,000 unicycles, 40 Hz controller, 12,000 steps; vs C -O2 and plain NumPy."""
-    n, steps = (2000, 2000) if quick else (10_000, 12_000)
+    """Case C: 10,000 unicycles, 40 Hz controller, 12,000 steps; vs C -O2 and plain NumPy.
+
+    Agreement with C is checked where the loop is not yet chaotic (the first 20 s)
+    and, at the end, on the distribution of the distance to the source.
+    """
+    n, steps, early = (2000, 2000, 800) if quick else (10_000, 12_000, 800)
     poses = _reference_init(n)
-    c_time, c_final = _c_reference(poses, steps)
+    c_time, (c_final, c_early) = _c_reference(poses, steps, early)
+    early_gap = float(np.abs(_ensemble(poses, early, 1).plant_final - c_early).max())
     rate = n * steps
     ours, result = _timed(lambda: _ensemble(poses, steps, 1), 3)
     two, result2 = _timed(lambda: _ensemble(poses, steps, 2), 3)
-    same = float(np.mean(result.plant_final == c_final))
+    ours_d, c_d = _median_distance(result.plant_final), _median_distance(c_final)
     rows = [
         _record(
             "ensemble_zoh",
             rate / ours,
             "traj-steps/s",
             rate / c_time,
-            f"{n} x {steps}, one core; {100 * same:.1f}% of final states bitwise equal to "
-            "the C reference; target ratio >= 0.6",
+            f"{n} x {steps}, one core; within {early_gap:.0e} of the C reference after "
+            f"{early} steps; final median distance to the source {ours_d:.4f} m (C: {c_d:.4f} m); "
+            "target ratio >= 0.6",
         ),
         _record(
             "ensemble_zoh_2workers",

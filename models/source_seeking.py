@@ -37,6 +37,7 @@ from typing import Literal
 
 import numpy as np
 
+from ._trig import cos_sin
 from ._validation import check_nonnegative, check_positive, check_real
 from .fields import QuadraticField, SignalField
 from .unicycle import (
@@ -201,8 +202,8 @@ def sensor_angle(t, params: SourceSeekingParameters):
 
 def _sensor_xy(pose, t, params):
     pose = np.asarray(pose, dtype=float)
-    angle = pose[..., 2] + sensor_angle(t, params)
-    return pose[..., 0] + params.R * np.cos(angle), pose[..., 1] + params.R * np.sin(angle)
+    cos_a, sin_a = cos_sin(pose[..., 2] + sensor_angle(t, params))
+    return pose[..., 0] + params.R * cos_a, pose[..., 1] + params.R * sin_a
 
 
 def sensor_position(pose, t, params: SourceSeekingParameters):

@@ -18,6 +18,7 @@ import numpy as np
 
 from hybrid import component_last
 
+from ._trig import cos_sin
 from ._validation import check_positive
 
 __all__ = [
@@ -29,8 +30,25 @@ __all__ = [
     "unicycle_rates",
 ]
 
-#: Below this half-turn angle ``Omega*dt/2`` the arc uses the series of sin(u)/u.
-_SMALL_HALF_TURN = 1e-4
+#: Up to this half-turn angle ``|u| = |Omega dt / 2|`` the arc's ``sin(u)/u`` is its
+#: Taylor series to ``u**8``: truncation below ``u**10 / 11! < 3e-18``, under half an ulp.
+_SERIES_HALF_TURN = 0.1
+_SINC_COEFFICIENTS = (1.0, -1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0, 1.0 / 362880.0)
+
+
+def _sinc(u, out):
+    """``sin(u)/u``, elementwise: the series for ``|u| <= 0.1`` (a turn of at most
+    0.2 rad per interval, 7.33 rad/s at 40 Hz is 0.18), else libm's ``sin``."""
+    s = np.multiply(u, u)
+    np.multiply(s, _SINC_COEFFICIENTS[-1], out=out)
+    for coefficient in _SINC_COEFFICIENTS[-2:0:-1]:  # Horner in u**2
+        out += coefficient
+        out *= s
+    out += _SINC_COEFFICIENTS[0]
+    if not s.max(initial=0.0) <= _SERIES_HALF_TURN**2:  # a wide turn (or NaN) somewhere
+        wide = ~(s <= _SERIES_HALF_TURN**2)
+        out[wide] = np.sin(u[wide]) / u[wide]
+    return out
 
 
 @dataclass(frozen=True)
@@ -142,9 +160,10 @@ def unicycle_arc(pose, v, omega, dt, out=None):
         y+ = y + v dt (sin u / u) sin(theta + u)
         theta+ = theta + Omega dt
 
-    ``sin(u)/u`` is replaced by ``1 - u**2/6`` for ``|u| < 1e-4`` (truncation
-    error below ``u**4/120 < 1e-18``), the same formula as the benchmark's
-    reference implementation.
+    ``sin(u)/u`` is its Taylor series for ``|u| <= 0.1`` (always, within the
+    ROSbot's limits at 40 Hz), and ``cos``/``sin`` of the heading are taken
+    after reducing it to [-pi, pi] (:func:`models._trig.cos_sin`); both agree
+    with the textbook formula to rounding (a few ulp) and cost less.
 
     Parameters
     ----------
@@ -173,30 +192,19 @@ def unicycle_arc(pose, v, omega, dt, out=None):
     half = np.empty(shape)  # u = Omega dt / 2
     np.multiply(omega, 0.5, out=half)
     half *= dt
-    buf = np.abs(half, out=np.empty(shape))  # |u|; then scratch
-    sinc = np.empty(shape)
-    if buf.min(initial=np.inf) >= _SMALL_HALF_TURN:  # the usual case: no tiny turn
-        np.sin(half, out=sinc)
-        sinc /= half
-    else:  # the series where a turn is tiny
-        small = buf < _SMALL_HALF_TURN
-        np.copyto(sinc, np.where(small, 1.0, half))
-        np.divide(np.sin(sinc, out=buf), sinc, out=sinc)
-        tiny = half[small]
-        sinc[small] = 1.0 - tiny * tiny / 6.0
-    np.multiply(v, dt, out=buf)
+    sinc = _sinc(half, out=np.empty(shape))
+    buf = np.multiply(v, dt, out=np.empty(shape))
     sinc *= buf  # chord length v dt sin(u)/u
     mid = np.add(pose[..., 2], half, out=np.empty(shape))
     if out is None:
         out = component_last(np.empty((3, *shape)))  # contiguous components
     np.multiply(half, 2.0, out=buf)  # Omega dt, exactly
     np.add(pose[..., 2], buf, out=out[..., 2])
-    np.cos(mid, out=buf)
-    buf *= sinc
-    np.add(pose[..., 0], buf, out=out[..., 0])
-    np.sin(mid, out=buf)
-    buf *= sinc
-    np.add(pose[..., 1], buf, out=out[..., 1])
+    cos_mid, sin_mid = cos_sin(mid, out=(buf, mid))
+    cos_mid *= sinc
+    np.add(pose[..., 0], cos_mid, out=out[..., 0])
+    sin_mid *= sinc
+    np.add(pose[..., 1], sin_mid, out=out[..., 1])
     return out
 
 

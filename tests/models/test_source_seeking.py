@@ -269,8 +269,10 @@ def test_continuous_rhs_equals_bench_rhs_b():
 
 def test_zoh_loop_of_model_functions_equals_bench():
     """measure -> Eq. 3-2.1 -> Eq. 3-1.4/3-1.8 -> saturation -> exact arc, 40 Hz, vs the
-    benchmark's lock-step NumPy loop over 20 s: bitwise equal, because the operations are
-    the same and in the same order (checked to hold over the full 300 s as well)."""
+    benchmark's lock-step NumPy loop over 20 s. The operations differ only in how sin(u)/u
+    and cos/sin of the heading are evaluated (series, range reduction), each within a few
+    ulp of the reference's, so the poses agree to 1e-12 (1.8e-15 measured: the loop is not
+    yet chaotic this far from the source)."""
     _, zoh = _load_bench()
     x0, y0, th0 = zoh.make_init(16)
     n_steps = 800
@@ -285,7 +287,7 @@ def test_zoh_loop_of_model_functions_equals_bench():
         J_prev = J
         v, om = saturate(*es_inputs(y, t, BENCH_PARAMS), BENCH_PARAMS.limits)
         unicycle_arc(pose, v, om, BENCH_PARAMS.T, out=pose)
-    np.testing.assert_array_equal(pose, ref)
+    np.testing.assert_allclose(pose, ref, rtol=0, atol=1e-12)
 
 
 def test_rhs_with_actuator_lag_and_labels():
