@@ -13,6 +13,7 @@ cleanly without it.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib.util
 import json
 import math
@@ -65,17 +66,24 @@ class Skip(Exception):
     """A benchmark that cannot run here (a reference implementation is missing)."""
 
 
-def _timed(fn: Callable[[], object], repeat: int, number: int = 1) -> tuple[float, object]:
-    """Wall time of one call: the best of ``repeat`` rounds of ``number`` calls (the
-    timeit convention: the minimum is the run least disturbed by the rest of the
-    machine), and the last result."""
-    times, result = [], None
+def _timed(repeat: int, number: int = 1, **fns: Callable[[], object]) -> dict[str, tuple]:
+    """``{name: (seconds, result)}``: each function's wall time for one call, the best of
+    ``repeat`` rounds of ``number`` calls (the timeit convention: the minimum is the run
+    least disturbed by the rest of the machine), and its last result.
+
+    The functions take turns within each round, so a change in the machine's speed
+    during the benchmark (this virtual machine's varies by up to 40 %) falls on a
+    candidate and its baseline alike instead of on whichever happened to run then.
+    """
+    times: dict[str, list[float]] = {name: [] for name in fns}
+    results: dict[str, object] = {}
     for _ in range(repeat):
-        t0 = time.perf_counter()
-        for _ in range(number):
-            result = fn()
-        times.append((time.perf_counter() - t0) / number)
-    return min(times), result
+        for name, fn in fns.items():
+            t0 = time.perf_counter()
+            for _ in range(number):
+                results[name] = fn()
+            times[name].append((time.perf_counter() - t0) / number)
+    return {name: (min(times[name]), results[name]) for name in fns}
 
 
 def _record(name, value, unit, baseline, note, **extra):
@@ -100,7 +108,6 @@ def bench_timer40hz(quick: bool) -> dict:
         Inequalities(lambda x: T - x[0]),
         Inequalities(lambda x: x[0] - T),
     )
-    ours, arc = _timed(lambda: simulate(timer, [0.0], (0.0, t_end), 10**6), 3)
 
     def event(t, y):
         return y[0] - T
@@ -119,7 +126,8 @@ def bench_timer40hz(quick: bool) -> dict:
             y, jumps = np.zeros(1), jumps + 1
         return jumps
 
-    base, jumps = _timed(scipy_loop, 3)
+    timed = _timed(3, ours=lambda: simulate(timer, [0.0], (0.0, t_end), 10**6), base=scipy_loop)
+    (ours, arc), (base, jumps) = timed["ours"], timed["base"]
     return _record(
         "timer40hz",
         ours,
@@ -134,8 +142,6 @@ def bench_bouncing_ball(quick: bool) -> dict:
     """30 bounces to a jump-time error <= 1e-8 vs a solve_ivp restart loop."""
     ball = BouncingBall()
     exact = ball.jump_times(30)
-    ours, arc = _timed(lambda: simulate(ball.system, ball.x0, (0.0, 10.0), 30), 7, 20)
-    error = float(np.max(np.abs(arc.jump_times - exact)))
 
     def ground(t, y):
         return y[0]
@@ -158,7 +164,11 @@ def bench_bouncing_ball(quick: bool) -> dict:
             times.append(t)
         return np.array(times)
 
-    base, times = _timed(scipy_loop, 7, 20)
+    timed = _timed(
+        7, 20, ours=lambda: simulate(ball.system, ball.x0, (0.0, 10.0), 30), base=scipy_loop
+    )
+    (ours, arc), (base, times) = timed["ours"], timed["base"]
+    error = float(np.max(np.abs(arc.jump_times - exact)))
     base_error = float(np.max(np.abs(times - exact)))
     return _record(
         "bouncing_ball",
@@ -190,9 +200,9 @@ def _ensemble(poses: np.ndarray, n_steps: int, workers: int):
     )
 
 
-def _c_reference(poses: np.ndarray, *n_steps: int) -> tuple[float, list[np.ndarray]]:
-    """Best wall time of the C reference over ``n_steps[0]`` steps, and its final states
-    after each of ``n_steps``."""
+@contextlib.contextmanager
+def _c_reference(poses: np.ndarray):
+    """``run(n_steps) -> final states`` of the C reference on ``poses`` (built with gcc -O2)."""
     source = BENCH / "zoh_ref.c"
     gcc = shutil.which("gcc")
     if not source.exists() or gcc is None:
@@ -201,19 +211,13 @@ def _c_reference(poses: np.ndarray, *n_steps: int) -> tuple[float, list[np.ndarr
         exe, init, final = Path(tmp) / "zoh_ref", Path(tmp) / "init.bin", Path(tmp) / "final.bin"
         subprocess.run([gcc, "-O2", "-o", str(exe), str(source), "-lm"], check=True)
         poses.astype(np.float64).tofile(init)
-        walls, finals = [], []
-        for steps in n_steps:
-            out = subprocess.run(
-                [str(exe), str(init), str(final), str(steps), "3"],
-                check=True,
-                capture_output=True,
-                text=True,
-            ).stdout
-            walls.append(
-                [float(ln.split("wall=")[1].split()[0]) for ln in out.splitlines() if "wall=" in ln]
-            )
-            finals.append(np.fromfile(final).reshape(-1, 3))
-        return min(walls[0]), finals
+
+        def run(n_steps: int) -> np.ndarray:
+            command = [str(exe), str(init), str(final), str(n_steps), "1"]
+            subprocess.run(command, check=True, capture_output=True)
+            return np.fromfile(final).reshape(-1, 3)
+
+        yield run
 
 
 def _median_distance(poses: np.ndarray) -> float:
@@ -228,11 +232,19 @@ def bench_ensemble_zoh(quick: bool) -> list[dict]:
     """
     n, steps, early = (2000, 2000, 800) if quick else (10_000, 12_000, 800)
     poses = _reference_init(n)
-    c_time, (c_final, c_early) = _c_reference(poses, steps, early)
-    early_gap = float(np.abs(_ensemble(poses, early, 1).plant_final - c_early).max())
+    numpy_ref = _numpy_reference()
+    with _c_reference(poses) as c_run:
+        early_gap = float(np.abs(_ensemble(poses, early, 1).plant_final - c_run(early)).max())
+        candidates = {
+            "c": lambda: c_run(steps),
+            "ours": lambda: _ensemble(poses, steps, 1),
+            "two": lambda: _ensemble(poses, steps, 2),
+        }
+        if numpy_ref is not None:
+            candidates["numpy"] = lambda: numpy_ref.simulate(*poses.T, steps)
+        timed = _timed(3, **candidates)
+    (c_time, c_final), (ours, result), (two, result2) = timed["c"], timed["ours"], timed["two"]
     rate = n * steps
-    ours, result = _timed(lambda: _ensemble(poses, steps, 1), 3)
-    two, result2 = _timed(lambda: _ensemble(poses, steps, 2), 3)
     ours_d, c_d = _median_distance(result.plant_final), _median_distance(c_final)
     rows = [
         _record(
@@ -255,20 +267,30 @@ def bench_ensemble_zoh(quick: bool) -> list[dict]:
             ),
         ),
     ]
-    numpy_ref = _numpy_reference()
     if numpy_ref is not None:
-        t_np, _ = _timed(
-            lambda: numpy_ref.simulate(poses[:, 0], poses[:, 1], poses[:, 2], steps), 3
+        few = poses[:10]
+        small = _timed(
+            5,
+            ours=lambda: _ensemble(few, steps, 1),
+            numpy=lambda: numpy_ref.simulate(*few.T, steps),
         )
-        rows.append(
+        rows += [
             _record(
                 "ensemble_zoh_vs_numpy",
                 rate / ours,
                 "traj-steps/s",
-                rate / t_np,
+                rate / timed["numpy"][0],
                 "the same engine run vs the plain NumPy lock-step reference",
-            )
-        )
+            ),
+            _record(
+                "ensemble_zoh_10_members",
+                10 * steps / small["ours"][0],
+                "traj-steps/s",
+                10 * steps / small["numpy"][0],
+                "a preset's 10 runs vs the plain NumPy reference on the same 10: per-call "
+                "overhead, not arithmetic, sets the pace",
+            ),
+        ]
     return rows
 
 
@@ -345,18 +367,20 @@ def bench_continuous_loop(quick: bool) -> list[dict]:
     t_end = 30.0 if quick else 300.0
     pose = np.array([6.0, 6.0, math.atan2(-6.0, -6.0)])
     eta0 = float(initial_filter_state(pose, REFERENCE))
-    # the same tolerances as simulate's defaults (solve_ivp's own are 1e-3 / 1e-6)
-    base, _ = _timed(
-        lambda: solve_ivp(_monolithic_rhs, (0.0, t_end), [*pose, eta0], rtol=1e-6, atol=1e-9), 5
-    )
     composed = composed_continuous_seeker(REFERENCE)
-    z0 = composed.initial_state({"unicycle": pose, "hpf": [eta0]})
-    t_comp, _ = _timed(lambda: simulate(composed.system, z0, (0.0, t_end), 0), 3)
     fused = continuous_seeker(REFERENCE)
-    t_fused, _ = _timed(lambda: simulate(fused, np.r_[pose, eta0], (0.0, t_end), 0), 3)
     scalar = _scalar_composite()
-    z0 = scalar.initial_state({"unicycle": pose, "hpf": [eta0]})
-    t_scalar, _ = _timed(lambda: simulate(scalar.system, z0, (0.0, t_end), 0), 5)
+    z0 = composed.initial_state({"unicycle": pose, "hpf": [eta0]})
+    z0_scalar = scalar.initial_state({"unicycle": pose, "hpf": [eta0]})
+    timed = _timed(
+        3,
+        # the same tolerances as simulate's defaults (solve_ivp's own are 1e-3 / 1e-6)
+        base=lambda: solve_ivp(_monolithic_rhs, (0.0, t_end), [*pose, eta0], rtol=1e-6, atol=1e-9),
+        composed=lambda: simulate(composed.system, z0, (0.0, t_end), 0),
+        fused=lambda: simulate(fused, np.r_[pose, eta0], (0.0, t_end), 0),
+        scalar=lambda: simulate(scalar.system, z0_scalar, (0.0, t_end), 0),
+    )
+    base, t_comp, t_fused, t_scalar = (timed[k][0] for k in ("base", "composed", "fused", "scalar"))
     return [
         _record(
             "continuous_composed",
@@ -403,11 +427,17 @@ def bench_preset(quick: bool) -> list[dict]:
     if quick:
         preset = dataclasses.replace(preset, t_final=20.0)
     span = f"{preset.t_final:g} s"
-    ens, _ = _timed(lambda: run_preset(preset, model="zoh", engine="ensemble"), 3)
     one = dataclasses.replace(preset, n_runs=1)
-    sim, _ = _timed(lambda: run_preset(one, model="zoh", engine="simulate"), 1)
-    cont_one, _ = _timed(lambda: run_preset(one, model="continuous"), 1)
-    cont, _ = _timed(lambda: run_preset(preset, model="continuous"), 1)
+    timed = _timed(
+        2,
+        ensemble=lambda: run_preset(preset, model="zoh", engine="ensemble"),
+        simulate=lambda: run_preset(one, model="zoh", engine="simulate"),
+        continuous_one=lambda: run_preset(one, model="continuous"),
+        continuous=lambda: run_preset(preset, model="continuous"),
+    )
+    ens, sim, cont_one, cont = (
+        timed[k][0] for k in ("ensemble", "simulate", "continuous_one", "continuous")
+    )
     return [
         _record(
             "preset_zoh_ensemble",
