@@ -18,7 +18,10 @@ every mode) followed by the index ``q`` of the current mode in ``modes``
 
 Invariants and guards are ordinary hybrid sets of ``x`` (functions of ``x``,
 ``(x, t)`` or ``(x, t, j)``, with ``j`` the automaton's jump count); where
-they are :class:`~hybrid.Inequalities` the solver root-finds on them. A mode
+they are :class:`~hybrid.Inequalities` the solver root-finds on them. A set
+without a margin (an :class:`~hybrid.Indicator`) counts as ``+1`` inside and
+``-1`` outside, so its own crossings are bisected and the rest still
+root-found. A mode
 whose invariant is left with no guard enabled ends the solution with
 ``STATE_NOT_IN_C_UNION_D``.
 """
@@ -107,23 +110,30 @@ class Edge:
             as_xtj(self.reset, f"reset of {where}")
 
 
+def _signed_margin(s: HybridSet, x: np.ndarray, t: float, j: int) -> float:
+    """``s``'s margin, or ``+1``/``-1`` (in/out) for a set without one.
+
+    The sign is all the solver's membership tests use, and a step function
+    makes its root finder bisect; so a margin-less invariant or guard is
+    bisected on its own while the other modes' and edges' are still root-found.
+    """
+    if s.has_margin:
+        return s.margin(x, t, j)
+    return 1.0 if s.contains(x, t, j) else -1.0
+
+
 class _ModeFlowSet(HybridSet):
     """``{(x, q) : x in invariant_q}``; the margin is the current invariant's."""
 
     def __init__(self, invariants: list[HybridSet]) -> None:
         self._inv = invariants
-        self._has_margin = all(s.has_margin for s in invariants)
         self._everywhere = all(s.is_everywhere for s in invariants)
 
     def contains(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> bool:
         return self._inv[int(x[-1] + 0.5)].contains(x[:-1], t, j)
 
-    @property
-    def has_margin(self) -> bool:
-        return self._has_margin
-
     def margin(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> float:
-        return self._inv[int(x[-1] + 0.5)].margin(x[:-1], t, j)
+        return _signed_margin(self._inv[int(x[-1] + 0.5)], x[:-1], t, j)
 
     @property
     def is_everywhere(self) -> bool:
@@ -135,20 +145,16 @@ class _ModeJumpSet(HybridSet):
 
     def __init__(self, guards: list[list[HybridSet]]) -> None:
         self._guards = guards
-        self._has_margin = all(g.has_margin for gs in guards for g in gs)
         self._nowhere = all(g.is_nowhere for gs in guards for g in gs)
 
     def contains(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> bool:
         xc = x[:-1]
         return any(g.contains(xc, t, j) for g in self._guards[int(x[-1] + 0.5)])
 
-    @property
-    def has_margin(self) -> bool:
-        return self._has_margin
-
     def margin(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> float:
         xc = x[:-1]
-        return max((g.margin(xc, t, j) for g in self._guards[int(x[-1] + 0.5)]), default=-math.inf)
+        guards = self._guards[int(x[-1] + 0.5)]
+        return max((_signed_margin(g, xc, t, j) for g in guards), default=-math.inf)
 
     @property
     def is_nowhere(self) -> bool:

@@ -99,9 +99,34 @@ def test_indicator_guards_work_by_bisection():
         [Mode("a", lambda x: np.ones(1)), Mode("b", lambda x: np.zeros(1))],
         [Edge("a", "b", Indicator(lambda x: x[0] >= 0.7))],
     )
-    assert not a.system.jump_set.has_margin
     arc = simulate(a.system, a.initial_state("a", [0.0]), (0, 2), 5)
     np.testing.assert_allclose(arc.jump_times, [0.7], atol=1e-9)
+
+
+def _counted_chain(second_guard):
+    """a -(x >= 0.5, counted)-> b -(second_guard)-> c, with x' = 1 throughout."""
+    calls = []
+
+    def first(x):
+        calls.append(1)
+        return x[0] - 0.5
+
+    chain = HybridAutomaton(
+        [Mode(name, lambda x: np.ones(1)) for name in "abc"],
+        [Edge("a", "b", Inequalities(first)), Edge("b", "c", second_guard)],
+    )
+    arc = simulate(chain.system, chain.initial_state("a", [0.0]), (0, 2), 5)
+    return arc, len(calls)
+
+
+def test_an_indicator_guard_elsewhere_leaves_the_other_guards_root_found():
+    """Without a margin of its own, an Indicator edge must not turn the location of a
+    linear guard (a secant step or two) into bisection to the event tolerance (~40)."""
+    arc, calls = _counted_chain(Indicator(lambda x: x[0] >= 1.2))
+    _, calls_without = _counted_chain(Inequalities(lambda x: x[0] - 1.2))
+    np.testing.assert_allclose(arc.jump_times, [0.5, 1.2], atol=1e-9)
+    assert calls == calls_without
+    assert calls < 20
 
 
 def test_time_dependent_flow_and_self_loop_repeat_the_mode():
