@@ -28,6 +28,13 @@ class FlowPiece:
     interpolant: Callable[[float], np.ndarray]
 
 
+def _projected(
+    interpolant: Callable[[float], np.ndarray], index: slice | np.ndarray
+) -> Callable[[float], np.ndarray]:
+    """``interpolant`` restricted to the components ``index``."""
+    return lambda t: np.asarray(interpolant(t))[index]
+
+
 def _readonly(a: np.ndarray) -> np.ndarray:
     a = np.array(a, copy=True)
     a.flags.writeable = False
@@ -133,6 +140,71 @@ class HybridArc:
         lo, hi = (t[0], t[-1]) if len(t) else (0.0, -1.0)
         pieces = tuple(p for p in self.pieces if p.j in kept and p.t1 >= lo and p.t0 <= hi)
         return replace(self, t=t, j=self.j[index], x=self.x[index], pieces=pieces)
+
+    def select(
+        self,
+        columns: slice | Sequence[int | str],
+        *,
+        state_names: Sequence[str] | None = None,
+        j: np.ndarray | None = None,
+    ) -> HybridArc:
+        """The arc of some of the state components, dense interpolants included.
+
+        Parameters
+        ----------
+        columns
+            A slice, or component indices or state names.
+        state_names
+            Names of the selected components (default: theirs).
+        j
+            A jump counter to use instead of this arc's, one per sample and
+            constant on each of its flow intervals (a subsystem's own counter
+            in a composite, say); the interpolants are relabelled with it.
+
+        Examples
+        --------
+        >>> arc = HybridArc([0.0, 1.0], [0, 0], [[1.0, 2.0, 3.0], [4.0, 5.0, 6.0]],
+        ...                 TerminationCause.T_REACHED_END_OF_TSPAN, state_names=("a", "b", "c"))
+        >>> arc.select(["c", "a"]).x.tolist(), arc.select(slice(1, 3)).state_names
+        ([[3.0, 1.0], [6.0, 4.0]], ('b', 'c'))
+        """
+        index = columns if isinstance(columns, slice) else self._column_indices(columns)
+        names = tuple(np.array(self.state_names, dtype=object)[index])
+        relabel: dict[int, int] = {}
+        if j is not None:
+            j = np.asarray(j)
+            if j.shape != self.j.shape:
+                raise ValueError(f"`j` must have shape {self.j.shape}, got {j.shape}")
+            pairs = {(int(a), int(b)) for a, b in zip(self.j, j)}
+            relabel = dict(pairs)
+            if len(relabel) != len(pairs):
+                raise ValueError("`j` must be constant on each flow interval of the arc")
+        pieces = tuple(
+            FlowPiece(relabel.get(p.j, p.j), p.t0, p.t1, _projected(p.interpolant, index))
+            for p in self.pieces
+        )
+        return replace(
+            self,
+            j=self.j if j is None else j,
+            x=self.x[:, index],
+            state_names=names if state_names is None else tuple(state_names),
+            pieces=pieces,
+        )
+
+    def _column_indices(self, columns: Sequence[int | str]) -> np.ndarray:
+        indices = []
+        for c in columns:
+            if isinstance(c, str):
+                if c not in self.state_names:
+                    raise ValueError(f"no state named {c!r}; the arc has {self.state_names}")
+                indices.append(self.state_names.index(c))
+            elif isinstance(c, (int, np.integer)) and -self.n_states <= c < self.n_states:
+                indices.append(int(c))
+            else:
+                raise ValueError(
+                    f"a column must be a state name or an index below {self.n_states}, got {c!r}"
+                )
+        return np.array(indices, dtype=int)
 
     def restrict(
         self, *, t: tuple[float, float] | None = None, j: tuple[int, int] | None = None

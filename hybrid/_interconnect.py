@@ -686,7 +686,7 @@ class CompositeHybridSystem:
 
         Every arc has all the composite's samples (a composite jump in which a
         subsystem did not jump appears in its arc as two equal samples at the
-        same ``(t, j)``). Dense interpolants are not carried over.
+        same ``(t, j)``), and the dense interpolants where it has them.
 
         Examples
         --------
@@ -697,12 +697,9 @@ class CompositeHybridSystem:
                 f"the arc has {arc.n_states} state components; this composite has {self._n}"
             )
         return {
-            s.name: HybridArc(
-                t=arc.t,
+            s.name: arc.select(
+                self._x_slices[i],
                 j=np.rint(arc.x[:, self._counter_index[i]]).astype(int),
-                x=arc.x[:, self._x_slices[i]],
-                termination_cause=arc.termination_cause,
-                message=arc.message,
                 state_names=s.state_names,
             )
             for i, s in enumerate(self.subsystems)

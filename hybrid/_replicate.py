@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 import numpy as np
 
 from hybrid._arc import HybridArc
@@ -64,13 +62,9 @@ def split_replicas(arc: HybridArc, n: int) -> list[HybridArc]:
         raise ValueError(f"an arc of {arc.n_states} states does not split into {n} copies")
     size = arc.n_states // n
     return [
-        replace(
-            arc,
-            x=arc.x[:, i * size : (i + 1) * size],
-            state_names=tuple(
-                s.rsplit("[", 1)[0] for s in arc.state_names[i * size : (i + 1) * size]
-            ),
-            pieces=(),
+        arc.select(
+            slice(i * size, (i + 1) * size),
+            state_names=[s.rsplit("[", 1)[0] for s in arc.state_names[i * size : (i + 1) * size]],
         )
         for i in range(n)
     ]

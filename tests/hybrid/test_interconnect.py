@@ -97,6 +97,35 @@ def test_two_bouncing_balls_keep_separate_jump_counters():
     assert arc.state_names[-2:] == ("a.j", "b.j")
 
 
+def test_split_arcs_interpolate_on_their_own_flow_intervals():
+    """Ball b is still in its first fall (its j = 0) at 0.55 s, after ball a's first bounce
+    at 0.45 s (the composite's j = 1); its dense interpolant must be found under j = 0."""
+    pair = interconnect([_ball("a", 0.8, 1.0), _ball("b", 0.6, 2.0)])
+    arc = simulate(pair.system, pair.initial_state(), (0.0, 1.0), 100, dense_output=True, **TIGHT)
+    b = pair.split(arc)["b"]
+    for t in (0.3, 0.55):
+        np.testing.assert_allclose(
+            b.interpolate(t, 0), [2.0 - 9.81 * t**2 / 2, -9.81 * t], atol=1e-9
+        )
+    assert {p.j for p in b.pieces} == {0, 1}
+    assert len(b.refine(3)) > len(b)
+
+
+def test_select_takes_components_by_name_or_index_and_checks_the_counter():
+    pair = interconnect([_ball("a", 0.8, 1.0), _ball("b", 0.6, 2.0)])
+    arc = simulate(pair.system, pair.initial_state(), (0.0, 1.0), 100, dense_output=True)
+    heights = arc.select(["b.h", 0])
+    assert heights.state_names == ("b.h", "a.h")
+    np.testing.assert_array_equal(heights.x, arc.x[:, [2, 0]])
+    np.testing.assert_allclose(heights.interpolate(0.2), arc.interpolate(0.2)[[2, 0]], rtol=1e-15)
+    with pytest.raises(ValueError, match=r"no state named 'c\.h'"):
+        arc.select(["c.h"])
+    with pytest.raises(ValueError, match="an index below 6, got 6"):
+        arc.select([6])
+    with pytest.raises(ValueError, match="constant on each flow interval"):
+        arc.select([0], j=np.arange(len(arc)))
+
+
 def test_subsystems_in_their_jump_sets_at_one_instant_jump_simultaneously():
     def timer(name):
         return HybridSubsystem(

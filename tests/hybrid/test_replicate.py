@@ -32,6 +32,23 @@ def test_replicas_follow_the_analytic_solution_of_each_copy():
     assert arc.state_names[:3] == ("q[0]", "p[0]", "q[1]")
 
 
+def test_replicas_keep_the_dense_interpolants():
+    x0 = np.array([[1.0, 0.0], [0.0, 2.0]])
+    arc = simulate(
+        replicate(_oscillator(), 2),
+        x0.ravel(),
+        (0.0, 5.0),
+        0,
+        rtol=1e-10,
+        atol=1e-12,
+        dense_output=True,
+    )
+    second = split_replicas(arc, 2)[1]
+    t = 0.5 * (second.t[3] + second.t[4])  # inside a solver step, not a sample
+    np.testing.assert_allclose(second.interpolate(t), [2 * np.sin(t), 2 * np.cos(t)], atol=1e-8)
+    assert len(second.refine(4)) == 4 * len(second) - 3
+
+
 def test_only_pure_flows_replicate():
     with pytest.raises(ValueError, match="only a pure-flow system"):
         replicate(bouncing_ball(), 2)
