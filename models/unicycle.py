@@ -115,9 +115,12 @@ def saturate(v, omega, limits: UnicycleLimits, out=None):
     [1.0, -7.33]
     """
     v_out, omega_out = (None, None) if out is None else out
+    # minimum(maximum(.)) is numpy.clip's arithmetic (NaN included) without its Python layers
     return (
-        np.clip(v, -limits.v_max, limits.v_max, out=v_out),
-        np.clip(omega, -limits.omega_max, limits.omega_max, out=omega_out),
+        np.minimum(np.maximum(v, -limits.v_max, out=v_out), limits.v_max, out=v_out),
+        np.minimum(
+            np.maximum(omega, -limits.omega_max, out=omega_out), limits.omega_max, out=omega_out
+        ),
     )
 
 
@@ -188,7 +191,7 @@ def unicycle_arc(pose, v, omega, dt, out=None):
     True
     """
     pose = np.asarray(pose, dtype=float)
-    shape = np.broadcast_shapes(pose.shape[:-1], np.shape(v), np.shape(omega), np.shape(dt))
+    shape = np.broadcast(pose[..., 0], v, omega, dt).shape
     half = np.empty(shape)  # u = Omega dt / 2
     np.multiply(omega, 0.5, out=half)
     half *= dt
