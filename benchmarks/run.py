@@ -381,6 +381,10 @@ def bench_continuous_loop(quick: bool) -> list[dict]:
         scalar=lambda: simulate(scalar.system, z0_scalar, (0.0, t_end), 0),
     )
     base, t_comp, t_fused, t_scalar = (timed[k][0] for k in ("base", "composed", "fused", "scalar"))
+    # After arrival the loop is chaotic: renderings that differ by rounding take
+    # different paths and up to ~6 % more or fewer steps, so the cost per step is
+    # the steadier measure of what composition costs.
+    steps = {k: len(timed[k][1].t) - 1 for k in ("base", "scalar")}
     return [
         _record(
             "continuous_composed",
@@ -410,7 +414,15 @@ def bench_continuous_loop(quick: bool) -> list[dict]:
             "s",
             base,
             "the five subsystems with scalar-math maps like the baseline's: the "
-            "framework's own cost of composition",
+            f"framework's own cost of composition ({steps['scalar']} steps vs "
+            f"{steps['base']})",
+        ),
+        _record(
+            "continuous_composed_scalar_maps_per_step",
+            1e6 * t_scalar / steps["scalar"],
+            "µs",
+            1e6 * base / steps["base"],
+            "the same, per accepted step: composition's cost whatever path chaos takes",
         ),
     ]
 

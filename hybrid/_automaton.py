@@ -278,6 +278,7 @@ class HybridAutomaton:
                 flow_set=_ModeFlowSet([m.invariant for m in modes]),
                 jump_set=_ModeJumpSet([[g for g, _, _ in out] for out in outgoing]),
                 state_names=state_names,
+                discrete_states=(-1,),  # q
             ),
         )
 

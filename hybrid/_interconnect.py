@@ -483,6 +483,7 @@ class CompositeHybridSystem:
                 flow_set=_CompositeFlowSet(self, c_active),
                 jump_set=_CompositeJumpSet(self, d_active),
                 state_names=state_names,
+                discrete_states=tuple(self._counter_index),
             ),
         )
 

@@ -264,4 +264,6 @@ class SampledDataSystem:
             jump_set=Inequalities(lambda z: z[-1] - T) & alive,
             state_names=names,
             flow_solution=flow_solution,
+            # the controller state and the held input
+            discrete_states=range(self.n_plant, self.n_plant + self.n_controller + n_in),
         )

@@ -234,6 +234,16 @@ def _check_spans(x0, t_span, j_span):
     return x0, t0, t_end, j0, j_end
 
 
+def _discrete_indices(system: HybridSystem, n: int) -> set[int]:
+    """The system's ``discrete_states`` as indices into a state of ``n`` components."""
+    for i in system.discrete_states:
+        if not -n <= i < n:
+            raise ValueError(
+                f"`discrete_states` of the system names component {i}, but the state has {n}"
+            )
+    return {i % n for i in system.discrete_states}
+
+
 def _checked(value: Any, n: int, name: str) -> np.ndarray:
     out = np.asarray(value, dtype=float)
     if out.shape != (n,):
@@ -260,6 +270,10 @@ class _Run:
 
     def __init__(self, system: HybridSystem, n: int, settings: _Settings) -> None:
         self.system, self.n, self.opts = system, n, settings
+        # the RMS error norm counts discrete components as exact zeros: scale the
+        # tolerances so that it means for the others what it would without them
+        flowing = n - len(_discrete_indices(system, n))
+        self.tolerance_scale = math.sqrt(flowing / n) if flowing else 1.0
         self.ts: list[float] = []
         self.js: list[int] = []
         self.xs: list[np.ndarray] = []
@@ -343,8 +357,8 @@ class _Run:
                 j,
                 t_end,
                 self.opts.method,
-                self.opts.rtol,
-                self.opts.atol,
+                self.opts.rtol * self.tolerance_scale,
+                self.opts.atol * self.tolerance_scale,
                 self.opts.max_step,
                 self.first_step,
             )

@@ -6,6 +6,8 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
+
 from hybrid._sets import HybridSet, as_set
 from hybrid._signature import as_xtj
 
@@ -36,6 +38,14 @@ class HybridSystem:
         reached from ``x`` after flowing ``dt`` in ``C``. When given, the solver
         uses it instead of numerical integration, and ensemble runs agree with
         :func:`~hybrid.simulate` to rounding.
+    discrete_states
+        Indices (negative ones count from the end) of the components that do
+        not change during flows: jump counters, modes, held inputs, whose flow
+        map is zero. The ODE solver's error norm is a root mean square over
+        the components, in which these would count as exact zeros and loosen
+        the tolerance on the others (by ``sqrt(n / (n - m))`` for ``m`` of
+        ``n``); :func:`~hybrid.simulate` compensates, so ``rtol`` and ``atol``
+        mean for the continuous components what they would without them.
 
     Examples
     --------
@@ -61,6 +71,7 @@ class HybridSystem:
     jump_set: HybridSet | Callable[..., Any]
     state_names: Sequence[str] | None = None
     flow_solution: Callable[..., Any] | None = None
+    discrete_states: Sequence[int] = ()
     f: Callable[[Any, float, int], Any] = field(init=False, repr=False)
     g: Callable[[Any, float, int], Any] = field(init=False, repr=False)
 
@@ -73,6 +84,10 @@ class HybridSystem:
             raise TypeError(
                 f"`flow_solution` must be callable phi(x, t, j, dt), got {self.flow_solution!r}"
             )
+        indices = tuple(self.discrete_states)
+        if not all(isinstance(i, (int, np.integer)) for i in indices):
+            raise TypeError(f"`discrete_states` must be integer indices, got {indices!r}")
+        object.__setattr__(self, "discrete_states", tuple(int(i) for i in indices))
         if self.state_names is not None:
             names = tuple(self.state_names)
             if not all(isinstance(n, str) for n in names) or len(set(names)) != len(names):
