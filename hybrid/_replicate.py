@@ -44,15 +44,24 @@ def replicate(system: HybridSystem, n: int) -> HybridSystem:
             "only a pure-flow system (flow_set Everywhere, jump_set Nowhere) can be replicated"
         )
     f = system.f
-    names = None
+    names, discrete = None, ()
     if system.state_names is not None:
         names = tuple(f"{name}[{i}]" for i in range(n) for name in system.state_names)
+    if system.discrete_states:
+        if system.state_names is None:
+            raise ValueError(
+                "a system with discrete_states needs state_names to be replicated: "
+                "they give the size of one copy"
+            )
+        size = len(system.state_names)
+        discrete = tuple(k * size + i % size for k in range(n) for i in system.discrete_states)
     return HybridSystem(
         flow_map=lambda z, t, j: np.asarray(f(z.reshape(n, -1), t, j)).reshape(-1),
         jump_map=lambda z: z,
         flow_set=Everywhere(),
         jump_set=Nowhere(),
         state_names=names,
+        discrete_states=discrete,
     )
 
 

@@ -49,6 +49,23 @@ def test_replicas_keep_the_dense_interpolants():
     assert len(second.refine(4)) == 4 * len(second) - 3
 
 
+def test_replicas_keep_their_discrete_states():
+    held = HybridSystem(
+        lambda x: np.stack([x[..., 1], -x[..., 0], 0 * x[..., 2]], axis=-1),
+        lambda x: x,
+        Everywhere(),
+        Nowhere(),
+        state_names=("q", "p", "gain"),
+        discrete_states=(-1,),
+    )
+    assert replicate(held, 3).discrete_states == (2, 5, 8)
+    unnamed = HybridSystem(
+        held.flow_map, held.jump_map, Everywhere(), Nowhere(), discrete_states=[2]
+    )
+    with pytest.raises(ValueError, match="needs state_names to be replicated"):
+        replicate(unnamed, 2)
+
+
 def test_only_pure_flows_replicate():
     with pytest.raises(ValueError, match="only a pure-flow system"):
         replicate(bouncing_ball(), 2)
