@@ -168,7 +168,7 @@ class HybridArc:
         >>> arc.select(["c", "a"]).x.tolist(), arc.select(slice(1, 3)).state_names
         ([[3.0, 1.0], [6.0, 4.0]], ('b', 'c'))
         """
-        index = columns if isinstance(columns, slice) else self._column_indices(columns)
+        index = columns if isinstance(columns, slice) else np.array(self.component_indices(columns), dtype=int)
         names = tuple(np.array(self.state_names, dtype=object)[index])
         relabel: dict[int, int] = {}
         if j is not None:
@@ -191,20 +191,30 @@ class HybridArc:
             pieces=pieces,
         )
 
-    def _column_indices(self, columns: Sequence[int | str]) -> np.ndarray:
+    def component_indices(self, components: Sequence[int | str]) -> list[int]:
+        """Indices in ``0 .. n - 1`` of ``components``.
+
+        Parameters
+        ----------
+        components
+            State names or indices (negative ones count from the end).
+
+        Raises
+        ------
+        ValueError
+            For an unknown name or an index out of range, naming it.
+        """
         indices = []
-        for c in columns:
+        for c in components:
             if isinstance(c, str):
                 if c not in self.state_names:
-                    raise ValueError(f"no state named {c!r}; the arc has {self.state_names}")
+                    raise ValueError(f"unknown component {c!r}; the arc has {self.state_names}")
                 indices.append(self.state_names.index(c))
             elif isinstance(c, (int, np.integer)) and -self.n_states <= c < self.n_states:
-                indices.append(int(c))
+                indices.append(int(c) % self.n_states)
             else:
-                raise ValueError(
-                    f"a column must be a state name or an index below {self.n_states}, got {c!r}"
-                )
-        return np.array(indices, dtype=int)
+                raise ValueError(f"component {c!r} is out of range for {self.n_states} states")
+        return indices
 
     def restrict(
         self, *, t: tuple[float, float] | None = None, j: tuple[int, int] | None = None

@@ -32,17 +32,7 @@ def _axes(ax: Any) -> Any:
 def _component_indices(arc: HybridArc, components: Sequence[int | str] | None) -> list[int]:
     if components is None:
         return list(range(arc.n_states))
-    indices = []
-    for c in components:
-        if isinstance(c, str):
-            if c not in arc.state_names:
-                raise ValueError(f"unknown component {c!r}; the arc has {arc.state_names}")
-            indices.append(arc.state_names.index(c))
-        elif isinstance(c, (int, np.integer)) and -arc.n_states <= c < arc.n_states:
-            indices.append(int(c) % arc.n_states)
-        else:
-            raise ValueError(f"component {c!r} is out of range for {arc.n_states} states")
-    return indices
+    return arc.component_indices(components)
 
 
 def _draw(ax: Any, arc: HybridArc, h: np.ndarray, v: np.ndarray, label: str, **kw: Any) -> None:

@@ -118,9 +118,9 @@ def test_select_takes_components_by_name_or_index_and_checks_the_counter():
     assert heights.state_names == ("b.h", "a.h")
     np.testing.assert_array_equal(heights.x, arc.x[:, [2, 0]])
     np.testing.assert_allclose(heights.interpolate(0.2), arc.interpolate(0.2)[[2, 0]], rtol=1e-15)
-    with pytest.raises(ValueError, match=r"no state named 'c\.h'"):
+    with pytest.raises(ValueError, match=r"unknown component 'c\.h'"):
         arc.select(["c.h"])
-    with pytest.raises(ValueError, match="an index below 6, got 6"):
+    with pytest.raises(ValueError, match="component 6 is out of range for 6 states"):
         arc.select([6])
     with pytest.raises(ValueError, match="constant on each flow interval"):
         arc.select([0], j=np.arange(len(arc)))
