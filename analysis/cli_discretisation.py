@@ -26,9 +26,21 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         default=list(DEFAULT_PERIODS),
         help="ZOH periods in seconds (default 1/40 1/100 1/400)",
     )
-    parser.add_argument("--runs", type=int, default=None)
-    parser.add_argument("--seed", type=int, default=None)
-    parser.add_argument("--out", type=Path, default=None)
+    parser.add_argument(
+        "--runs", type=int, default=None, help="number of runs (default: the preset's)"
+    )
+    parser.add_argument(
+        "--seed",
+        type=int,
+        default=None,
+        help="seed of the run-to-run variation (default: the preset's)",
+    )
+    parser.add_argument(
+        "--out",
+        type=Path,
+        default=None,
+        help="output directory (default hybridkit-out/PRESET-disc)",
+    )
     parser.set_defaults(handler=handle)
 
 

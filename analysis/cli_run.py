@@ -40,8 +40,18 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         dest="t_final",
         help="horizon of each run in seconds (default: the scenario's)",
     )
-    parser.add_argument("--model", choices=("continuous", "zoh"), default=None)
-    parser.add_argument("--engine", choices=("ensemble", "simulate"), default=None)
+    parser.add_argument(
+        "--model",
+        choices=("continuous", "zoh"),
+        default=None,
+        help="continuous loop of Fig. 3-2 or the 40 Hz ZOH loop of Section 3-2 (default zoh)",
+    )
+    parser.add_argument(
+        "--engine",
+        choices=("ensemble", "simulate"),
+        default=None,
+        help="ZOH model only: lock-step batch (default) or the event-driven solver, run by run",
+    )
     parser.set_defaults(handler=handle)
     lister = subparsers.add_parser("list", help="list the scenarios")
     lister.set_defaults(handler=handle_list)

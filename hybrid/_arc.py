@@ -168,7 +168,10 @@ class HybridArc:
         >>> arc.select(["c", "a"]).x.tolist(), arc.select(slice(1, 3)).state_names
         ([[3.0, 1.0], [6.0, 4.0]], ('b', 'c'))
         """
-        index = columns if isinstance(columns, slice) else np.array(self.component_indices(columns), dtype=int)
+        if isinstance(columns, slice):
+            index: slice | np.ndarray = columns
+        else:
+            index = np.array(self.component_indices(columns), dtype=int)
         names = tuple(np.array(self.state_names, dtype=object)[index])
         relabel: dict[int, int] = {}
         if j is not None:
