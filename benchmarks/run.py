@@ -32,9 +32,11 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from hybrid import (  # noqa: E402
+    Everywhere,
     HybridSubsystem,
     HybridSystem,
     Inequalities,
+    Nowhere,
     Saturation,
     interconnect,
     simulate,
@@ -372,6 +374,9 @@ def bench_continuous_loop(quick: bool) -> list[dict]:
     scalar = _scalar_composite()
     z0 = composed.initial_state({"unicycle": pose, "hpf": [eta0]})
     z0_scalar = scalar.initial_state({"unicycle": pose, "hpf": [eta0]})
+    monolithic = HybridSystem(
+        lambda z, t: _monolithic_rhs(t, z), lambda z: z, Everywhere(), Nowhere()
+    )
     timed = _timed(
         3,
         # the same tolerances as simulate's defaults (solve_ivp's own are 1e-3 / 1e-6)
@@ -379,12 +384,14 @@ def bench_continuous_loop(quick: bool) -> list[dict]:
         composed=lambda: simulate(composed.system, z0, (0.0, t_end), 0),
         fused=lambda: simulate(fused, np.r_[pose, eta0], (0.0, t_end), 0),
         scalar=lambda: simulate(scalar.system, z0_scalar, (0.0, t_end), 0),
+        mono=lambda: simulate(monolithic, [*pose, eta0], (0.0, t_end), 0),
     )
     base, t_comp, t_fused, t_scalar = (timed[k][0] for k in ("base", "composed", "fused", "scalar"))
     # After arrival the loop is chaotic: renderings that differ by rounding take
     # different paths and up to ~6 % more or fewer steps, so the cost per step is
     # the steadier measure of what composition costs.
-    steps = {k: len(timed[k][1].t) - 1 for k in ("base", "scalar")}
+    steps = {k: len(timed[k][1].t) - 1 for k in ("base", "scalar", "mono")}
+    per_step = {k: 1e6 * timed[k][0] / steps[k] for k in steps}
     return [
         _record(
             "continuous_composed",
@@ -419,10 +426,18 @@ def bench_continuous_loop(quick: bool) -> list[dict]:
         ),
         _record(
             "continuous_composed_scalar_maps_per_step",
-            1e6 * t_scalar / steps["scalar"],
+            per_step["scalar"],
             "µs",
-            1e6 * base / steps["base"],
+            per_step["base"],
             "the same, per accepted step: composition's cost whatever path chaos takes",
+        ),
+        _record(
+            "continuous_composed_vs_monolithic_per_step",
+            per_step["scalar"],
+            "µs",
+            per_step["mono"],
+            "per step, vs the baseline's right-hand side as one HybridSystem under simulate: "
+            "composition alone, the same solver loop on both sides",
         ),
     ]
 
