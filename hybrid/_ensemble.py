@@ -21,12 +21,16 @@ import multiprocessing
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from hybrid._layout import as_component_major
 from hybrid._sampled import SampledDataSystem
 from hybrid._termination import TerminationCause
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas
 
 __all__ = ["EnsembleResult", "simulate_ensemble"]
 
@@ -53,6 +57,8 @@ class EnsembleResult:
     termination_cause : ndarray of TerminationCause, shape (B,)
         ``T_REACHED_END_OF_TSPAN``, ``STATE_NOT_IN_C_UNION_D`` (``alive < 0``),
         ``STATE_IS_NAN`` or ``STATE_IS_INFINITE``.
+    plant_names, controller_names, input_names : tuple of str
+        The system's names of the components (``xp0``, ... where it has none).
     """
 
     t: np.ndarray
@@ -62,10 +68,67 @@ class EnsembleResult:
     input_final: np.ndarray
     end_time: np.ndarray
     termination_cause: np.ndarray
+    plant_names: tuple[str, ...] = ()
+    controller_names: tuple[str, ...] = ()
+    input_names: tuple[str, ...] = ()
 
     @property
     def n_members(self) -> int:
         return self.plant_final.shape[0]
+
+    def to_dataframe(self) -> pandas.DataFrame:
+        """One row per member, indexed by ``member``: ``end_time``, ``termination_cause``
+        (its name), the final plant state (columns named after the plant's
+        components), then ``controller.<name>`` and ``input.<name>``.
+
+        Examples
+        --------
+        See :class:`~hybrid.SampledDataSystem`.
+        """
+        import pandas
+
+        columns = {
+            "end_time": self.end_time,
+            "termination_cause": [c.name for c in self.termination_cause],
+        }
+        for prefix, names, values in (
+            ("", self._names("plant"), self.plant_final),
+            ("controller.", self._names("controller"), self.controller_final),
+            ("input.", self._names("input"), self.input_final),
+        ):
+            columns.update({prefix + name: values[:, k] for k, name in enumerate(names)})
+        frame = pandas.DataFrame(columns)
+        frame.index.name = "member"
+        return frame
+
+    def history_dataframe(self) -> pandas.DataFrame:
+        """The recorded plant states in long form: columns ``t``, ``member`` and the
+        plant's components, one row per member and sample up to when it stopped.
+
+        ``frame.set_index(["t", "member"]).to_xarray()`` turns it into an xarray
+        Dataset with ``t`` and ``member`` as dimensions (NaN after a member stopped).
+        """
+        if self.plant is None:
+            raise ValueError("no history was recorded; pass record_every to simulate_ensemble")
+        import pandas
+
+        n_t, n_members, n_plant = self.plant.shape
+        t = np.repeat(self.t, n_members)
+        member = np.tile(np.arange(n_members), n_t)
+        keep = t <= np.tile(self.end_time, n_t)
+        states = self.plant.reshape(-1, n_plant)[keep]
+        columns = {"t": t[keep], "member": member[keep]}
+        names = self._names("plant")
+        columns.update({name: states[:, k] for k, name in enumerate(names)})
+        return pandas.DataFrame(columns)
+
+    def _names(self, part: str) -> tuple[str, ...]:
+        """The names of the plant, controller or input components (``xp0``, ``xc0``,
+        ``u0``, ... for a result built without them, as :class:`SampledDataSystem` does)."""
+        given = getattr(self, f"{part}_names")
+        n = getattr(self, f"{part}_final").shape[1]
+        prefix = {"plant": "xp", "controller": "xc", "input": "u"}[part]
+        return given or tuple(f"{prefix}{k}" for k in range(n))
 
     def member_history(self, i: int) -> tuple[np.ndarray, np.ndarray]:
         """``(t, plant)`` of member ``i`` up to when it stopped."""
@@ -255,6 +318,13 @@ def simulate_ensemble(
 
     job = (system, plant0, controller0, parameters, t0, n_samples, record_every, observe)
     parts = _run_chunks(job, chunks)
+    names = system.state_names
+    a, b = system.n_plant, system.n_plant + system.n_controller
+    labels = {
+        "plant_names": names[:a],
+        "controller_names": names[a:b],
+        "input_names": names[b : b + system.n_input],
+    }
     if not parts:
         empty = np.zeros((0, system.n_plant))
         return EnsembleResult(
@@ -265,6 +335,7 @@ def simulate_ensemble(
             np.zeros((0, system.n_input)),
             np.zeros(0),
             np.zeros(0, object),
+            **labels,
         )
     times = parts[0][0]
     plant = None if record_every is None else np.concatenate([p[1] for p in parts], axis=1)
@@ -276,4 +347,5 @@ def simulate_ensemble(
         input_final=np.concatenate([p[4] for p in parts]),
         end_time=np.concatenate([p[5] for p in parts]),
         termination_cause=np.concatenate([p[6] for p in parts]),
+        **labels,
     )

@@ -98,6 +98,13 @@ class SampledDataSystem:
     >>> run = simulate_ensemble(loop, np.ones((3, 1)), np.zeros((3, 0)), n_samples=10)
     >>> np.allclose(run.plant_final[:, 0], 0.8 ** 10)
     True
+
+    Results open in pandas (and, through it, xarray):
+
+    >>> run.to_dataframe().columns.tolist()
+    ['end_time', 'termination_cause', 'xp0', 'input.u0']
+    >>> run.history_dataframe().shape  # 11 samples x 3 members, columns t, member, xp0
+    (33, 3)
     """
 
     plant_flow: Callable[..., Any]

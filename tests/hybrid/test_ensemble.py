@@ -109,6 +109,34 @@ def test_members_that_stop_freeze_while_the_others_go_on():
         simulate_ensemble(loop, x0, np.zeros((3, 0)), n_samples=5)
 
 
+def test_results_export_to_pandas_and_stop_where_members_stop():
+    base = _linear_loop(True)
+    loop = SampledDataSystem(
+        **{**base.__dict__, "alive": lambda x, t: 0.5 - x[..., 0]},
+    )
+    named = SampledDataSystem(**{**loop.__dict__, "plant_names": ("pos", "vel")})
+    x0 = np.array([[0.0, 2.0], [0.0, 0.1]])
+    run = simulate_ensemble(named, x0, np.zeros((2, 0)), n_samples=60)
+    final = run.to_dataframe()
+    assert final.columns.tolist() == ["end_time", "termination_cause", "pos", "vel", "input.u0"]
+    assert final.index.name == "member"
+    assert final["termination_cause"].tolist() == [
+        "STATE_NOT_IN_C_UNION_D",
+        "T_REACHED_END_OF_TSPAN",
+    ]
+    np.testing.assert_array_equal(final[["pos", "vel"]].to_numpy(), run.plant_final)
+    history = run.history_dataframe()
+    for i in range(2):
+        t, plant = run.member_history(i)
+        rows = history[history["member"] == i]
+        np.testing.assert_array_equal(rows["t"], t)
+        np.testing.assert_array_equal(rows[["pos", "vel"]].to_numpy(), plant)
+    assert len(history) == 61 + round(run.end_time[0] / PERIOD) + 1
+    quiet = simulate_ensemble(named, x0, np.zeros((2, 0)), n_samples=5, record_every=None)
+    with pytest.raises(ValueError, match="no history was recorded"):
+        quiet.history_dataframe()
+
+
 def test_nan_members_are_stopped_and_reported():
     loop = SampledDataSystem(
         plant_flow=lambda x, u, t: u,
