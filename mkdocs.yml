@@ -7,6 +7,7 @@ nav:
   - Getting started: getting-started.md
   - Composition and sampled data: composition.md
   - Source seeking (Chapter 3): source-seeking.md
+  - Studies over many initial conditions: studies.md
   - Gain conditions (Appendix C): gains.md
   - Thesis mapping: thesis-mapping.md
   - Performance: performance.md
