@@ -55,13 +55,32 @@ def replicate(system: HybridSystem, n: int) -> HybridSystem:
             )
         size = len(system.state_names)
         discrete = tuple(k * size + i % size for k in range(n) for i in system.discrete_states)
+
+    def flow_map(z, t, j):
+        copies = z.reshape(n, -1)
+        try:
+            rates = np.asarray(f(copies, t, j))
+        except (ValueError, IndexError, TypeError) as error:
+            raise _not_broadcasting(copies.shape, f"it failed with: {error}") from error
+        if rates.shape != copies.shape:
+            raise _not_broadcasting(copies.shape, f"it returned shape {rates.shape}")
+        return rates.reshape(-1)
+
     return HybridSystem(
-        flow_map=lambda z, t, j: np.asarray(f(z.reshape(n, -1), t, j)).reshape(-1),
+        flow_map=flow_map,
         jump_map=lambda z: z,
         flow_set=Everywhere(),
         jump_set=Nowhere(),
         state_names=names,
         discrete_states=discrete,
+    )
+
+
+def _not_broadcasting(shape: tuple[int, int], what: str) -> ValueError:
+    return ValueError(
+        f"the flow map of a replicated system is called with the copies' states as rows of "
+        f"a {shape} array and must broadcast over them (state last, as hybridkit's models "
+        f"do); {what}"
     )
 
 

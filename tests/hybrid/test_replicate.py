@@ -66,6 +66,14 @@ def test_replicas_keep_their_discrete_states():
         replicate(unnamed, 2)
 
 
+def test_a_flow_map_that_does_not_broadcast_is_reported():
+    one_by_one = HybridSystem(
+        lambda x: np.array([x[1], -x[0]]), lambda x: x, Everywhere(), Nowhere()
+    )  # x[1] is a row of the batch, not a component
+    with pytest.raises(ValueError, match=r"as rows of a \(3, 2\) array and must broadcast"):
+        simulate(replicate(one_by_one, 3), np.ones(6), (0.0, 1.0), 0)
+
+
 def test_only_pure_flows_replicate():
     with pytest.raises(ValueError, match="only a pure-flow system"):
         replicate(bouncing_ball(), 2)
