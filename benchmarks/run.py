@@ -33,21 +33,17 @@ sys.path.insert(0, str(ROOT))
 
 from hybrid import (  # noqa: E402
     Everywhere,
-    HybridSubsystem,
     HybridSystem,
     Inequalities,
     Nowhere,
-    Saturation,
-    interconnect,
     simulate,
     simulate_ensemble,
 )
 from models.bouncing_ball import BouncingBall  # noqa: E402
 from models.seeker import (  # noqa: E402
-    FIG_3_2_CONNECTIONS,
+    compose_fig_3_2,
     composed_continuous_seeker,
     continuous_seeker,
-    high_pass_subsystem,
     zoh_controller_state,
     zoh_seeker,
 )
@@ -338,30 +334,12 @@ def _scalar_composite():
         sx, sy = u[0] + p.R * math.cos(a), u[1] + p.R * math.sin(a)
         return np.array([1.0 - sx * sx - sy * sy])
 
-    blocks = [
-        HybridSubsystem(
-            lambda x, u: np.array([u[0] * math.cos(x[2]), u[0] * math.sin(x[2]), u[1]]),
-            name="unicycle",
-            states=3,
-            inputs={"u": 2},
-            outputs={"pose": 3},
-        ),
-        HybridSubsystem(
-            name="sensor", inputs={"pose": 3}, outputs="J", feedthrough=True, output_map=sensor
-        ),
-        high_pass_subsystem(p.h),
-        HybridSubsystem(
-            name="controller",
-            inputs="xi",
-            outputs={"u_raw": 2},
-            feedthrough=True,
-            output_map=lambda x, u, t: np.array(
-                [p.V_c + p.b * u[0], p.c * u[0] * math.sin(p.omega * t)]
-            ),
-        ),
-        Saturation(([-1.0, -7.33], [1.0, 7.33]), 2, input="u_raw", output="u"),
-    ]
-    return interconnect(blocks, FIG_3_2_CONNECTIONS)
+    return compose_fig_3_2(
+        lambda x, u: np.array([u[0] * math.cos(x[2]), u[0] * math.sin(x[2]), u[1]]),
+        sensor,
+        lambda x, u, t: np.array([p.V_c + p.b * u[0], p.c * u[0] * math.sin(p.omega * t)]),
+        p,
+    )
 
 
 def bench_continuous_loop(quick: bool) -> list[dict]:

@@ -178,8 +178,8 @@ class HybridArc:
             j = np.asarray(j)
             if j.shape != self.j.shape:
                 raise ValueError(f"`j` must have shape {self.j.shape}, got {j.shape}")
-            pairs = {(int(a), int(b)) for a, b in zip(self.j, j)}
-            relabel = dict(pairs)
+            pairs = np.unique(np.column_stack([self.j, j]), axis=0)  # (own j, new j)
+            relabel = dict(pairs.tolist())
             if len(relabel) != len(pairs):
                 raise ValueError("`j` must be constant on each flow interval of the arc")
         pieces = tuple(

@@ -17,6 +17,8 @@ Both run in :func:`hybrid.simulate`; the ZOH loop also in
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -45,6 +47,7 @@ from models.unicycle import saturate, unicycle_arc, unicycle_rates
 
 __all__ = [
     "FIG_3_2_CONNECTIONS",
+    "compose_fig_3_2",
     "composed_continuous_seeker",
     "continuous_seeker",
     "high_pass_subsystem",
@@ -238,21 +241,50 @@ def composed_continuous_seeker(params: SourceSeekingParameters) -> CompositeHybr
     >>> [s.name for s in loop.subsystems]
     ['unicycle', 'sensor', 'hpf', 'controller', 'saturation']
     """
+    return compose_fig_3_2(
+        lambda x, u: unicycle_rates(x, u[0], u[1]),
+        lambda x, u, t: np.atleast_1d(measure(u, t, params)),
+        lambda x, u, t: np.array(es_inputs(u[0], t, params)),
+        params,
+    )
+
+
+def compose_fig_3_2(
+    unicycle_flow: Callable[[np.ndarray, np.ndarray], Any],
+    sensor_map: Callable[[np.ndarray, np.ndarray, float], Any],
+    controller_map: Callable[[np.ndarray, np.ndarray, float], Any],
+    params: SourceSeekingParameters,
+) -> CompositeHybridSystem:
+    """The five blocks of Fig. 3-2, with the given maps, interconnected by
+    :data:`FIG_3_2_CONNECTIONS`: the blocks' names and signals are fixed here,
+    what they compute is the caller's.
+
+    Parameters
+    ----------
+    unicycle_flow
+        ``(x, u) -> x'`` of the unicycle, state ``(x, y, theta)``, input ``(v, Omega)``.
+    sensor_map
+        ``(x, u, t) -> [J]``: the measurement from the pose ``u``.
+    controller_map
+        ``(x, u, t) -> [v, Omega]``: the commands from the filtered ``u = [xi]``.
+    params
+        Gives the filter's cut-off ``h`` and the saturation's limits.
+
+    Returns
+    -------
+    CompositeHybridSystem
+    """
     limits = params.limits
     blocks = [
         HybridSubsystem(
-            lambda x, u: unicycle_rates(x, u[0], u[1]),
+            unicycle_flow,
             name="unicycle",
             states=("x", "y", "theta"),
             inputs={"u": 2},
             outputs={"pose": 3},
         ),
         HybridSubsystem(
-            name="sensor",
-            inputs={"pose": 3},
-            outputs="J",
-            feedthrough=True,
-            output_map=lambda x, u, t: np.atleast_1d(measure(u, t, params)),
+            name="sensor", inputs={"pose": 3}, outputs="J", feedthrough=True, output_map=sensor_map
         ),
         high_pass_subsystem(params.h),
         HybridSubsystem(
@@ -260,7 +292,7 @@ def composed_continuous_seeker(params: SourceSeekingParameters) -> CompositeHybr
             inputs="xi",
             outputs={"u_raw": 2},
             feedthrough=True,
-            output_map=lambda x, u, t: np.array(es_inputs(u[0], t, params)),
+            output_map=controller_map,
         ),
         Saturation(
             ([-limits.v_max, -limits.omega_max], [limits.v_max, limits.omega_max]),

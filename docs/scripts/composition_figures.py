@@ -1,7 +1,7 @@
 """Figures of docs/composition.md: a plant under a 40 Hz controller through a ZOH, a
 three-mode automaton, and a 100 Hz sensor feeding a 40 Hz controller.
 
-Run from the repository root (with hybridkit installed, or ``PYTHONPATH=.``):
+Run from the repository root with ``PYTHONPATH=.`` (the automaton is the tests' example):
 ``python3 docs/scripts/composition_figures.py``.
 """
 
@@ -18,11 +18,7 @@ from matplotlib.lines import Line2D
 
 from hybrid import (
     ContinuousLTI,
-    Edge,
     Gain,
-    HybridAutomaton,
-    Inequalities,
-    Mode,
     Saturation,
     ZeroOrderHold,
     interconnect,
@@ -30,6 +26,7 @@ from hybrid import (
     plot_modes,
     simulate,
 )
+from tests.hybrid.examples import three_modes  # the automaton the tests check
 
 OUT = Path(__file__).resolve().parents[1] / "figures"
 
@@ -55,24 +52,6 @@ def zoh_loop():
             "zoh.v_sat": "saturation.v_sat",
             "plant.u": "zoh.u",
         },
-    )
-
-
-def three_modes():
-    return HybridAutomaton(
-        modes=[
-            Mode("rise", lambda x: np.array([1.0, 1.0]), Inequalities(lambda x: 2.0 - x[0])),
-            Mode("hold", lambda x: np.array([0.0, 1.0]), Inequalities(lambda x: 3.0 - x[1])),
-            Mode("fall", lambda x: np.array([-2.0, 1.0]), Inequalities(lambda x: x[0])),
-        ],
-        edges=[
-            Edge("rise", "hold", Inequalities(lambda x: x[0] - 2.0)),
-            Edge(
-                "hold", "fall", Inequalities(lambda x: x[1] - 3.0), lambda x: np.array([x[0], 0.0])
-            ),
-            Edge("fall", "rise", Inequalities(lambda x: -x[0]), lambda x: np.zeros(2)),
-        ],
-        state_names=["level", "timer"],
     )
 
 

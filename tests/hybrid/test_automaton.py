@@ -16,28 +16,9 @@ from hybrid import (
     plot_modes,
     simulate,
 )
+from tests.hybrid.examples import three_modes
 
 TIGHT = {"method": "DOP853", "rtol": 1e-12, "atol": 1e-14}
-
-
-def three_modes() -> HybridAutomaton:
-    """State (level, timer). rise: level' = 1 until level 2; hold: level' = 0 until the timer
-    reads 3, then the timer is reset; fall: level' = -2 until level 0, then both reset."""
-    return HybridAutomaton(
-        modes=[
-            Mode("rise", lambda x: np.array([1.0, 1.0]), Inequalities(lambda x: 2.0 - x[0])),
-            Mode("hold", lambda x: np.array([0.0, 1.0]), Inequalities(lambda x: 3.0 - x[1])),
-            Mode("fall", lambda x: np.array([-2.0, 1.0]), Inequalities(lambda x: x[0])),
-        ],
-        edges=[
-            Edge("rise", "hold", Inequalities(lambda x: x[0] - 2.0)),
-            Edge(
-                "hold", "fall", Inequalities(lambda x: x[1] - 3.0), lambda x: np.array([x[0], 0.0])
-            ),
-            Edge("fall", "rise", Inequalities(lambda x: -x[0]), lambda x: np.zeros(2)),
-        ],
-        state_names=["level", "timer"],
-    )
 
 
 def test_three_modes_reproduce_the_hand_computed_sequence():

@@ -95,27 +95,20 @@ def test_j_dependent_maps_take_j():
     np.testing.assert_allclose(arc.jump_times, [1.0, 1.5, 1.5 + 1 / 3], atol=1e-10)
 
 
-def test_nan_from_a_jump_is_reported():
+@pytest.mark.parametrize(
+    ("value", "cause"),
+    [(np.nan, TerminationCause.STATE_IS_NAN), (np.inf, TerminationCause.STATE_IS_INFINITE)],
+)
+def test_a_non_finite_state_from_a_jump_is_reported(value, cause):
     system = HybridSystem(
         lambda x: np.ones(1),
-        lambda x: np.array([np.nan]),
+        lambda x: np.array([value]),
         Everywhere(),
         Inequalities(lambda x: x[0] - 1.0),
     )
     arc = simulate(system, [0.0], (0.0, 5.0), 10)
-    assert arc.termination_cause is TerminationCause.STATE_IS_NAN
+    assert arc.termination_cause is cause
     assert arc.t_final == pytest.approx(1.0, abs=1e-10)
-
-
-def test_infinite_state_from_a_jump_is_reported():
-    system = HybridSystem(
-        lambda x: np.ones(1),
-        lambda x: np.array([np.inf]),
-        Everywhere(),
-        Inequalities(lambda x: x[0] - 1.0),
-    )
-    arc = simulate(system, [0.0], (0.0, 5.0), 10)
-    assert arc.termination_cause is TerminationCause.STATE_IS_INFINITE
 
 
 def test_nan_in_a_closed_form_flow_is_reported():
