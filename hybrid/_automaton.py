@@ -37,7 +37,7 @@ import numpy as np
 
 from hybrid._arc import HybridArc
 from hybrid._sets import Everywhere, HybridSet, as_set
-from hybrid._signature import as_xtj
+from hybrid._signature import as_ode_rhs, as_xtj
 from hybrid._system import HybridSystem
 
 __all__ = ["Edge", "HybridAutomaton", "Mode", "plot_modes"]
@@ -254,6 +254,11 @@ class HybridAutomaton:
         def flow_map(x, t, j):
             return np.concatenate((flows[int(x[-1] + 0.5)](x[:-1], t, j), zero))
 
+        ode_rhs = [as_ode_rhs(m.flow_map, f"flow_map of mode {m.name!r}") for m in modes]
+
+        def continuous_flow(x, j):
+            return ode_rhs[int(x[-1] + 0.5)](j)  # the mode is fixed while the state flows
+
         def jump_map(x, t, j):
             q = int(x[-1] + 0.5)
             xc = x[:-1]
@@ -279,6 +284,7 @@ class HybridAutomaton:
                 jump_set=_ModeJumpSet([[g for g, _, _ in out] for out in outgoing]),
                 state_names=state_names,
                 discrete_states=(-1,),  # q
+                continuous_flow=continuous_flow,
             ),
         )
 

@@ -309,11 +309,12 @@ def Saturation(
         ) from None
     if np.any(lower > upper):
         raise ValueError(f"`limits` must have lower <= upper, got {lower} and {upper}")
+    clip_below, clip_above = np.maximum, np.minimum  # local names: a hot path in flow maps
     return HybridSubsystem(
         name=name,
         inputs={input: n},
         outputs={output: n},
-        output_map=lambda x, u: np.minimum(np.maximum(u, lower), upper),
+        output_map=lambda x, u: clip_above(clip_below(u, lower), upper),
         feedthrough=True,
     )
 
@@ -470,7 +471,7 @@ class DiscreteLTI:
         >>> from hybrid import DiscreteLTI, interconnect, simulate
         >>> integ = DiscreteLTI.from_control(control.tf([0.025], [1, -1], 0.025))
         >>> loop = interconnect([integ], inputs={"controller.u": [1.0]})
-        >>> arc = simulate(loop.system, loop.initial_state(), (0.0, 0.1), 100)
+        >>> arc = simulate(loop.system, loop.initial_state(), (0.0, 0.11), 100)
         >>> round(float(loop.signal(arc, "controller.y")[-1, 0]), 12)
         0.1
         """

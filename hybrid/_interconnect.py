@@ -47,6 +47,7 @@ from typing import Any
 import numpy as np
 
 from hybrid._arc import HybridArc
+from hybrid._layout import as_index
 from hybrid._sets import Everywhere, HybridSet, Nowhere, as_set
 from hybrid._signature import arity
 from hybrid._system import HybridSystem
@@ -304,13 +305,6 @@ class _CompositeJumpSet(HybridSet):
         return not self._active
 
 
-def _index(indices: list[int]) -> slice | np.ndarray:
-    """A slice where the indices are contiguous (a view, no copy), else an index array."""
-    if indices and indices == list(range(indices[0], indices[-1] + 1)):
-        return slice(indices[0], indices[-1] + 1)
-    return np.array(indices, dtype=int)
-
-
 def _parse_ref(ref: object, where: str, subs: dict[str, HybridSubsystem], kind: str):
     if not isinstance(ref, str) or ref.count(".") != 1:
         raise ValueError(f"{where}: signals are named 'subsystem.signal', got {ref!r}")
@@ -440,7 +434,7 @@ class CompositeHybridSystem:
             for sig in s.input_names:
                 sl = out_slot[conn[f"{s.name}.{sig}"]]
                 idx.extend(range(sl.start, sl.stop))
-            in_index.append(_index(idx) if idx else None)
+            in_index.append(as_index(idx) if idx else None)
         set_("_in_index", in_index)
 
         # evaluation order: non-feedthrough outputs, then feedthrough in dependency order
@@ -475,15 +469,23 @@ class CompositeHybridSystem:
         state_names = tuple(f"{s.name}.{n}" for s in subs for n in s.state_names) + tuple(
             f"{s.name}.j" for s in subs
         )
+        rates = _compile_rates(self)
+        zeros = np.zeros(len(subs))
+
+        def flow_map(x, t, j):
+            return np.concatenate((rates(t, x), zeros))
+
         set_(
             "system",
             HybridSystem(
-                flow_map=_compile_flow_map(self),
+                flow_map=flow_map,
                 jump_map=self._jump_map,
                 flow_set=_CompositeFlowSet(self, c_active),
                 jump_set=_CompositeJumpSet(self, d_active),
                 state_names=state_names,
                 discrete_states=tuple(self._counter_index),
+                # the subsystems' flows never read the counters
+                continuous_flow=lambda x, j: rates,
             ),
         )
 
@@ -734,15 +736,18 @@ def _call(fn_name: str, n_args: int, x: str, u: str) -> str:
     return f"{fn_name}({', '.join((x, u, 't')[:n_args])})"
 
 
-def _compile_flow_map(c: CompositeHybridSystem) -> Callable[[np.ndarray, float, int], np.ndarray]:
-    """The composite's flow map as straight-line code, generated once.
+def _compile_rates(c: CompositeHybridSystem) -> Callable[[float, np.ndarray], np.ndarray]:
+    """The rates of the subsystems' states ``x_1, ..., x_N`` (the composite's flow map
+    without the counters) as straight-line code ``rates(t, x)``, generated once.
 
     The flow map is the hot path (several calls per solver step), so instead
     of walking the signal buffer it is written out like a hand-composed
     right-hand side: each output is a local array, each input the source's
     array (a slice of it, or a concatenation for several signals), each user
-    map called with the arguments it takes. The source is kept in
-    ``c._flow_source``; sets, jumps and ``signal`` use the buffer.
+    map called with the arguments it takes. It reads only the subsystems'
+    states, so it takes the composite state or just its first part. The
+    source is kept in ``c._flow_source``; sets, jumps and ``signal`` use the
+    buffer.
     """
     subs, conn = c.subsystems, c._conn_all
     ns: dict[str, Any] = {
@@ -751,7 +756,7 @@ def _compile_flow_map(c: CompositeHybridSystem) -> Callable[[np.ndarray, float, 
         "EMPTY": _EMPTY,
         "concatenate": np.concatenate,
     }
-    lines = ["def flow_map(x, t, j):"]
+    lines = ["def rates(t, x):"]
     region: list[tuple[slice, str]] = []  # buffer slot range -> local array holding it
     for k, s in enumerate(subs):
         if s.output_names:
@@ -800,7 +805,7 @@ def _compile_flow_map(c: CompositeHybridSystem) -> Callable[[np.ndarray, float, 
         n = arity(s.output_map, "output_map")
         u = inputs(s) if n >= 2 else "EMPTY"
         lines.append(f"    y{k} = asarray({_call(f'h{k}', n, state(k), u)}, dtype=float)")
-    lines.append(f"    out = zeros({c._n})")
+    lines.append(f"    out = zeros({c._counter_index[0]})")
     for k, s in enumerate(subs):
         if s.flow_map is None or not s.n_states:
             continue
@@ -812,7 +817,7 @@ def _compile_flow_map(c: CompositeHybridSystem) -> Callable[[np.ndarray, float, 
     source_code = "\n".join(lines)
     exec(compile(source_code, f"<composite flow map of {', '.join(c.names)}>", "exec"), ns)
     object.__setattr__(c, "_flow_source", source_code)
-    return ns["flow_map"]
+    return ns["rates"]
 
 
 def _external(conn: dict[str, str]) -> set[str]:

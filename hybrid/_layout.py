@@ -15,7 +15,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-__all__ = ["as_component_major", "component_last", "stack_states"]
+__all__ = ["as_component_major", "as_index", "component_last", "stack_states"]
 
 
 def stack_states(components: Sequence[np.ndarray]) -> np.ndarray:
@@ -48,3 +48,12 @@ def as_component_major(x: np.ndarray) -> np.ndarray:
     """A copy of ``x`` (shape ``(..., n)``) laid out with contiguous components."""
     x = np.asarray(x, dtype=float)
     return component_last(np.ascontiguousarray(np.moveaxis(x, -1, 0)))
+
+
+def as_index(indices: Sequence[int]) -> slice | np.ndarray:
+    """Components ``indices`` as a slice where they are contiguous (a view, no copy),
+    else as an index array."""
+    indices = list(indices)
+    if indices and indices == list(range(indices[0], indices[-1] + 1)):
+        return slice(indices[0], indices[-1] + 1)
+    return np.array(indices, dtype=int)

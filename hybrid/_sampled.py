@@ -22,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from hybrid._layout import as_index
 from hybrid._sets import Everywhere, HybridSet, Inequalities
 from hybrid._system import HybridSystem
 
@@ -234,12 +235,24 @@ class SampledDataSystem:
         T, split, n_in = self.period, self.split, self.n_input
         names = self.state_names
 
+        n_plant = self.n_plant
+        continuous = as_index([*range(n_plant), len(names) - 1])  # the plant and the timer
+
+        def plant_and_timer(xp, u, t):
+            rate = np.empty(n_plant + 1)
+            rate[:n_plant] = self.plant_flow(xp, u, t)
+            rate[n_plant] = 1.0
+            return rate
+
         def flow_map(z, t):
             xp, _, u, _ = split(z)
             rate = np.zeros_like(z)
-            rate[: self.n_plant] = self.plant_flow(xp, u, t)
-            rate[-1] = 1.0
+            rate[continuous] = plant_and_timer(xp, u, t)
             return rate
+
+        def continuous_flow(z, j):
+            u = split(z)[2].copy()  # held while the plant flows
+            return lambda t, y: plant_and_timer(y[:n_plant], u, t)
 
         def jump_map(z, t, j):
             xp, xc, _, tau = split(z)
@@ -273,4 +286,5 @@ class SampledDataSystem:
             flow_solution=flow_solution,
             # the controller state and the held input
             discrete_states=range(self.n_plant, self.n_plant + self.n_controller + n_in),
+            continuous_flow=continuous_flow,
         )

@@ -6,7 +6,7 @@ import inspect
 from collections.abc import Callable
 from typing import Any
 
-__all__ = ["arity", "as_xtj"]
+__all__ = ["arity", "as_ode_rhs", "as_xtj"]
 
 
 def arity(fn: Callable[..., Any], name: str) -> int:
@@ -48,3 +48,14 @@ def as_xtj(fn: Callable[..., Any], name: str) -> Callable[[Any, float, int], Any
     if n == 2:
         return lambda x, t, j: fn(x, t)
     return lambda x, t, j: fn(x)
+
+
+def as_ode_rhs(fn: Callable[..., Any], name: str) -> Callable[[int], Callable[[float, Any], Any]]:
+    """``fn`` of ``x``, ``(x, t)`` or ``(x, t, j)`` as a maker of an ODE solver's
+    ``fun(t, y)`` at jump count ``j``: each ``fun`` adds one call layer to ``fn``."""
+    n = arity(fn, name)
+    if n == 3:
+        return lambda j: lambda t, y: fn(y, t, j)
+    if n == 2:
+        return lambda j: lambda t, y: fn(y, t)
+    return lambda j: lambda t, y: fn(y)

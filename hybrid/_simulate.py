@@ -47,7 +47,9 @@ from scipy.integrate._ivp.ivp import METHODS
 from scipy.integrate._ivp.rk import RkDenseOutput
 
 from hybrid._arc import FlowPiece, HybridArc
+from hybrid._layout import as_index
 from hybrid._locate import Guard, locate
+from hybrid._signature import as_ode_rhs
 from hybrid._system import HybridSystem
 from hybrid._termination import TerminationCause
 
@@ -77,14 +79,37 @@ class ZenoGuard:
 
 
 # -- flow steppers -------------------------------------------------------------
-class _ODEStepper:
-    """One flow interval integrated by a scipy ``OdeSolver``."""
+class _Held:
+    """A flow's state split into the continuous components ``y = x[index]``, which the
+    solver integrates, and the discrete ones, held at their values in ``x``."""
 
-    def __init__(self, f, t, x, j, t_end, method, rtol, atol, max_step, first_step):
+    __slots__ = ("index", "x")
+
+    def __init__(self, index: slice | np.ndarray, x: np.ndarray) -> None:
+        self.index, self.x = index, x
+
+    def state(self, y: np.ndarray) -> np.ndarray:
+        """The full state with continuous part ``y``."""
+        x = self.x.copy()
+        x[self.index] = y
+        return x
+
+
+class _ODEStepper:
+    """One flow interval, its continuous components integrated by a scipy ``OdeSolver``.
+
+    ``rate(t, y)`` is the flow map of the continuous components; ``held`` puts
+    them back into the state (``None`` when every component is continuous).
+    """
+
+    def __init__(self, rate, held, t, x, t_end, method, rtol, atol, max_step, first_step):
         kwargs = {"rtol": rtol, "atol": atol, "max_step": max_step}
         if first_step is not None:
             kwargs["first_step"] = min(first_step, t_end - t)
-        self.solver = method(lambda s, y: f(y, s, j), t, x, t_end, **kwargs)
+        self.held = held
+        y0 = x if held is None else x[held.index]
+        self.solver = method(rate, t, y0, t_end, **kwargs)
+        self._x = (t, x)  # the full state, built once per step
 
     @property
     def t(self) -> float:
@@ -92,7 +117,13 @@ class _ODEStepper:
 
     @property
     def x(self) -> np.ndarray:
-        return self.solver.y
+        if self.held is None:
+            return self.solver.y
+        t, x = self._x
+        if t != self.solver.t:
+            x = self.held.state(self.solver.y)
+            self._x = (self.solver.t, x)
+        return x
 
     @property
     def step_size(self) -> float | None:
@@ -106,8 +137,9 @@ class _ODEStepper:
     def interpolant(self) -> Callable[[float], np.ndarray]:
         dense = self.solver.dense_output()
         if isinstance(dense, RkDenseOutput) and dense.Q.ndim == 2:
-            return _ScalarRkInterpolant(dense)
-        return dense
+            dense = _ScalarRkInterpolant(dense)
+        held = self.held
+        return dense if held is None else (lambda t: held.state(dense(t)))
 
 
 class _ScalarRkInterpolant:
@@ -244,6 +276,11 @@ def _discrete_indices(system: HybridSystem, n: int) -> set[int]:
     return {i % n for i in system.discrete_states}
 
 
+def _at_rest(x: np.ndarray, t: float, j: int, dt: float) -> np.ndarray:
+    """The flow of a state with no continuous components: it stays where it is."""
+    return x
+
+
 def _checked(value: Any, n: int, name: str) -> np.ndarray:
     out = np.asarray(value, dtype=float)
     if out.shape != (n,):
@@ -270,10 +307,10 @@ class _Run:
 
     def __init__(self, system: HybridSystem, n: int, settings: _Settings) -> None:
         self.system, self.n, self.opts = system, n, settings
-        # the RMS error norm counts discrete components as exact zeros: scale the
-        # tolerances so that it means for the others what it would without them
-        flowing = n - len(_discrete_indices(system, n))
-        self.tolerance_scale = math.sqrt(flowing / n) if flowing else 1.0
+        self.ode_rhs = as_ode_rhs(system.flow_map, "flow_map")
+        discrete = _discrete_indices(system, n)
+        # the components the ODE solver integrates (None: all of them)
+        self.continuous = as_index([i for i in range(n) if i not in discrete]) if discrete else None
         self.ts: list[float] = []
         self.js: list[int] = []
         self.xs: list[np.ndarray] = []
@@ -291,6 +328,48 @@ class _Run:
         if C.has_margin:
             return C.margin(x, t, j) >= -self.opts.boundary_tol
         return C.contains(x, t, j)
+
+    def continuous_rate(self, x, j, held):
+        """The flow map of the continuous components, as the solver's ``(t, y) -> y'``,
+        during a flow from ``x`` at jump count ``j``."""
+        if held is None:
+            return self.ode_rhs(j)
+        if self.system.continuous_flow is not None:
+            return self.system.continuous_flow(x, j)
+        f, index = self.system.f, held.index
+        return lambda t, y: np.asarray(f(held.state(y), t, j), dtype=float)[index]
+
+    def check_maps(self, x, t, j, in_c, in_d) -> None:
+        """The maps that apply at the initial point return states of the right shape, the
+        flow of the discrete components is zero, and ``continuous_flow`` agrees with the
+        flow map (to 1e-9 relative)."""
+        n = self.n
+        if in_d:
+            _checked(self.system.g(x, t, j), n, "jump_map")
+        if not in_c:
+            return
+        rate = _checked(self.system.f(x, t, j), n, "flow_map")
+        if self.continuous is None:
+            return
+        discrete = np.ones(n, dtype=bool)
+        discrete[self.continuous] = False
+        moving = np.flatnonzero(discrete & (rate != 0.0))
+        if moving.size:
+            k = int(moving[0])
+            name = f" ({self.system.state_names[k]!r})" if self.system.state_names else ""
+            raise ValueError(
+                f"`discrete_states` lists component {k}{name}, but the flow map gives it the "
+                f"rate {float(rate[k])!r} at t={t}; components in discrete_states must not change "
+                "during flows"
+            )
+        if self.system.continuous_flow is not None:
+            y = x[self.continuous]
+            given = _checked(self.system.continuous_flow(x, j)(t, y), y.size, "continuous_flow")
+            if not np.allclose(given, rate[self.continuous], rtol=1e-9, atol=1e-12):
+                raise ValueError(
+                    f"`continuous_flow` gives {given} at t={t}, but the flow map gives the "
+                    f"continuous components {rate[self.continuous]}; they must agree"
+                )
 
     def guards(self, t: float, j: int, x: np.ndarray) -> list[tuple[str, Guard]]:
         """The stop conditions of a flow from ``(t, j, x)`` (rule R4)."""
@@ -349,16 +428,19 @@ class _Run:
         system = self.system
         if system.flow_solution is not None:
             stepper = _ClosedFormStepper(system.flow_solution, t, x, j, t_end, self.opts.max_step)
+        elif self.continuous is not None and x[self.continuous].size == 0:
+            stepper = _ClosedFormStepper(_at_rest, t, x, j, t_end, self.opts.max_step)
         else:
+            held = None if self.continuous is None else _Held(self.continuous, x.copy())
             stepper = _ODEStepper(
-                system.f,
+                self.continuous_rate(x, j, held),
+                held,
                 t,
                 x,
-                j,
                 t_end,
                 self.opts.method,
-                self.opts.rtol * self.tolerance_scale,
-                self.opts.atol * self.tolerance_scale,
+                self.opts.rtol,
+                self.opts.atol,
                 self.opts.max_step,
                 self.first_step,
             )
@@ -400,10 +482,7 @@ class _Run:
         t, j, x = t0, j0, x0
         self.record(t, j, x)
         in_c, in_d = self.starts_in_c(x, t, j), D.contains(x, t, j)
-        if in_c:
-            _checked(system.f(x, t, j), n, "flow_map")
-        if in_d:
-            _checked(system.g(x, t, j), n, "jump_map")
+        self.check_maps(x, t, j, in_c, in_d)
         instant_jumps, last_flow = 0, math.inf
         bar = _progress_bar(t0, t_end) if self.opts.progress else None
         try:

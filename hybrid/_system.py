@@ -41,11 +41,23 @@ class HybridSystem:
     discrete_states
         Indices (negative ones count from the end) of the components that do
         not change during flows: jump counters, modes, held inputs, whose flow
-        map is zero. The ODE solver's error norm is a root mean square over
-        the components, in which these would count as exact zeros and loosen
-        the tolerance on the others (by ``sqrt(n / (n - m))`` for ``m`` of
-        ``n``); :func:`~hybrid.simulate` compensates, so ``rtol`` and ``atol``
-        mean for the continuous components what they would without them.
+        map is zero. :func:`~hybrid.simulate` integrates only the other
+        (continuous) components and holds these at their values, so they
+        neither cost the solver work nor enter its error norm (a root mean
+        square, in which they would count as exact zeros and loosen the
+        tolerance on the others by ``sqrt(n / (n - m))`` for ``m`` of ``n``):
+        ``rtol`` and ``atol`` mean what they would without them, and a system
+        padded with such components takes the steps of the unpadded one.
+    continuous_flow
+        Optional ``F = continuous_flow(x, j)``: the right-hand side of the ODE
+        the solver integrates during a flow that starts at ``x``, with the
+        discrete components held at their values in ``x``. ``F(t, y)`` (scipy's
+        ``fun(t, y)`` order) returns ``y'`` for ``y = x[continuous]``, the
+        components not in ``discrete_states`` in order. :func:`~hybrid.simulate`
+        asks for one ``F`` per flow; without it, it writes ``y`` into a copy of
+        ``x`` and evaluates ``flow_map``. Composites, automata and sampled-data
+        systems supply it (their counters, mode or held input are fixed while
+        they flow).
 
     Examples
     --------
@@ -72,6 +84,7 @@ class HybridSystem:
     state_names: Sequence[str] | None = None
     flow_solution: Callable[..., Any] | None = None
     discrete_states: Sequence[int] = ()
+    continuous_flow: Callable[[np.ndarray, int], Callable[..., Any]] | None = None
     f: Callable[[Any, float, int], Any] = field(init=False, repr=False)
     g: Callable[[Any, float, int], Any] = field(init=False, repr=False)
 
@@ -83,6 +96,10 @@ class HybridSystem:
         if self.flow_solution is not None and not callable(self.flow_solution):
             raise TypeError(
                 f"`flow_solution` must be callable phi(x, t, j, dt), got {self.flow_solution!r}"
+            )
+        if self.continuous_flow is not None and not callable(self.continuous_flow):
+            raise TypeError(
+                f"`continuous_flow` must be callable F(x, j), got {self.continuous_flow!r}"
             )
         indices = tuple(self.discrete_states)
         if not all(isinstance(i, (int, np.integer)) for i in indices):

@@ -307,8 +307,9 @@ def compose_fig_3_2(
 def high_pass_subsystem(h: float) -> HybridSubsystem:
     """The high-pass filter ``s/(s+h)`` of Fig. 3-2 as a block: state ``eta``, input
     ``J``, output ``xi = J - eta``, ``eta' = h xi``."""
+    gain = np.array([h])  # array times array: NumPy's cheaper path than float times array
     return HybridSubsystem(
-        lambda x, u: h * (u - x),
+        lambda x, u: (u - x) * gain,
         name="hpf",
         states=("eta",),
         inputs="J",

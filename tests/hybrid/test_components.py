@@ -26,11 +26,12 @@ def test_zoh_holds_the_input_sampled_at_each_period():
     loop = interconnect([ZeroOrderHold(0.1)], inputs={"zoh.u": RAMP})
     arc = simulate(loop.system, loop.initial_state(), (0.0, 0.55), 100)
     held = loop.signal(arc, "zoh.y")[:, 0]
-    sample_of_each_point = np.floor(arc.t / 0.1 + 1e-9)
-    # post-jump samples carry the new value; before t=0's sample the hold is 0
-    after = np.ones(len(arc), bool)
-    after[arc.jump_indices] = False
-    np.testing.assert_allclose(held[after], 0.1 * sample_of_each_point[after], atol=1e-11)
+    # the k-th sample (jump j = k + 1) is at t = 0.1 k and takes the ramp's value there;
+    # every point until the next sample holds it (before the first, the hold is 0)
+    np.testing.assert_allclose(arc.jump_times, 0.1 * np.arange(6), rtol=0, atol=1e-12)
+    sampled = arc.j >= 1
+    np.testing.assert_allclose(held[sampled], 0.1 * (arc.j[sampled] - 1), rtol=0, atol=1e-12)
+    np.testing.assert_array_equal(held[~sampled], 0.0)
 
 
 def test_sample_instants_do_not_drift():

@@ -6,7 +6,12 @@ import numpy as np
 import pytest
 
 from hybrid import TerminationCause, simulate, simulate_ensemble
-from models.seeker import continuous_seeker, zoh_controller_state, zoh_seeker
+from models.seeker import (
+    composed_continuous_seeker,
+    continuous_seeker,
+    zoh_controller_state,
+    zoh_seeker,
+)
 from models.source_seeking import SourceSeekingParameters, initial_filter_state, measure
 from models.unicycle import unicycle_arc
 
@@ -100,3 +105,19 @@ def test_noisy_sensor_needs_a_generator():
         zoh_seeker(noisy)
     with pytest.raises(ValueError, match="sensor_rate must be > 0 Hz, got -1"):
         zoh_seeker(OSCILLATING, sensor_rate=-1)
+
+
+@pytest.mark.parametrize("params", [OSCILLATING, FIXED], ids=["oscillating", "fixed"])
+def test_fig_3_2_composed_block_by_block_is_the_fused_loop_to_the_bit(params):
+    """The five blocks do the fused flow map's arithmetic in the same order, and the
+    solver integrates only their states (not the counters): composition changes no bit."""
+    pose = POSES[0]
+    eta0 = float(initial_filter_state(pose, params))
+    composed = composed_continuous_seeker(params)
+    blocks = simulate(
+        composed.system, composed.initial_state({"unicycle": pose, "hpf": [eta0]}), (0, 30), 0
+    )
+    fused = simulate(continuous_seeker(params), [*pose, eta0], (0, 30), 0)
+    np.testing.assert_array_equal(blocks.t, fused.t)
+    np.testing.assert_array_equal(blocks.x[:, :4], fused.x)
+    np.testing.assert_array_equal(blocks.x[:, 4:], 0.0)  # no subsystem jumped
