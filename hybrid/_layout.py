@@ -22,7 +22,8 @@ def stack_states(components: Sequence[np.ndarray]) -> np.ndarray:
     """Stack ``n`` arrays of shape ``(...)`` into one of shape ``(..., n)`` whose
     components are contiguous.
 
-    Equal in value to ``np.stack(components, axis=-1)``.
+    Equal in value to ``np.stack(components, axis=-1)``; numbers (one state) give
+    a plain array of shape ``(n,)``.
 
     Examples
     --------
@@ -31,6 +32,8 @@ def stack_states(components: Sequence[np.ndarray]) -> np.ndarray:
     >>> x.shape, x[:, 1].flags.c_contiguous
     ((4, 2), True)
     """
+    if all(isinstance(c, float) for c in components):  # one state, NumPy scalars included
+        return np.array(components)
     shape = np.broadcast_shapes(*(np.shape(c) for c in components))
     stacked = np.empty((len(components), *shape))
     for k, c in enumerate(components):

@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-__all__ = ["cos_sin", "reduce_angle"]
+__all__ = ["cos", "cos_sin", "reduce_angle", "sin"]
 
 _TWO_PI_HEAD = float.fromhex("0x1.921fb544p+2")  # 2 pi to 33 significant bits
 _TWO_PI_TAIL = float.fromhex("0x1.0b4611a626331p-32")  # the next 53 bits of 2 pi
@@ -85,8 +85,8 @@ def cos_sin(angle, out=None):
 
     Returns
     -------
-    cos, sin : ndarray or numpy.float64
-        Fresh arrays (scalars for a scalar angle), or ``out``.
+    cos, sin : ndarray or float
+        Fresh arrays (floats for one angle), or ``out``.
 
     Examples
     --------
@@ -94,10 +94,10 @@ def cos_sin(angle, out=None):
     >>> bool(np.allclose(c, np.cos([0.0, 100.0]), rtol=0, atol=5e-16))
     True
     """
-    angle = np.asarray(angle, dtype=float)
-    if angle.ndim == 0:  # one angle: NumPy's per-call cost would dwarf the arithmetic
-        reduced = _reduce_one(float(angle))
-        cos, sin = np.float64(math.cos(reduced)), np.float64(math.sin(reduced))
+    one = _one_finite(angle)
+    if one is not None:  # NumPy's per-call cost would dwarf the arithmetic
+        reduced = _reduce_one(one)
+        cos, sin = math.cos(reduced), math.sin(reduced)
         if out is None:
             return cos, sin
         out[0][...], out[1][...] = cos, sin
@@ -105,6 +105,34 @@ def cos_sin(angle, out=None):
     reduced = reduce_angle(angle)
     cos_out, sin_out = (np.empty(reduced.shape), reduced) if out is None else out
     return np.cos(reduced, out=cos_out), np.sin(reduced, out=sin_out)
+
+
+def sin(angle):
+    """``numpy.sin(angle)``; one finite angle is evaluated by ``math.sin``, libm's
+    function as NumPy's, without NumPy's per-call cost (a float is returned).
+
+    Examples
+    --------
+    >>> bool(sin(0.5) == np.sin(0.5)), sin(np.array([0.5, 1.0])).shape
+    (True, (2,))
+    """
+    one = _one_finite(angle)
+    return np.sin(angle) if one is None else math.sin(one)
+
+
+def cos(angle):
+    """``numpy.cos(angle)``, with ``math.cos`` for one finite angle (as :func:`sin`)."""
+    one = _one_finite(angle)
+    return np.cos(angle) if one is None else math.cos(one)
+
+
+def _one_finite(angle) -> float | None:
+    """``angle`` as a float if it is one finite number; None for arrays, inf and NaN
+    (NumPy returns NaN for those where ``math`` raises)."""
+    if not isinstance(angle, float) and np.ndim(angle) != 0:
+        return None
+    angle = float(angle)  # a Python float also for NumPy's float64: its arithmetic is faster
+    return angle if math.isfinite(angle) else None
 
 
 def _reduce_one(angle: float) -> float:

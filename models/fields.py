@@ -19,14 +19,15 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
+from ._operands import operand
 from ._validation import check_nonnegative, check_point, check_positive, check_real
 
 __all__ = ["GaussianField", "QuadraticField", "RotatedQuadraticField", "SignalField"]
 
 
 def _offsets(x, y, source):
-    """Fresh arrays ``x - x*`` and ``y - y*`` (0-d for scalars, so in-place ops work)."""
-    return np.asarray(np.subtract(x, source[0])), np.asarray(np.subtract(y, source[1]))
+    """``x - x*`` and ``y - y*``."""
+    return operand(x) - source[0], operand(y) - source[1]
 
 
 def _stack(gx, gy):
@@ -68,11 +69,7 @@ class QuadraticField:
     def value(self, x, y):
         """Field value ``J(x, y)`` (Eq. 3-1.5), broadcast over ``x`` and ``y``."""
         dx, dy = _offsets(x, y, self.source)
-        dx *= dx
-        dx *= self.q_x
-        dy *= dy
-        dy *= self.q_y
-        return np.subtract(np.subtract(self.f_star, dx, out=dx), dy)
+        return self.f_star - dx * dx * self.q_x - dy * dy * self.q_y
 
     def gradient(self, x, y):
         """Gradient ``(dJ/dx, dJ/dy)``, shape ``broadcast(x, y).shape + (2,)``."""

@@ -241,10 +241,11 @@ def composed_continuous_seeker(params: SourceSeekingParameters) -> CompositeHybr
     >>> [s.name for s in loop.subsystems]
     ['unicycle', 'sensor', 'hpf', 'controller', 'saturation']
     """
+    # a composite's signals are 1-D arrays: one vehicle, so its numbers are taken as floats
     return compose_fig_3_2(
-        lambda x, u: unicycle_rates(x, u[0], u[1]),
-        lambda x, u, t: np.atleast_1d(measure(u, t, params)),
-        lambda x, u, t: np.array(es_inputs(u[0], t, params)),
+        lambda x, u: unicycle_rates(x, u.item(0), u.item(1)),
+        lambda x, u, t: np.array([measure(u, t, params)]),
+        lambda x, u, t: np.array(es_inputs(u.item(0), t, params)),
         params,
     )
 

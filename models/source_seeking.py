@@ -37,7 +37,8 @@ from typing import Literal
 
 import numpy as np
 
-from ._trig import cos_sin
+from ._operands import component, operand
+from ._trig import cos, cos_sin, sin
 from ._validation import check_nonnegative, check_positive, check_real
 from .fields import QuadraticField, SignalField
 from .unicycle import (
@@ -197,13 +198,13 @@ def sensor_angle(t, params: SourceSeekingParameters):
     """
     if params.sensor == "fixed":
         return np.zeros_like(np.asarray(t, dtype=float))
-    return params.alpha * np.sin(np.multiply(params.omega, t))
+    return params.alpha * sin(params.omega * operand(t))
 
 
 def _sensor_xy(pose, t, params):
     pose = np.asarray(pose, dtype=float)
-    cos_a, sin_a = cos_sin(pose[..., 2] + sensor_angle(t, params))
-    return pose[..., 0] + params.R * cos_a, pose[..., 1] + params.R * sin_a
+    cos_a, sin_a = cos_sin(component(pose, 2) + sensor_angle(t, params))
+    return component(pose, 0) + params.R * cos_a, component(pose, 1) + params.R * sin_a
 
 
 def sensor_position(pose, t, params: SourceSeekingParameters):
@@ -276,11 +277,11 @@ def es_inputs(xi, t, params: SourceSeekingParameters):
     -------
     v, omega : ndarray, shape (...)
     """
-    phase = np.multiply(params.omega, t)
-    omega = params.c * xi * np.sin(phase)
+    phase, xi = params.omega * operand(t), operand(xi)
+    omega = params.c * xi * sin(phase)
     if params.sensor == "fixed":
-        omega = omega + params.alpha * params.omega * np.cos(phase)
-    return params.V_c + params.b * np.asarray(xi), omega
+        omega = omega + params.alpha * params.omega * cos(phase)
+    return params.V_c + params.b * xi, omega
 
 
 def continuous_hpf(J, eta, params: SourceSeekingParameters):
@@ -301,7 +302,7 @@ def continuous_hpf(J, eta, params: SourceSeekingParameters):
     -------
     xi, eta_dot : ndarray
     """
-    xi = np.subtract(J, eta)
+    xi = operand(J) - operand(eta)
     return xi, params.h * xi
 
 
@@ -427,10 +428,12 @@ def continuous_closed_loop_rhs(t, z, params: SourceSeekingParameters):
             f"got {params.noise_std!r}"
         )
     z = np.asarray(z, dtype=float)
-    xi, eta_dot = continuous_hpf(measure(z[..., :3], t, params), z[..., -1], params)
+    xi, eta_dot = continuous_hpf(measure(z[..., :3], t, params), component(z, -1), params)
     v, omega = saturate(*es_inputs(xi, t, params), params.limits)
+    rates = np.empty(z.shape)
     if params.actuator_lag is None:
-        plant = unicycle_rates(z[..., :3], v, omega)
+        rates[..., :3] = unicycle_rates(z[..., :3], v, omega)
     else:
-        plant = lagged_unicycle_rates(z[..., :5], v, omega, params.actuator_lag)
-    return np.concatenate([plant, eta_dot[..., None]], axis=-1)
+        rates[..., :5] = lagged_unicycle_rates(z[..., :5], v, omega, params.actuator_lag)
+    rates[..., -1] = eta_dot
+    return rates

@@ -16,9 +16,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hybrid import component_last
+from hybrid import component_last, stack_states
 
-from ._trig import cos_sin
+from ._operands import clip, component, operand
+from ._trig import cos, cos_sin, sin
 from ._validation import check_positive
 
 __all__ = [
@@ -115,12 +116,9 @@ def saturate(v, omega, limits: UnicycleLimits, out=None):
     [1.0, -7.33]
     """
     v_out, omega_out = (None, None) if out is None else out
-    # minimum(maximum(.)) is numpy.clip's arithmetic (NaN included) without its Python layers
     return (
-        np.minimum(np.maximum(v, -limits.v_max, out=v_out), limits.v_max, out=v_out),
-        np.minimum(
-            np.maximum(omega, -limits.omega_max, out=omega_out), limits.omega_max, out=omega_out
-        ),
+        clip(v, -limits.v_max, limits.v_max, out=v_out),
+        clip(omega, -limits.omega_max, limits.omega_max, out=omega_out),
     )
 
 
@@ -144,13 +142,8 @@ def unicycle_rates(pose, v, omega):
     >>> unicycle_rates([0.0, 0.0, 0.0], 1.0, 0.5)
     array([1. , 0. , 0.5])
     """
-    pose = np.asarray(pose, dtype=float)
-    theta = pose[..., 2]
-    rates = np.empty((*np.broadcast_shapes(theta.shape, np.shape(v), np.shape(omega)), 3))
-    rates[..., 0] = v * np.cos(theta)
-    rates[..., 1] = v * np.sin(theta)
-    rates[..., 2] = omega
-    return rates
+    theta, v = component(np.asarray(pose, dtype=float), 2), operand(v)
+    return stack_states((v * cos(theta), v * sin(theta), operand(omega)))
 
 
 def unicycle_arc(pose, v, omega, dt, out=None):

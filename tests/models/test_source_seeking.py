@@ -301,3 +301,25 @@ def test_rhs_with_actuator_lag_and_labels():
     assert rates[3] == pytest.approx((0.1 - 0.2) / 0.1)  # v_cmd = V_c (sin 0 = 0, b = 0)
     with pytest.raises(ValueError, match="noise_std must be 0"):
         continuous_closed_loop_rhs(0.0, z[:4], dataclasses.replace(BENCH_PARAMS, noise_std=0.1))
+
+
+@pytest.mark.parametrize("sensor", ["fixed", "oscillating"])
+def test_one_vehicle_in_floats_is_its_row_of_a_batch_to_the_bit(sensor):
+    """The model functions run one vehicle's numbers as Python floats and a batch as
+    arrays, with the same IEEE operations: each row of the batch is the single run."""
+    params = dataclasses.replace(BENCH_PARAMS, sensor=sensor, b=0.5)
+    rng = np.random.default_rng(11)
+    z = np.column_stack(
+        [rng.uniform(-6, 6, (50, 2)), rng.uniform(-20, 20, 50), rng.uniform(-40, 1, 50)]
+    )
+    z[:5, 3] = 3.0  # a large filter output: both inputs saturate
+    t = 123.456
+    batched = continuous_closed_loop_rhs(t, z, params)
+    for row, zi in zip(batched, z):
+        np.testing.assert_array_equal(continuous_closed_loop_rhs(t, zi, params), row)
+    J = measure(z[:, :3], t, params)
+    v, omega = saturate(*es_inputs(J, t, params), params.limits)
+    for k, zi in enumerate(z):
+        Jk = measure(zi[:3], t, params)
+        assert isinstance(Jk, float) and Jk == J[k]
+        assert saturate(*es_inputs(Jk, t, params), params.limits) == (v[k], omega[k])

@@ -6,7 +6,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from models._trig import cos_sin, reduce_angle
+from models._trig import cos, cos_sin, reduce_angle, sin
 from models.unicycle import _sinc, unicycle_arc
 
 # Both sides are within about 1 ulp of the exact value: 2 ulp of 1 apart at most.
@@ -70,3 +70,21 @@ def test_arc_matches_the_textbook_formula_with_wound_up_headings():
         [chord * np.cos(pose[:, 2] + u), chord * np.sin(pose[:, 2] + u), omega * dt]
     )
     np.testing.assert_allclose(unicycle_arc(pose, v, omega, dt), want, rtol=0, atol=1e-15)
+
+
+@settings(max_examples=200, deadline=None)
+@given(arrays(float, st.integers(1, 30), elements=st.floats(-1e4, 1e4, allow_nan=False)))
+def test_sin_and_cos_of_one_angle_are_numpys_to_the_bit(angle):
+    """One angle goes to ``math``, an array to NumPy: the same libm, the same bits."""
+    for ours, numpys in ((sin, np.sin), (cos, np.cos)):
+        batch = ours(angle)
+        np.testing.assert_array_equal(batch, numpys(angle))
+        np.testing.assert_array_equal([ours(float(a)) for a in angle], batch)
+        np.testing.assert_array_equal([ours(a) for a in angle], batch)  # NumPy's float64
+
+
+def test_one_non_finite_angle_gives_nan_as_numpy_does():
+    with np.errstate(invalid="ignore"):
+        for angle in (np.inf, -np.inf, np.nan):
+            assert np.isnan(sin(angle)) and np.isnan(cos(angle))
+            assert all(np.isnan(v) for v in cos_sin(angle))
