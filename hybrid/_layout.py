@@ -34,7 +34,8 @@ def stack_states(components: Sequence[np.ndarray]) -> np.ndarray:
     """
     if all(isinstance(c, float) for c in components):  # one state, NumPy scalars included
         return np.array(components)
-    shape = np.broadcast_shapes(*(np.shape(c) for c in components))
+    shapes = {np.shape(c) for c in components}
+    shape = shapes.pop() if len(shapes) == 1 else np.broadcast_shapes(*shapes)
     stacked = np.empty((len(components), *shape))
     for k, c in enumerate(components):
         stacked[k] = c

@@ -57,7 +57,8 @@ def replicate(system: HybridSystem, n: int) -> HybridSystem:
         discrete = tuple(k * size + i % size for k in range(n) for i in system.discrete_states)
 
     def flow_map(z, t, j):
-        copies = z.reshape(n, -1)
+        # one copy is the system itself: its flow map gets the one state, as under simulate
+        copies = z.reshape(n, -1) if n > 1 else z
         try:
             rates = np.asarray(f(copies, t, j))
         except (ValueError, IndexError, TypeError) as error:

@@ -82,3 +82,20 @@ def test_only_pure_flows_replicate():
     arc = simulate(_oscillator(), [1.0, 0.0], (0.0, 1.0), 0)
     with pytest.raises(ValueError, match="does not split into 3 copies"):
         split_replicas(arc, 3)
+
+
+def test_one_copy_is_the_system_itself():
+    """replicate(s, 1) hands the flow map the one state, as simulate does: the same arc,
+    to the bit, with the copy's names."""
+    shapes = set()
+
+    def flow(x):
+        shapes.add(x.shape)
+        return _oscillator().flow_map(x)
+
+    system = HybridSystem(flow, lambda x: x, Everywhere(), Nowhere(), state_names=("q", "p"))
+    one = simulate(replicate(system, 1), [1.0, 0.5], (0.0, 3.0), 0)
+    alone = simulate(system, [1.0, 0.5], (0.0, 3.0), 0)
+    assert shapes == {(2,)}
+    np.testing.assert_array_equal(one.x, alone.x)
+    assert one.state_names == ("q[0]", "p[0]")
