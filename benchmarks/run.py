@@ -364,58 +364,59 @@ def bench_continuous_loop(quick: bool) -> list[dict]:
         scalar=lambda: simulate(scalar.system, z0_scalar, (0.0, t_end), 0),
         mono=lambda: simulate(monolithic, [*pose, eta0], (0.0, t_end), 0),
     )
-    base, t_comp, t_fused, t_scalar = (timed[k][0] for k in ("base", "composed", "fused", "scalar"))
-    # After arrival the loop is chaotic: renderings that differ by rounding take
-    # different paths and up to ~6 % more or fewer steps, so the cost per step is
-    # the steadier measure of what composition costs.
-    steps = {k: len(timed[k][1].t) - 1 for k in ("base", "scalar", "mono")}
-    per_step = {k: 1e6 * timed[k][0] / steps[k] for k in steps}
+    base, t_comp, t_fused, t_scalar, t_mono = (
+        timed[k][0] for k in ("base", "composed", "fused", "scalar", "mono")
+    )
+    # the solver integrates the subsystems' states only (the counters are held), and the
+    # scalar blocks do the baseline's arithmetic in its order: the same steps, to the bit
+    reference, blocks = timed["base"][1], timed["scalar"][1]
+    same_arc = bool(
+        np.array_equal(reference.t, blocks.t) and np.array_equal(reference.y.T, blocks.x[:, :4])
+    )
+    steps = len(reference.t) - 1
+    per_step = {k: 1e6 * timed[k][0] / steps for k in ("base", "scalar")}
     return [
+        _record(
+            "continuous_composed_scalar_maps",
+            t_scalar,
+            "s",
+            base,
+            f"{t_end:g} s, 5 subsystems with scalar-math maps like the baseline's under "
+            "simulate vs one scalar RHS under solve_ivp; "
+            f"{'the same' if same_arc else 'NOT the same'} {steps} steps, to the bit "
+            f"({per_step['scalar']:.1f} µs vs {per_step['base']:.1f} µs per step); "
+            "target <= 1.0 s at a 0.63 s baseline and ratio <= 1.6",
+            bitwise_equal_to_baseline=same_arc,
+        ),
+        _record(
+            "continuous_composed_vs_monolithic",
+            t_scalar,
+            "s",
+            t_mono,
+            "the same, vs the baseline's right-hand side as one HybridSystem under simulate: "
+            "composition alone, the same solver loop on both sides",
+        ),
         _record(
             "continuous_composed",
             t_comp,
             "s",
             base,
-            f"{t_end:g} s, 5 subsystems under simulate vs one scalar RHS under solve_ivp; "
-            "target <= 1.0 s and ratio <= 1.6",
+            "the five blocks with the model code (models.seeker.composed_continuous_seeker) "
+            "on one trajectory",
         ),
         _record(
             "continuous_fused",
             t_fused,
             "s",
             base,
-            "the same loop as one batched-numpy flow map (models.seeker.continuous_seeker)",
+            "the same loop as one flow map of the model code (models.seeker.continuous_seeker)",
         ),
         _record(
             "continuous_composed_vs_fused",
             t_comp,
             "s",
             t_fused,
-            "cost of composition itself, with the batched model code",
-        ),
-        _record(
-            "continuous_composed_scalar_maps",
-            t_scalar,
-            "s",
-            base,
-            "the five subsystems with scalar-math maps like the baseline's: the "
-            f"framework's own cost of composition ({steps['scalar']} steps vs "
-            f"{steps['base']})",
-        ),
-        _record(
-            "continuous_composed_scalar_maps_per_step",
-            per_step["scalar"],
-            "µs",
-            per_step["base"],
-            "the same, per accepted step: composition's cost whatever path chaos takes",
-        ),
-        _record(
-            "continuous_composed_vs_monolithic_per_step",
-            per_step["scalar"],
-            "µs",
-            per_step["mono"],
-            "per step, vs the baseline's right-hand side as one HybridSystem under simulate: "
-            "composition alone, the same solver loop on both sides",
+            "cost of composition itself, with the model code",
         ),
     ]
 
@@ -482,6 +483,7 @@ def update_performance(rows: list[dict]) -> None:
     """Merge ``rows`` into benchmarks/results.json and rewrite the table in docs/performance.md."""
     stored = json.loads(RESULTS.read_text()) if RESULTS.exists() else {}
     stored.update({r["name"]: r for r in rows})
+    stored = dict(sorted(stored.items()))  # each benchmark's rows together
     RESULTS.write_text(json.dumps(stored, indent=2) + "\n")
     lines = [
         START,
