@@ -246,7 +246,7 @@ def measure(pose, t, params: SourceSeekingParameters, rng: np.random.Generator |
     Returns
     -------
     ndarray, shape (...)
-        ``f(r_s) + noise_std * N(0, 1)``.
+        ``f(r_s) + noise_std * N(0, 1)`` (a float for one pose).
     """
     value = params.field.value(*_sensor_xy(pose, t, params))
     if params.noise_std > 0.0:
@@ -276,6 +276,7 @@ def es_inputs(xi, t, params: SourceSeekingParameters):
     Returns
     -------
     v, omega : ndarray, shape (...)
+        Floats for one ``xi`` and one ``t``.
     """
     phase, xi = params.omega * operand(t), operand(xi)
     omega = params.c * xi * sin(phase)

@@ -108,7 +108,8 @@ def saturate(v, omega, limits: UnicycleLimits, out=None):
     Returns
     -------
     v_sat, omega_sat : ndarray
-        ``clip(v, -v_max, v_max)`` and ``clip(omega, -omega_max, omega_max)``.
+        ``clip(v, -v_max, v_max)`` and ``clip(omega, -omega_max, omega_max)``
+        (numbers for numbers).
 
     Examples
     --------
