@@ -30,9 +30,47 @@ __all__ = [
     "Inequalities",
     "Intersection",
     "Nowhere",
+    "SetValueError",
     "Union",
     "as_set",
 ]
+
+
+class SetValueError(TypeError):
+    """A set's function returned something that is not a membership value: an
+    :class:`Indicator` a non-bool, an :class:`Inequalities` a bool, a NaN or a
+    non-number. The solver re-raises it naming the set (``flow_set``, ``jump_set``)."""
+
+    def naming(self, role: str) -> SetValueError:
+        """The same error, its message prefixed with the set's role."""
+        return SetValueError(f"`{role}`: {self}")
+
+
+def _describe(fn: Callable[..., Any]) -> str:
+    """``fn``'s name and where it is defined, for messages."""
+    code = getattr(fn, "__code__", None)
+    where = f" at {code.co_filename}:{code.co_firstlineno}" if code is not None else ""
+    return f"{getattr(fn, '__qualname__', repr(fn))}{where}"
+
+
+def _real_values(values: Any, owner: HybridSet, x: np.ndarray) -> np.ndarray:
+    """``values`` as a 1-D float array; a bool, a non-number or a NaN is an error."""
+    if isinstance(values, float):
+        if values != values:  # NaN
+            raise SetValueError(
+                f"{owner!r} returned nan at x={np.asarray(x).tolist()}: an inequality "
+                "component must not be NaN"
+            )
+        return np.array([values])
+    array = np.asarray(values)
+    if array.dtype.kind not in "fiu" or array.ndim > 1:
+        raise SetValueError(
+            f"{owner!r} returned {values!r} of type {type(values).__name__} at "
+            f"x={np.asarray(x).tolist()}; Inequalities functions return real numbers (a scalar "
+            "or a 1-D array), signed distances that are >= 0 on the set; for a boolean "
+            "membership test use Indicator(fn)"
+        )
+    return array.reshape(-1).astype(float, copy=False)
 
 
 class HybridSet:
@@ -55,6 +93,17 @@ class HybridSet:
     def event_functions(self) -> tuple[Callable[[Any, float, int], Any], ...]:
         """The ``(x, t, j)`` functions whose zero crossings change membership."""
         return ()
+
+    def components(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> np.ndarray | None:
+        """The values of the :attr:`event_functions` at ``x``, as one 1-D array (``None``
+        for a set without them). The solver locates each sign change of a component
+        inside a step, so a bounded set that a step enters and leaves is not missed."""
+        functions = self.event_functions
+        if not functions:
+            return None
+        if len(functions) == 1:
+            return _real_values(functions[0](x, t, j), self, x)
+        return np.concatenate([_real_values(fn(x, t, j), self, x) for fn in functions])
 
     @property
     def is_everywhere(self) -> bool:
@@ -103,9 +152,18 @@ class Inequalities(HybridSet):
     def __post_init__(self) -> None:
         object.__setattr__(self, "_fn", as_xtj(self.fn, "fn"))
 
+    def __repr__(self) -> str:
+        return f"Inequalities({_describe(self.fn)})"
+
     def margin(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> float:
-        values = np.asarray(self._fn(x, t, j))
-        return float(values.min()) if values.ndim else float(values)
+        values = _real_values(self._fn(x, t, j), self, x)
+        m = float(values.min()) if values.shape[0] else math.inf
+        if math.isnan(m):
+            raise SetValueError(
+                f"{self!r} returned {values.tolist()} at x={np.asarray(x).tolist()}: "
+                "an inequality component must not be NaN"
+            )
+        return m
 
     def contains(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> bool:
         return self.margin(x, t, j) >= 0.0
@@ -135,8 +193,22 @@ class Indicator(HybridSet):
     def __post_init__(self) -> None:
         object.__setattr__(self, "_fn", as_xtj(self.fn, "fn"))
 
+    def __repr__(self) -> str:
+        return f"Indicator({_describe(self.fn)})"
+
     def contains(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> bool:
-        return bool(self._fn(x, t, j))
+        value = self._fn(x, t, j)
+        if value is True or value is False:
+            return value
+        if isinstance(value, np.bool_) or (
+            isinstance(value, np.ndarray) and value.shape == () and value.dtype == bool
+        ):
+            return bool(value)
+        raise SetValueError(
+            f"{self!r} returned {value!r} of type {type(value).__name__} at "
+            f"x={np.asarray(x).tolist()}; an Indicator must return a bool (for a function "
+            "that is >= 0 on the set, use Inequalities(fn))"
+        )
 
     @property
     def has_margin(self) -> bool:
@@ -174,21 +246,25 @@ class Nowhere(HybridSet):
 
 
 @dataclass(frozen=True, eq=False)
-class Intersection(HybridSet):
-    """``a & b``: margin ``min(m_a, m_b)``."""
+class _Combination(HybridSet):
+    """Two sets joined by a lattice operation: membership by ``join`` (``all``/``any``)
+    of the members', margin by ``reduce`` (``min``/``max``) of theirs."""
 
     a: HybridSet
     b: HybridSet
 
+    join: Callable[[Any], bool] = field(init=False, repr=False)
+    reduce: Callable[..., float] = field(init=False, repr=False)
+
     def contains(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> bool:
-        return self.a.contains(x, t, j) and self.b.contains(x, t, j)
+        return self.join(s.contains(x, t, j) for s in (self.a, self.b))
 
     @property
     def has_margin(self) -> bool:
         return self.a.has_margin and self.b.has_margin
 
     def margin(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> float:
-        return min(self.a.margin(x, t, j), self.b.margin(x, t, j))
+        return self.reduce(self.a.margin(x, t, j), self.b.margin(x, t, j))
 
     @property
     def event_functions(self) -> tuple[Callable[[Any, float, int], Any], ...]:
@@ -196,41 +272,29 @@ class Intersection(HybridSet):
 
     @property
     def is_everywhere(self) -> bool:
-        return self.a.is_everywhere and self.b.is_everywhere
+        return self.join((self.a.is_everywhere, self.b.is_everywhere))
 
     @property
     def is_nowhere(self) -> bool:
-        return self.a.is_nowhere or self.b.is_nowhere
+        # the empty set is the identity of a union and absorbs an intersection
+        either = any if self.join is all else all
+        return either((self.a.is_nowhere, self.b.is_nowhere))
 
 
 @dataclass(frozen=True, eq=False)
-class Union(HybridSet):
+class Intersection(_Combination):
+    """``a & b``: margin ``min(m_a, m_b)``."""
+
+    join: Callable[[Any], bool] = field(default=all, init=False, repr=False)
+    reduce: Callable[..., float] = field(default=min, init=False, repr=False)
+
+
+@dataclass(frozen=True, eq=False)
+class Union(_Combination):
     """``a | b``: margin ``max(m_a, m_b)``."""
 
-    a: HybridSet
-    b: HybridSet
-
-    def contains(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> bool:
-        return self.a.contains(x, t, j) or self.b.contains(x, t, j)
-
-    @property
-    def has_margin(self) -> bool:
-        return self.a.has_margin and self.b.has_margin
-
-    def margin(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> float:
-        return max(self.a.margin(x, t, j), self.b.margin(x, t, j))
-
-    @property
-    def event_functions(self) -> tuple[Callable[[Any, float, int], Any], ...]:
-        return self.a.event_functions + self.b.event_functions
-
-    @property
-    def is_everywhere(self) -> bool:
-        return self.a.is_everywhere or self.b.is_everywhere
-
-    @property
-    def is_nowhere(self) -> bool:
-        return self.a.is_nowhere and self.b.is_nowhere
+    join: Callable[[Any], bool] = field(default=any, init=False, repr=False)
+    reduce: Callable[..., float] = field(default=max, init=False, repr=False)
 
 
 @dataclass(frozen=True, eq=False)

@@ -3,267 +3,71 @@
 The restart protocol
 --------------------
 This is the one place it is written down; ``tests/hybrid/test_restart.py``
-has a case for each rule.
+and ``tests/hybrid/test_boundaries.py`` have cases for each rule.
 
 R1 *Classification.* A point that starts a flow (the initial point or the
    value of a jump) is in C when C's margin is ``>= -boundary_tol`` (plain
    membership for sets without a margin), so a jump value a rounding error
    outside C (a ball at height -2e-16) still flows. Membership of D is exact.
-   A point where a flow stopped is classified by what stopped it: a flow that
-   left C ended outside C; a flow that entered D ended in D.
+   A point where a flow stopped is classified by what stopped it (R5).
 R2 *Decision.* Jump priority: a point in D jumps, else a point in C flows.
-   Flow priority: a point in C flows, else a point in D jumps. Otherwise the
-   solution ends with ``STATE_NOT_IN_C_UNION_D``.
+   Flow priority: a point in C flows, else a point in D jumps. Random
+   priority (HyEQ's third rule): at a point in C ∩ D a fair coin drawn from
+   ``rng`` chooses, and a flow chosen there continues under the flow-priority
+   rule. Otherwise the solution ends with ``STATE_NOT_IN_C_UNION_D``.
 R3 *Jumps* add two samples at the same ``t`` (before, at ``j``; after, at
    ``j + 1``). The value is classified by R1 at once, so an immediate second
    jump is never missed.
 R4 *Flows* watch only the stop conditions whose start is off the stop side:
-   leaving C, and, under jump priority, entering D (the start is not in D by
-   R2). So the restart instant never re-triggers a jump. A flow that starts
-   outside C, within ``boundary_tol``, leaves C when the margin drops below
-   its value at the start: at once if it moves outward, else at the crossing.
-R5 *Location.* A stop found at the end of a solver step is located inside the
-   step by :func:`hybrid._locate.locate` to ``event_tol`` in time, and the state
-   returned is on the stop side of the guard. Two crossings inside one step
-   are not seen; ``max_step`` bounds the step.
+   leaving C, and, under jump (or random) priority, entering D (the start is
+   not in D by R2). So the restart instant never re-triggers a jump. A flow
+   that starts outside C, within ``boundary_tol``, leaves C when the margin
+   drops below its value at the start: at once if it moves outward, else at
+   the crossing.
+R5 *Location.* Every solver step is searched for the earliest stop as
+   :mod:`hybrid._locate` describes (check points and a sign change of each
+   inequality component, so a bounded D that a long step passes through is
+   found), and located to ``event_tol`` in the offset from the step's start.
+   A flow that entered D ends at the first point in D. A flow that left C has
+   two candidates, the last point of C and the first point outside it: the
+   solution jumps from the first of them that is in D (the last point of C
+   when C and D share the exit boundary, as in ``C = [0, 2], D = [1, 2]``),
+   and otherwise ends with ``STATE_NOT_IN_C_UNION_D`` at the point outside C.
 R6 *Zeno.* More than ``zeno.max_jumps`` consecutive jumps each preceded by a
-   flow shorter than ``zeno.min_flow`` (relative to ``max(1, |t|)``) end the
-   solution with ``ZENO_SUSPECTED``.
+   flow no longer than ``zeno.min_flow * max(1, |t|)`` or ten event
+   tolerances end the solution with ``ZENO_SUSPECTED``.
 R7 *Horizons.* The arc is the solution restricted to ``t_span x j_span``: it
    flows until ``t_end`` and jumps while ``j < j_end`` (jumps at ``t_end``
    included); a jump due at ``j_end`` ends it with ``J_REACHED_END_OF_JSPAN``.
+R8 *Causes.* A state that becomes NaN or infinite ends the solution with
+   ``STATE_IS_NAN``/``STATE_IS_INFINITE``. When the ODE solver fails, the
+   failed step is run again with the flow map watched: a NaN or inf it returns
+   gives those causes (with the time and state in ``HybridArc.message``), and
+   a state that grows faster than the float grid of ``t`` can resolve (finite
+   escape, as ``x' = x^2``) gives ``STATE_IS_INFINITE``; any other failure is
+   ``SOLVER_FAILED`` with the solver's message.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 from scipy.integrate import OdeSolver
-from scipy.integrate._ivp.ivp import METHODS
-from scipy.integrate._ivp.rk import RkDenseOutput
 
 from hybrid._arc import FlowPiece, HybridArc
 from hybrid._layout import as_index
-from hybrid._locate import Guard, locate
-from hybrid._signature import as_ode_rhs
+from hybrid._locate import Stop, Watch, first_stop
+from hybrid._options import Settings, ZenoGuard, check_options, check_spans
+from hybrid._sets import HybridSet, SetValueError
+from hybrid._signature import as_ode_rhs, as_xtj
+from hybrid._steppers import ClosedFormStepper, Held, ODEStepper
 from hybrid._system import HybridSystem
 from hybrid._termination import TerminationCause
 
 __all__ = ["ZenoGuard", "simulate"]
-
-
-@dataclass(frozen=True)
-class ZenoGuard:
-    """When to suspect Zeno behaviour (rule R6 of the restart protocol).
-
-    Parameters
-    ----------
-    max_jumps
-        Consecutive jumps without time advancing that are tolerated.
-    min_flow
-        A flow shorter than ``min_flow * max(1, |t|)`` does not advance time.
-    """
-
-    max_jumps: int = 100
-    min_flow: float = 1e-12
-
-    def __post_init__(self) -> None:
-        if not (isinstance(self.max_jumps, int) and self.max_jumps >= 1):
-            raise ValueError(f"`max_jumps` must be an integer >= 1, got {self.max_jumps!r}")
-        if not self.min_flow >= 0:
-            raise ValueError(f"`min_flow` must be >= 0, got {self.min_flow!r}")
-
-
-# -- flow steppers -------------------------------------------------------------
-class _Held:
-    """A flow's state split into the continuous components ``y = x[index]``, which the
-    solver integrates, and the discrete ones, held at their values in ``x``."""
-
-    __slots__ = ("index", "x")
-
-    def __init__(self, index: slice | np.ndarray, x: np.ndarray) -> None:
-        self.index, self.x = index, x
-
-    def state(self, y: np.ndarray) -> np.ndarray:
-        """The full state with continuous part ``y``."""
-        x = self.x.copy()
-        x[self.index] = y
-        return x
-
-
-class _ODEStepper:
-    """One flow interval, its continuous components integrated by a scipy ``OdeSolver``.
-
-    ``rate(t, y)`` is the flow map of the continuous components; ``held`` puts
-    them back into the state (``None`` when every component is continuous).
-    """
-
-    def __init__(self, rate, held, t, x, t_end, method, rtol, atol, max_step, first_step):
-        kwargs = {"rtol": rtol, "atol": atol, "max_step": max_step}
-        if first_step is not None:
-            kwargs["first_step"] = min(first_step, t_end - t)
-        self.held = held
-        y0 = x if held is None else x[held.index]
-        self.solver = method(rate, t, y0, t_end, **kwargs)
-        self._x = (t, x)  # the full state, built once per step
-
-    @property
-    def t(self) -> float:
-        return self.solver.t
-
-    @property
-    def x(self) -> np.ndarray:
-        if self.held is None:
-            return self.solver.y
-        t, x = self._x
-        if t != self.solver.t:
-            x = self.held.state(self.solver.y)
-            self._x = (self.solver.t, x)
-        return x
-
-    @property
-    def step_size(self) -> float | None:
-        return self.solver.step_size
-
-    def step(self) -> str | None:
-        """Advance one step; return the solver's message on failure."""
-        message = self.solver.step()
-        return message if self.solver.status == "failed" else None
-
-    def interpolant(self) -> Callable[[float], np.ndarray]:
-        dense = self.solver.dense_output()
-        if isinstance(dense, RkDenseOutput) and dense.Q.ndim == 2:
-            dense = _ScalarRkInterpolant(dense)
-        held = self.held
-        return dense if held is None else (lambda t: held.state(dense(t)))
-
-
-class _ScalarRkInterpolant:
-    """scipy's ``RkDenseOutput`` evaluated at one time without its array set-up.
-
-    ``x(t) = y_old + h Q [s, s^2, ..., s^k]`` with ``s = (t - t_old) / h``: the
-    same polynomial, several times faster for the scalar times event location
-    asks for (it is called a few times per jump).
-    """
-
-    __slots__ = ("h", "powers", "q", "t_old", "y_old")
-
-    def __init__(self, dense: RkDenseOutput) -> None:
-        self.t_old, self.h, self.y_old = dense.t_old, dense.h, dense.y_old
-        self.q = dense.Q
-        self.powers = np.empty(dense.Q.shape[1])
-
-    def __call__(self, t: float) -> np.ndarray:
-        s = (t - self.t_old) / self.h
-        p = self.powers
-        p[0] = s
-        for k in range(1, p.shape[0]):
-            p[k] = p[k - 1] * s
-        return self.y_old + self.h * (self.q @ p)
-
-
-class _ClosedFormStepper:
-    """One flow interval advanced by the system's closed-form flow ``phi(x, t, j, dt)``."""
-
-    def __init__(self, phi, t, x, j, t_end, max_step):
-        self.phi, self.j, self.t_end, self.max_step = phi, j, t_end, max_step
-        self.t, self.x = t, x
-        self.t_old, self.x_old = t, x
-        self.step_size = None
-
-    def step(self) -> None:
-        h = min(self.max_step, self.t_end - self.t)
-        self.t_old, self.x_old = self.t, self.x
-        self.t = self.t_end if h == self.t_end - self.t else self.t + h
-        self.x = np.asarray(self.phi(self.x_old, self.t_old, self.j, self.t - self.t_old), float)
-        self.step_size = self.t - self.t_old
-        return None
-
-    def interpolant(self) -> Callable[[float], np.ndarray]:
-        phi, x0, t0, j = self.phi, self.x_old, self.t_old, self.j
-        return lambda s: np.asarray(phi(x0, t0, j, s - t0), dtype=float)
-
-
-# -- validation ----------------------------------------------------------------
-@dataclass(frozen=True)
-class _Settings:
-    """The validated options of one :func:`simulate` call."""
-
-    method: type[OdeSolver]
-    priority: str
-    rtol: float
-    atol: float
-    max_step: float
-    event_tol: float
-    boundary_tol: float
-    zeno: ZenoGuard
-    dense_output: bool
-    progress: bool
-
-
-def _check_options(
-    priority, method, rtol, atol, max_step, event_tol, boundary_tol, zeno, dense_output, progress
-) -> _Settings:
-    if priority not in ("jump", "flow"):
-        raise ValueError(f"`priority` must be 'jump' or 'flow', got {priority!r}")
-    if isinstance(method, str):
-        if method not in METHODS:
-            raise ValueError(
-                f"`method` must be one of {sorted(METHODS)} or an OdeSolver "
-                f"subclass, got {method!r}"
-            )
-        method = METHODS[method]
-    elif not (isinstance(method, type) and issubclass(method, OdeSolver)):
-        raise ValueError(f"`method` must be a method name or an OdeSolver subclass, got {method!r}")
-    for name, value, low in (
-        ("rtol", rtol, 0.0),
-        ("max_step", max_step, 0.0),
-        ("event_tol", event_tol, 0.0),
-    ):
-        if not value > low:
-            raise ValueError(f"`{name}` must be > {low:g}, got {value!r}")
-    for name, value in (("atol", atol), ("boundary_tol", boundary_tol)):
-        if not value >= 0:
-            raise ValueError(f"`{name}` must be >= 0, got {value!r}")
-    if not isinstance(zeno, ZenoGuard):
-        raise TypeError(f"`zeno` must be a ZenoGuard, got {zeno!r}")
-    return _Settings(
-        method,
-        priority,
-        rtol,
-        atol,
-        max_step,
-        event_tol,
-        boundary_tol,
-        zeno,
-        bool(dense_output),
-        bool(progress),
-    )
-
-
-def _check_spans(x0, t_span, j_span):
-    x0 = np.array(x0, dtype=float)
-    if x0.ndim != 1:
-        raise ValueError(f"`x0` must be 1-dimensional, got shape {x0.shape}")
-    if not np.all(np.isfinite(x0)):
-        raise ValueError(f"All components of the initial state `x0` must be finite, got {x0}")
-    try:
-        t0, t_end = (float(v) for v in t_span)
-    except (TypeError, ValueError):
-        raise ValueError(f"`t_span` must be a pair (t0, t_end), got {t_span!r}") from None
-    if not (math.isfinite(t0) and math.isfinite(t_end) and t_end >= t0):
-        raise ValueError(f"`t_span` must be finite with t_end >= t0, got {tuple(t_span)!r}")
-    js = (0, j_span) if np.ndim(j_span) == 0 else tuple(j_span)
-    if len(js) != 2 or not all(isinstance(v, (int, np.integer)) for v in js):
-        raise ValueError(f"`j_span` must be an integer j_end or a pair of integers, got {j_span!r}")
-    j0, j_end = int(js[0]), int(js[1])
-    if not 0 <= j0 <= j_end:
-        raise ValueError(f"`j_span` must satisfy 0 <= j0 <= j_end, got {j_span!r}")
-    return x0, t0, t_end, j0, j_end
 
 
 def _discrete_indices(system: HybridSystem, n: int) -> set[int]:
@@ -298,19 +102,60 @@ def _non_finite_cause(x: np.ndarray) -> TerminationCause | None:
     return TerminationCause.STATE_IS_INFINITE
 
 
-# -- the solver ----------------------------------------------------------------
+class _Named:
+    """A flow or jump set whose evaluation errors name its role in the system."""
+
+    __slots__ = ("role", "set")
+
+    def __init__(self, s: HybridSet, role: str) -> None:
+        self.set, self.role = s, role
+
+    def contains(self, x, t, j) -> bool:
+        try:
+            return self.set.contains(x, t, j)
+        except SetValueError as error:
+            raise error.naming(self.role) from None
+
+    def margin(self, x, t, j) -> float:
+        try:
+            return self.set.margin(x, t, j)
+        except SetValueError as error:
+            raise error.naming(self.role) from None
+
+    def components(self, x, t, j) -> np.ndarray | None:
+        try:
+            return self.set.components(x, t, j)
+        except SetValueError as error:
+            raise error.naming(self.role) from None
+
+
+# why a flow ended, besides a TerminationCause
 _LEFT_C, _ENTERED_D, _T_END = "left C", "entered D", "t_end"
+
+
+class _FlowEnd:
+    """Where and why a flow ended: ``(t, x)`` the point handed on (``x`` is ``None`` when
+    the flow's last point is already recorded); for a flow that left C, ``(t_in,
+    x_in)`` is the last point of C."""
+
+    __slots__ = ("t", "t_in", "why", "x", "x_in")
+
+    def __init__(self, why, t, x, t_in=None, x_in=None) -> None:
+        self.why, self.t, self.x, self.t_in, self.x_in = why, t, x, t_in, x_in
 
 
 class _Run:
     """The state of one call of :func:`simulate`; owns the recorded samples."""
 
-    def __init__(self, system: HybridSystem, n: int, settings: _Settings) -> None:
+    def __init__(self, system: HybridSystem, n: int, settings: Settings) -> None:
         self.system, self.n, self.opts = system, n, settings
+        self.C = _Named(system.flow_set, "flow_set")
+        self.D = _Named(system.jump_set, "jump_set")
         self.ode_rhs = as_ode_rhs(system.flow_map, "flow_map")
         discrete = _discrete_indices(system, n)
         # the components the ODE solver integrates (None: all of them)
         self.continuous = as_index([i for i in range(n) if i not in discrete]) if discrete else None
+        self.jac = self._jacobian(settings.jac, n)
         self.ts: list[float] = []
         self.js: list[int] = []
         self.xs: list[np.ndarray] = []
@@ -318,16 +163,38 @@ class _Run:
         self.first_step: float | None = None
         self.message = ""
 
+    # -- set-up ----------------------------------------------------------------
+    def _jacobian(self, jac, n):
+        """``jac`` as a maker of the solver's ``jac`` at jump count ``j`` (or ``None``),
+        restricted to the continuous components."""
+        if jac is None:
+            return None
+        index = self.continuous
+        if not callable(jac):
+            if jac.shape != (n, n):
+                raise ValueError(f"`jac` must have shape ({n}, {n}), got {jac.shape}")
+            constant = jac if index is None else jac[np.ix_(_as_array(index, n), _as_array(index, n))]
+            return lambda x, j: constant
+        fn = as_xtj(jac, "jac")
+        if index is None:
+            return lambda x, j: lambda t, y: fn(y, t, j)
+        rows = _as_array(index, n)
+
+        def restricted(x, j):
+            held = Held(index, x.copy())
+            return lambda t, y: np.asarray(fn(held.state(y), t, j), dtype=float)[np.ix_(rows, rows)]
+
+        return restricted
+
     def record(self, t: float, j: int, x: np.ndarray) -> None:
         self.ts.append(t)
         self.js.append(j)
         self.xs.append(np.array(x, dtype=float))
 
     def starts_in_c(self, x, t, j) -> bool:
-        C = self.system.flow_set
-        if C.has_margin:
-            return C.margin(x, t, j) >= -self.opts.boundary_tol
-        return C.contains(x, t, j)
+        if self.system.flow_set.has_margin:
+            return self.C.margin(x, t, j) >= -self.opts.boundary_tol
+        return self.C.contains(x, t, j)
 
     def continuous_rate(self, x, j, held):
         """The flow map of the continuous components, as the solver's ``(t, y) -> y'``,
@@ -371,131 +238,138 @@ class _Run:
                     f"continuous components {rate[self.continuous]}; they must agree"
                 )
 
-    def guards(self, t: float, j: int, x: np.ndarray) -> list[tuple[str, Guard]]:
-        """The stop conditions of a flow from ``(t, j, x)`` (rule R4)."""
-        C, D = self.system.flow_set, self.system.jump_set
-        guards = []
-        if self.opts.priority == "jump" and not D.is_nowhere:
-            value = (lambda x, t: D.margin(x, t, j)) if D.has_margin else None
-            guards.append((_ENTERED_D, Guard(lambda x, t: D.contains(x, t, j), value)))
-        if C.is_everywhere:
-            return guards
-        if C.has_margin:
+    def watches(self, t: float, j: int, x: np.ndarray, flow_only: bool):
+        """The stop conditions of a flow from ``(t, j, x)`` (rule R4), each with why it
+        stops the flow: entering D first (unless the flow runs under the flow-priority
+        rule), then leaving C."""
+        C, D = self.C, self.D
+        watches: list[tuple[str, Watch]] = []
+        if not flow_only and not self.system.jump_set.is_nowhere:
+            value = (lambda x, t: D.margin(x, t, j)) if self.system.jump_set.has_margin else None
+            entered = Watch(
+                lambda x, t: D.contains(x, t, j), value, lambda x, t: D.components(x, t, j)
+            )
+            watches.append((_ENTERED_D, entered))
+        flow_set = self.system.flow_set
+        if flow_set.is_everywhere:
+            return watches
+        components = lambda x, t: C.components(x, t, j)  # noqa: E731
+        if flow_set.has_margin:
             # a start accepted within boundary_tol outside C leaves C when the margin
             # drops below its starting value, so the start itself is not a stop
             floor = min(0.0, C.margin(x, t, j))
-            guards.append(
-                (
-                    _LEFT_C,
-                    Guard(
-                        lambda x, t: C.margin(x, t, j) < floor,
-                        lambda x, t: floor - C.margin(x, t, j),
-                    ),
-                )
+            left = Watch(
+                lambda x, t: C.margin(x, t, j) < floor,
+                lambda x, t: floor - C.margin(x, t, j),
+                components,
             )
         else:
-            guards.append((_LEFT_C, Guard(lambda x, t: not C.contains(x, t, j))))
-        return guards
+            left = Watch(lambda x, t: not C.contains(x, t, j), None, components)
+        watches.append((_LEFT_C, left))
+        return watches
 
-    def first_stop(self, hits, interpolant, t_prev, t_new) -> tuple[float, np.ndarray, str]:
-        """The earliest of the stops seen at the end of a step (rule R5).
+    # -- flows -----------------------------------------------------------------
+    def stepper(self, t, j, x, t_end):
+        system, opts = self.system, self.opts
+        max_step = opts.solver_options["max_step"]
+        if system.flow_solution is not None:
+            return ClosedFormStepper(system.flow_solution, t, x, j, t_end, max_step)
+        if self.continuous is not None and x[self.continuous].size == 0:
+            return ClosedFormStepper(_at_rest, t, x, j, t_end, max_step)
+        held = None if self.continuous is None else Held(self.continuous, x.copy())
+        options = dict(opts.solver_options)
+        if self.jac is not None:
+            options["jac"] = self.jac(x, j)
+        return ODEStepper(
+            self.continuous_rate(x, j, held), held, t, x, t_end, opts.method, options,
+            self.first_step,
+        )  # fmt: skip
 
-        The first is located on ``[t_prev, t_new]``. A further one that holds at
-        ``t_first`` but not ``2 event_tol`` before it is simultaneous (within the
-        tolerance) and the first is kept; one that held earlier still is
-        located on ``[t_prev, t_first]``.
-        """
-        tol = self.opts.event_tol
-        (why, guard), *others = hits
-        t_stop, x_stop = locate(guard, interpolant, t_prev, t_new, tol)
-        for other_why, other in others:
-            if not other.stop(x_stop, t_stop):
-                continue
-            probe = max(t_prev, t_stop - 2.0 * tol)
-            if not other.stop(interpolant(probe), probe):
-                continue
-            t_other, x_other = locate(other, interpolant, t_prev, probe, tol)
-            if t_other < t_stop:
-                t_stop, x_stop, why = t_other, x_other, other_why
-        return t_stop, x_stop, why
-
-    def flow(self, t, j, x, t_end, bar) -> tuple[float, np.ndarray, str | TerminationCause]:
+    def flow(self, t, j, x, t_end, flow_only, bar) -> _FlowEnd:
         """Flow from ``(t, j, x)`` until a stop condition or ``t_end`` (rules R4, R5).
 
-        Returns the end point and why the flow ended: a stop condition, ``t_end``,
-        or the cause that ends the whole solution (a failure, a NaN or inf).
+        Records the samples of the flow except its last point, which the caller
+        records once it knows which of a located bracket's ends the solution goes on
+        from; a TerminationCause in ``why`` ends the whole solution.
         """
-        system = self.system
-        if system.flow_solution is not None:
-            stepper = _ClosedFormStepper(system.flow_solution, t, x, j, t_end, self.opts.max_step)
-        elif self.continuous is not None and x[self.continuous].size == 0:
-            stepper = _ClosedFormStepper(_at_rest, t, x, j, t_end, self.opts.max_step)
-        else:
-            held = None if self.continuous is None else _Held(self.continuous, x.copy())
-            stepper = _ODEStepper(
-                self.continuous_rate(x, j, held),
-                held,
-                t,
-                x,
-                t_end,
-                self.opts.method,
-                self.opts.rtol,
-                self.opts.atol,
-                self.opts.max_step,
-                self.first_step,
-            )
-        guards = self.guards(t, j, x)
+        stepper = self.stepper(t, j, x, t_end)
+        pairs = self.watches(t, j, x, flow_only)
+        reasons, watches = [why for why, _ in pairs], [w for _, w in pairs]
+        opts = self.opts
+        components = [w.components(x, t) for w in watches]
         while stepper.t < t_end:
-            t_prev = stepper.t
+            t_prev, x_prev = stepper.t, stepper.x
             failure = stepper.step()
             if failure is not None:
-                self.message = failure
-                rate = np.asarray(system.f(stepper.x, stepper.t, j), dtype=float)
-                cause = _non_finite_cause(rate)  # the solver choked on a NaN/inf rate
-                if cause is not None:
-                    self.message = f"the flow map returned {rate} at t={stepper.t}"
-                    return stepper.t, stepper.x, cause
-                return stepper.t, stepper.x, TerminationCause.SOLVER_FAILED
+                return self.failed(failure, stepper, t_prev, x_prev, j)
             t_new, x_new = stepper.t, stepper.x
             cause = _non_finite_cause(x_new)
             if cause is not None:
-                self.record(t_new, j, x_new)
-                return t_new, x_new, cause
+                return _FlowEnd(cause, t_new, x_new)
             if stepper.step_size:
                 self.first_step = stepper.step_size
-            hits = [(why, g) for why, g in guards if g.stop(x_new, t_new)]
-            interpolant = stepper.interpolant() if hits or self.opts.dense_output else None
-            if hits:
-                t_new, x_new, why = self.first_stop(hits, interpolant, t_prev, t_new)
-            if self.opts.dense_output:
-                self.pieces.append(FlowPiece(j, t_prev, t_new, interpolant))
-            self.record(t_new, j, x_new)
+            stop: Stop | None = None
+            if watches or opts.dense_output:
+                interpolant, h = stepper.interpolant()
+            if watches:
+                ends = [w.components(x_new, t_new) for w in watches]
+                stop = first_stop(
+                    watches, interpolant, t_prev, h, x_prev, x_new, components, ends,
+                    opts.checks, opts.event_tol,
+                )  # fmt: skip
+                components = ends
+            t_last = t_new if stop is None else t_prev + stop.b
+            if opts.dense_output:
+                self.pieces.append(FlowPiece(j, t_prev, t_last, _absolute(interpolant, t_prev)))
             if bar is not None:
-                bar.update(t_new - t_prev)
-            if hits:
-                return t_new, x_new, why
-        return stepper.t, stepper.x, _T_END
+                bar.update(t_last - t_prev)
+            if stop is not None:
+                return _FlowEnd(reasons[stop.index], t_last, stop.xb, t_prev + stop.a, stop.xa)
+            if stepper.t < t_end:
+                self.record(t_new, j, x_new)
+        return _FlowEnd(_T_END, stepper.t, stepper.x)
 
+    def failed(self, failure, stepper, t_prev, x_prev, j) -> _FlowEnd:
+        """The cause of a failed solver step (rule R8)."""
+        self.message = failure
+        if isinstance(stepper, ClosedFormStepper):
+            return _FlowEnd(TerminationCause.SOLVER_FAILED, t_prev, None)
+        bad = _watched_failure(self, t_prev, x_prev, j)
+        if bad is not None:
+            t_bad, x_bad, rate = bad
+            self.message = f"the flow map returned {rate} at t={t_bad} (x={x_bad.tolist()})"
+            cause = _non_finite_cause(rate) or TerminationCause.STATE_IS_INFINITE
+            return _FlowEnd(cause, t_prev, None)
+        rate = np.asarray(self.system.f(x_prev, t_prev, j), dtype=float)
+        scale = float(np.max(np.abs(x_prev)) / max(np.max(np.abs(rate)), 1e-300))
+        if scale <= 1e3 * np.spacing(max(1.0, abs(t_prev))):
+            self.message = (
+                f"finite escape time: |x| = {np.max(np.abs(x_prev)):.3g} at t={t_prev} grows "
+                f"by itself within {scale:.3g}, below the float resolution of t ({failure})"
+            )
+            return _FlowEnd(TerminationCause.STATE_IS_INFINITE, t_prev, None)
+        return _FlowEnd(TerminationCause.SOLVER_FAILED, t_prev, None)
+
+    # -- the solution ------------------------------------------------------------
     def run(self, x0, t0, t_end, j0, j_end) -> HybridArc:
-        system, n = self.system, self.n
-        C, D = system.flow_set, system.jump_set
+        opts, n = self.opts, self.n
+        C, D, g = self.C, self.D, self.system.g
         t, j, x = t0, j0, x0
         self.record(t, j, x)
         in_c, in_d = self.starts_in_c(x, t, j), D.contains(x, t, j)
         self.check_maps(x, t, j, in_c, in_d)
         instant_jumps, last_flow = 0, math.inf
-        bar = _progress_bar(t0, t_end) if self.opts.progress else None
+        bar = _progress_bar(t0, t_end) if opts.progress else None
         try:
             while True:
-                jump = in_d if self.opts.priority == "jump" else (in_d and not in_c)
+                jump, flow_only = self.decide(in_c, in_d)
                 if jump:
                     if j >= j_end:
                         return self.arc(TerminationCause.J_REACHED_END_OF_JSPAN)
-                    short = last_flow <= self.opts.zeno.min_flow * max(1.0, abs(t))
-                    instant_jumps = instant_jumps + 1 if short else 1
-                    if instant_jumps > self.opts.zeno.max_jumps:
+                    instant_jumps = instant_jumps + 1 if self.is_instant(last_flow, t) else 1
+                    if instant_jumps > opts.zeno.max_jumps:
                         return self.arc(TerminationCause.ZENO_SUSPECTED)
-                    x = _checked(system.g(x, t, j), n, "jump_map")
+                    x = _checked(g(x, t, j), n, "jump_map")
                     j += 1
                     self.record(t, j, x)
                     last_flow = 0.0
@@ -509,19 +383,45 @@ class _Run:
                 if t >= t_end:
                     return self.arc(TerminationCause.T_REACHED_END_OF_TSPAN)
                 t_start = t
-                t, x, why = self.flow(t, j, x, t_end, bar)
-                last_flow = t - t_start
-                if isinstance(why, TerminationCause):
-                    return self.arc(why)
-                if why == _T_END:
-                    in_c, in_d = True, D.contains(x, t, j)
-                elif why == _LEFT_C:
-                    in_c, in_d = False, D.contains(x, t, j)
-                else:  # entered D
+                end = self.flow(t, j, x, t_end, flow_only, bar)
+                if isinstance(end.why, TerminationCause):
+                    if end.x is not None:
+                        self.record(end.t, j, end.x)
+                    return self.arc(end.why)
+                t, x = end.t, end.x
+                if end.why == _LEFT_C:
+                    # R5: jump from the last point of C if it is in D, else from the
+                    # first point outside C if that is, else end outside C
+                    in_c, in_d = False, D.contains(end.x_in, end.t_in, j)
+                    if in_d:
+                        t, x = end.t_in, end.x_in
+                    else:
+                        in_d = D.contains(x, t, j)
+                elif end.why == _ENTERED_D:
                     in_c, in_d = C.contains(x, t, j), True
+                else:  # t_end
+                    in_c, in_d = True, D.contains(x, t, j)
+                self.record(t, j, x)
+                last_flow = t - t_start
         finally:
             if bar is not None:
                 bar.close()
+
+    def decide(self, in_c: bool, in_d: bool) -> tuple[bool, bool]:
+        """Rule R2: whether to jump, and whether a flow runs under the flow-priority rule."""
+        priority = self.opts.priority
+        if priority == "jump":
+            return in_d, False
+        if priority == "flow" or not (in_c and in_d):
+            return in_d and not in_c, priority == "flow"
+        jump = bool(self.opts.rng.random() < 0.5)
+        return jump, not jump
+
+    def is_instant(self, last_flow: float, t: float) -> bool:
+        """Rule R6: whether the flow before a jump did not advance time."""
+        zeno = self.opts.zeno
+        tol = max(self.opts.event_tol, 4.0 * np.spacing(abs(t)))
+        return last_flow <= max(zeno.min_flow * max(1.0, abs(t)), 10.0 * tol)
 
     def arc(self, cause: TerminationCause) -> HybridArc:
         return HybridArc(
@@ -533,6 +433,40 @@ class _Run:
             state_names=self.system.state_names or (),
             pieces=tuple(self.pieces),
         )
+
+
+def _as_array(index: slice | np.ndarray, n: int) -> np.ndarray:
+    return np.arange(n)[index]
+
+
+def _absolute(interpolant, t0: float):
+    """An interpolant of the offset from ``t0`` as a function of the absolute time."""
+    return lambda t: interpolant(t - t0)
+
+
+def _watched_failure(run: _Run, t: float, x: np.ndarray, j: int, max_steps: int = 100):
+    """Run the flow from ``(t, x)`` again with its rate watched; return the first
+    non-finite rate as ``(t, x, rate)``, or ``None`` when every rate was finite."""
+    seen: list[tuple[float, np.ndarray, np.ndarray]] = []
+    held = None if run.continuous is None else Held(run.continuous, x.copy())
+    rate = run.continuous_rate(x, j, held)
+
+    def watched(s, y):
+        out = np.asarray(rate(s, y), dtype=float)
+        if not seen and not np.all(np.isfinite(out)):
+            seen.append((float(s), np.array(y, dtype=float), out))
+        return out
+
+    y0 = x if held is None else x[held.index]
+    with np.errstate(all="ignore"):
+        try:
+            solver = run.opts.method(watched, t, y0, math.inf, **run.opts.solver_options)
+            for _ in range(max_steps):
+                if seen or solver.step() is not None or solver.status == "failed":
+                    break
+        except (ValueError, ArithmeticError):  # the solver's own set-up choked on it
+            pass
+    return seen[0] if seen else None
 
 
 def _progress_bar(t0: float, t_end: float):
@@ -552,11 +486,14 @@ def simulate(
     rtol: float = 1e-6,
     atol: float = 1e-9,
     max_step: float = math.inf,
+    jac: Any = None,
     event_tol: float = 1e-12,
     boundary_tol: float = 1e-10,
+    checks: int = 3,
     zeno: ZenoGuard = ZenoGuard(),
-    dense_output: bool = False,
+    dense_output: bool = True,
     progress: bool = False,
+    rng: np.random.Generator | int | None = None,
 ) -> HybridArc:
     """Simulate a hybrid system from ``x0`` over ``t_span x j_span``.
 
@@ -572,23 +509,39 @@ def simulate(
         ``j_end``, or ``(j0, j_end)``: the jump counter starts at ``j0`` and no
         jump beyond ``j_end`` is taken.
     priority
-        ``"jump"`` (a state in C ∩ D jumps) or ``"flow"`` (it flows while it can).
+        ``"jump"`` (a state in C ∩ D jumps), ``"flow"`` (it flows while it can)
+        or ``"random"`` (a fair coin from ``rng`` decides; HyEQ's rule 3).
     method, rtol, atol, max_step
         The scipy ``OdeSolver`` and its settings, used for every flow (unless the
         system has a ``flow_solution``; then only ``max_step`` applies, as the
         length of the steps on which the sets are checked).
+    jac
+        The flow map's Jacobian for the implicit methods (``"Radau"``, ``"BDF"``,
+        ``"LSODA"``): a constant ``(n, n)`` matrix or a function of ``x``,
+        ``(x, t)`` or ``(x, t, j)`` returning one; restricted to the continuous
+        components when the system has ``discrete_states``.
     event_tol
-        Time tolerance to which jumps and exits from C are located.
+        Tolerance, in time, to which jumps and exits from C are located (in the
+        offset from the solver step's start, so the state is located as finely
+        at ``t = 1.7e9`` as at ``t = 0``). Must be finite and shorter than the
+        span.
     boundary_tol
         How far (in the flow set's margin) outside C a jump may land and still
         flow (rule R1 of the restart protocol in this module's docstring).
+    checks
+        Interior points of every solver step at which the sets are tested, in
+        addition to the step's ends and the sign changes of their inequality
+        components (:mod:`hybrid._locate` states the guarantee).
     zeno
         When to end a run of jumps without time advancing (``ZENO_SUSPECTED``).
     dense_output
-        Keep the solver's interpolant of every step, for
-        :meth:`HybridArc.interpolate`.
+        Keep the solver's interpolant of every step, for :meth:`HybridArc.interpolate`
+        and the plots (``False`` keeps only the solver's steps, which are sparse:
+        about two samples per flow for a constant-rate or parabolic flow).
     progress
         Show a progress bar over ``t``.
+    rng
+        The random generator (or its seed) of ``priority="random"``; default seed 0.
 
     Returns
     -------
@@ -599,7 +552,8 @@ def simulate(
     ------
     ValueError, TypeError
         For invalid arguments, before any integration; for a map returning an
-        array of the wrong shape.
+        array of the wrong shape, or a set returning something that is not a
+        membership value (naming ``flow_set`` or ``jump_set``).
 
     Examples
     --------
@@ -616,17 +570,20 @@ def simulate(
     """
     if not isinstance(system, HybridSystem):
         raise TypeError(f"`system` must be a HybridSystem, got {type(system).__name__}")
-    settings = _check_options(
-        priority,
-        method,
-        rtol,
-        atol,
-        max_step,
-        event_tol,
-        boundary_tol,
-        zeno,
-        dense_output,
-        progress,
+    settings = check_options(
+        priority=priority,
+        method=method,
+        rtol=rtol,
+        atol=atol,
+        max_step=max_step,
+        jac=jac,
+        event_tol=event_tol,
+        boundary_tol=boundary_tol,
+        checks=checks,
+        zeno=zeno,
+        dense_output=dense_output,
+        progress=progress,
+        rng=rng,
     )
-    x0, t0, t_end, j0, j_end = _check_spans(x0, t_span, j_span)
+    x0, t0, t_end, j0, j_end = check_spans(x0, t_span, j_span, settings.event_tol)
     return _Run(system, x0.shape[0], settings).run(x0, t0, t_end, j0, j_end)

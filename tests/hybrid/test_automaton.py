@@ -102,12 +102,13 @@ def _counted_chain(second_guard):
 
 def test_an_indicator_guard_elsewhere_leaves_the_other_guards_root_found():
     """Without a margin of its own, an Indicator edge must not turn the location of a
-    linear guard (a secant step or two) into bisection to the event tolerance (~40)."""
+    linear guard (the step's check points, then a secant step or two) into bisection to
+    the event tolerance (~40 more)."""
     arc, calls = _counted_chain(Indicator(lambda x: x[0] >= 1.2))
     _, calls_without = _counted_chain(Inequalities(lambda x: x[0] - 1.2))
     np.testing.assert_allclose(arc.jump_times, [0.5, 1.2], atol=1e-9)
     assert calls == calls_without
-    assert calls < 20
+    assert calls < 30
 
 
 def test_time_dependent_flow_and_self_loop_repeat_the_mode():

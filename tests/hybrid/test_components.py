@@ -55,9 +55,10 @@ def test_rate_conversion_100hz_sensor_into_40hz_controller():
         0.025, name="controller", input="measured", output="command", first_sample=1e-6
     )
     loop = interconnect([sensor, controller], inputs={"sensor.u": RAMP})
-    arc = simulate(loop.system, loop.initial_state(), (0.0, 0.2), 1000)
+    # t_end just past the 20th sample, which a horizon of exactly 0.2 would leave to rounding
+    arc = simulate(loop.system, loop.initial_state(), (0.0, 0.2 + 1e-9), 1000)
     arcs = loop.split(arc)
-    assert arcs["sensor"].n_jumps == 21 and arcs["controller"].n_jumps == 8  # t_end included
+    assert arcs["sensor"].n_jumps == 21 and arcs["controller"].n_jumps == 8
     after = arcs["controller"].jump_indices + 1
     m = np.arange(8)
     np.testing.assert_allclose(arc.t[after], 0.025 * m + 1e-6, atol=1e-12)

@@ -75,7 +75,7 @@ def test_map_with_too_many_arguments_is_rejected():
 @pytest.mark.parametrize(
     ("kwargs", "match"),
     [
-        ({"priority": "jumps"}, "`priority` must be 'jump' or 'flow'"),
+        ({"priority": "jumps"}, "`priority` must be 'jump', 'flow' or 'random'"),
         ({"method": "Euler"}, "`method` must be one of"),
         ({"rtol": 0.0}, "`rtol` must be > 0"),
         ({"atol": -1.0}, "`atol` must be >= 0"),

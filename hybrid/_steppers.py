@@ -1,0 +1,162 @@
+"""One flow interval advanced step by step, with each step's interpolant in local time.
+
+An interpolant here is a function of the *offset* ``s = t - t_step`` from the
+start of the step, not of the absolute time: at large ``|t|`` (a Unix time,
+``t ~ 1.7e9``, where consecutive floats are ``2.4e-7`` apart) the state inside
+a step is still resolved to the event tolerance, although the time stamp of a
+located jump is rounded to the float grid of ``t``.
+
+The one place that reads scipy's solver internals is :func:`_rk_offset_interpolant`:
+the Runge-Kutta solvers' stage derivatives ``K`` and dense-output matrix ``P``
+(scipy 1.11-1.17; a test checks it against ``dense_output()`` on the installed
+scipy). Any other solver, or a scipy without these attributes, uses the public
+``dense_output()`` at ``t_step + s``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+from scipy.integrate import DOP853, LSODA, RK23, RK45, BDF, OdeSolver, Radau
+
+__all__ = ["METHODS", "ClosedFormStepper", "Held", "ODEStepper"]
+
+#: scipy's public solver classes by the names ``solve_ivp`` accepts.
+METHODS: dict[str, type[OdeSolver]] = {
+    "RK23": RK23,
+    "RK45": RK45,
+    "DOP853": DOP853,
+    "Radau": Radau,
+    "BDF": BDF,
+    "LSODA": LSODA,
+}
+
+Interpolant = Callable[[float], np.ndarray]
+
+
+class Held:
+    """A flow's state split into the continuous components ``y = x[index]``, which the
+    solver integrates, and the discrete ones, held at their values in ``x``."""
+
+    __slots__ = ("index", "x")
+
+    def __init__(self, index: slice | np.ndarray, x: np.ndarray) -> None:
+        self.index, self.x = index, x
+
+    def state(self, y: np.ndarray) -> np.ndarray:
+        """The full state with continuous part ``y``."""
+        x = self.x.copy()
+        x[self.index] = y
+        return x
+
+
+class _RkOffsetInterpolant:
+    """``y(s) = y_old + h Q [u, u^2, ..., u^k]`` with ``u = s / h``: a Runge-Kutta step's
+    dense output as a function of the offset ``s`` from the step's start, ``h`` the
+    step the solver took (not the rounded difference of its end times)."""
+
+    __slots__ = ("h", "powers", "q", "y_old")
+
+    def __init__(self, y_old: np.ndarray, h: float, q: np.ndarray) -> None:
+        self.y_old, self.h, self.q = y_old, h, q
+        self.powers = np.empty(q.shape[1])
+
+    def __call__(self, s: float) -> np.ndarray:
+        u = s / self.h
+        p = self.powers
+        p[0] = u
+        for k in range(1, p.shape[0]):
+            p[k] = p[k - 1] * u
+        return self.y_old + self.h * (self.q @ p)
+
+
+def _rk_offset_interpolant(solver: OdeSolver) -> Interpolant | None:
+    """The last step's interpolant in local time from a scipy Runge-Kutta solver's
+    internals, or ``None`` where they are not available."""
+    try:
+        k, p, h, y_old = solver.K, solver.P, solver.h_previous, solver.y_old
+    except AttributeError:
+        return None
+    if not (isinstance(k, np.ndarray) and isinstance(p, np.ndarray) and h):
+        return None
+    return _RkOffsetInterpolant(y_old, h, k.T.dot(p))
+
+
+class ODEStepper:
+    """One flow interval, its continuous components integrated by a scipy ``OdeSolver``.
+
+    ``rate(t, y)`` is the flow map of the continuous components; ``held`` puts
+    them back into the state (``None`` when every component is continuous);
+    ``options`` are the solver's keyword arguments (``rtol``, ``atol``,
+    ``max_step``, ``jac``, ...).
+    """
+
+    def __init__(self, rate, held, t, x, t_end, method, options, first_step):
+        kwargs = dict(options)
+        if first_step is not None:
+            kwargs["first_step"] = min(first_step, t_end - t)
+        self.held = held
+        y0 = x if held is None else x[held.index]
+        self.solver = method(rate, t, y0, t_end, **kwargs)
+        self.t_step = t  # where the last step started
+        self._x = (t, x)  # the full state, built once per step
+
+    @property
+    def t(self) -> float:
+        return self.solver.t
+
+    @property
+    def x(self) -> np.ndarray:
+        if self.held is None:
+            return self.solver.y
+        t, x = self._x
+        if t != self.solver.t:
+            x = self.held.state(self.solver.y)
+            self._x = (self.solver.t, x)
+        return x
+
+    @property
+    def step_size(self) -> float | None:
+        return self.solver.step_size
+
+    def step(self) -> str | None:
+        """Advance one step; return the solver's message on failure."""
+        self.t_step = self.solver.t
+        message = self.solver.step()
+        return message if self.solver.status == "failed" else None
+
+    def interpolant(self) -> tuple[Interpolant, float]:
+        """The last step's state as a function of the offset from its start, and the
+        step's length in that offset (the step the solver took)."""
+        dense = _rk_offset_interpolant(self.solver)
+        if dense is None:
+            absolute, t0 = self.solver.dense_output(), self.t_step
+            length = self.solver.t - t0
+            dense = lambda s: absolute(t0 + s)  # noqa: E731
+        else:
+            length = dense.h
+        held = self.held
+        return (dense if held is None else (lambda s: held.state(dense(s)))), length
+
+
+class ClosedFormStepper:
+    """One flow interval advanced by the system's closed-form flow ``phi(x, t, j, dt)``."""
+
+    def __init__(self, phi, t, x, j, t_end, max_step):
+        self.phi, self.j, self.t_end, self.max_step = phi, j, t_end, max_step
+        self.t, self.x = t, x
+        self.t_step, self.x_old = t, x
+        self.step_size = None
+
+    def step(self) -> None:
+        h = min(self.max_step, self.t_end - self.t)
+        self.t_step, self.x_old = self.t, self.x
+        self.t = self.t_end if h == self.t_end - self.t else self.t + h
+        self.x = np.asarray(self.phi(self.x_old, self.t_step, self.j, h), float)
+        self.step_size = h
+        return None
+
+    def interpolant(self) -> tuple[Interpolant, float]:
+        phi, x0, t0, j = self.phi, self.x_old, self.t_step, self.j
+        return (lambda s: np.asarray(phi(x0, t0, j, s), dtype=float)), self.step_size
