@@ -40,27 +40,50 @@ __all__ = ["Stop", "Watch", "first_stop", "locate"]
 _EPS = float(np.finfo(float).eps)
 
 Interpolant = Callable[[float], np.ndarray]
+#: ``test(x, t) -> (on the stop side, signed value or None, components or None)``
+Test = Callable[[np.ndarray, float], tuple[bool, float | None, np.ndarray | None]]
 
 
 class Watch:
     """A stop condition along a flow.
 
-    ``stop(x, t)`` says whether ``x`` is on the stop side; ``value(x, t)`` (when
-    given) is a continuous function positive on the stop side and negative on
-    the other, which guides the secant steps (without it :func:`locate`
-    bisects); ``components(x, t)`` (when given) returns the 1-D array of the
-    set's inequality components, whose sign changes are located one by one.
+    Give ``value(x, t)``, continuous, positive on the stop side and negative on
+    the other (the stop side is ``value >= 0``, or ``value > 0`` when ``strict``),
+    which guides the secant steps; or, for a set without one, ``stop(x, t)``
+    (then :func:`locate` bisects). ``components(x, t)`` (when given) returns the
+    1-D array of the set's inequality components, whose sign changes are
+    located one by one; ``value_of(c, x)`` (when given) is ``value`` computed from
+    those components, so a point costs one evaluation of the set instead of two.
     """
 
-    __slots__ = ("components", "stop", "value")
+    __slots__ = ("components", "stop", "strict", "value", "value_of")
 
     def __init__(
         self,
-        stop: Callable[[np.ndarray, float], bool],
+        *,
         value: Callable[[np.ndarray, float], float] | None = None,
-        components: Callable[[np.ndarray, float], np.ndarray] | None = None,
+        stop: Callable[[np.ndarray, float], bool] | None = None,
+        components: Callable[[np.ndarray, float], np.ndarray | None] | None = None,
+        value_of: Callable[[np.ndarray, np.ndarray], float] | None = None,
+        strict: bool = False,
     ) -> None:
-        self.stop, self.value, self.components = stop, value, components
+        if (value is None) == (stop is None):
+            raise ValueError("a Watch takes exactly one of `value` and `stop`")
+        self.value, self.stop, self.components = value, stop, components
+        self.value_of, self.strict = value_of, strict
+
+    def test(self, x: np.ndarray, t: float) -> tuple[bool, float | None, np.ndarray | None]:
+        """Whether ``x`` is on the stop side, the signed value, and the components
+        when they came with it."""
+        if self.value is None:
+            return self.stop(x, t), None, None
+        c = None
+        if self.value_of is not None:
+            c = self.components(x, t)
+            v = self.value_of(c, x)
+        else:
+            v = self.value(x, t)
+        return (v > 0.0 if self.strict else v >= 0.0), v, c
 
 
 class Stop:
@@ -74,8 +97,7 @@ class Stop:
 
 
 def locate(
-    stop: Callable[[np.ndarray, float], bool],
-    value: Callable[[np.ndarray, float], float] | None,
+    test: Test,
     interpolant: Interpolant,
     t0: float,
     a: float,
@@ -87,16 +109,14 @@ def locate(
     """Shrink ``[a, b]`` (offsets from ``t0``; ``a`` off the stop side, ``b`` on it)
     to width ``tol``; return ``(a, x(a), b, x(b))``.
 
-    Uses the Illinois variant of regula falsi on ``value`` where there is one,
-    each point kept a few ulps inside the bracket, and a bisection step after
-    two steps that did not halve the bracket, so the bracket at least halves
-    every three evaluations; without a value it bisects.
+    Uses the Illinois variant of regula falsi on the test's signed value where
+    there is one, each point kept a few ulps inside the bracket, and a bisection
+    step after two steps that did not halve the bracket, so the bracket at least
+    halves every three evaluations; without a value it bisects.
     """
     xa = interpolant(a) if xa is None else xa
     xb = interpolant(b) if xb is None else xb
-    fa = fb = None
-    if value is not None:
-        fa, fb = value(xa, t0 + a), value(xb, t0 + b)
+    fa, fb = test(xa, t0 + a)[1], test(xb, t0 + b)[1]
     tol = max(tol, 4.0 * _EPS * max(abs(a), abs(b)))
     nudge = min(0.5 * tol, 2.0 * _EPS * max(abs(a), abs(b)))
     side = 0  # which end was kept by the last step (Illinois halving)
@@ -111,8 +131,8 @@ def locate(
                 # short of the crossing is followed by one just past it
                 m = min(max(s, a + nudge), b - nudge)
         xm = interpolant(m)
-        fm = value(xm, t0 + m) if value is not None else None
-        if stop(xm, t0 + m):
+        holds, fm, _ = test(xm, t0 + m)
+        if holds:
             b, xb, fb = m, xm, fm
             if side == 1 and fa is not None:
                 fa *= 0.5
@@ -126,18 +146,70 @@ def locate(
     return a, xa, b, xb
 
 
-def _component_crossing(watch, k, c0k, interpolant, t0, h, tol, x0, x1):
-    """Locate where component ``k`` of ``watch`` (``c0k`` at the start) changes sign."""
-    negative = c0k < 0.0
+def _component_test(watch: Watch, k: int, negative: bool) -> Test:
+    """The test "component ``k`` has changed sign" (it started negative or not)."""
 
-    def flipped(x, t):
-        return bool((watch.components(x, t)[k] < 0.0) != negative)
-
-    def signed(x, t):
+    def test(x, t):
         c = float(watch.components(x, t)[k])
-        return c if negative else -c
+        signed = c if negative else -c
+        return (c < 0.0) != negative, signed, None
 
-    return locate(flipped, signed, interpolant, t0, 0.0, h, tol, x0, x1)
+    return test
+
+
+class _Step:
+    """The check points of one step, their states computed once for all watches."""
+
+    __slots__ = ("h", "interpolant", "offsets", "states", "x1")
+
+    def __init__(self, interpolant: Interpolant, h: float, x1: np.ndarray, checks: int) -> None:
+        self.interpolant, self.h, self.x1 = interpolant, h, x1
+        self.offsets = [h * k / (checks + 1) for k in range(1, checks + 1)]
+        self.states: list[np.ndarray] = []
+
+    def state(self, i: int) -> np.ndarray:
+        while len(self.states) <= i:
+            self.states.append(self.interpolant(self.offsets[len(self.states)]))
+        return self.states[i]
+
+
+def _earliest_for(watch, step, t0, x0, c0, span, x_span, found_end, c_span, tol):
+    """The earliest stop of ``watch`` on ``[0, span]``, ``found_end`` its test at ``span``."""
+    previous, x_previous, c_previous = 0.0, x0, c0
+    found = None
+    for i, s in enumerate(step.offsets):
+        if s >= span:
+            break
+        xs = step.state(i)
+        holds, _, cs = watch.test(xs, t0 + s)
+        if holds:
+            found = (s, xs)
+            break
+        previous, x_previous, c_previous = s, xs, cs
+    if found is None and found_end:
+        found = (span, x_span)
+    best = None
+    if found is not None:
+        s, xs = found
+        best = locate(watch.test, step.interpolant, t0, previous, s, tol, x_previous, xs)
+        if previous == 0.0:
+            return best  # nothing comes before the first check bracket's stop
+        upper, x_upper = previous, x_previous
+        if c_previous is None and watch.components is not None:
+            c_previous = watch.components(x_previous, t0 + previous)
+        c_upper = c_previous
+    else:
+        upper, x_upper, c_upper = span, x_span, c_span
+    if c0 is None or c_upper is None:
+        return best
+    # a component that changes sign before the first check point on the stop side:
+    # the set may be entered (and left again) between check points
+    for k in np.flatnonzero((c0 < 0.0) != (c_upper < 0.0)):
+        test = _component_test(watch, int(k), bool(c0[k] < 0.0))
+        a, xa, b, xb = locate(test, step.interpolant, t0, 0.0, upper, tol, x0, x_upper)
+        if (best is None or b < best[2]) and watch.test(xb, t0 + b)[0]:
+            best = (a, xa, b, xb)
+    return best
 
 
 def first_stop(
@@ -148,51 +220,35 @@ def first_stop(
     x0: np.ndarray,
     x1: np.ndarray,
     start_components: list[np.ndarray | None],
-    end_components: list[np.ndarray | None],
     checks: int,
     tol: float,
-) -> Stop | None:
-    """The earliest stop inside the step from offset 0 (state ``x0``) to ``h`` (``x1``).
+) -> tuple[Stop | None, list[np.ndarray | None]]:
+    """The earliest stop inside the step from offset 0 (state ``x0``) to ``h`` (``x1``),
+    and each watch's components at the step's end (for the next step's start).
 
-    ``start_components``/``end_components`` hold each watch's components at the
-    two ends (``None`` for a watch without them). Of stops within ``2 tol`` of
-    the earliest, the first watch in the list is kept.
+    ``start_components`` holds each watch's components at the start (``None`` for a
+    watch without them). A later watch's stop replaces an earlier one's only when it
+    comes more than ``2 tol`` before it (the earlier watch wins a tie).
     """
-    offsets = [h * k / (checks + 1) for k in range(1, checks + 1)]
-    states: list[np.ndarray] = []
-    stops: list[Stop] = []
+    step = _Step(interpolant, h, x1, checks)
+    best: Stop | None = None
+    end_components: list[np.ndarray | None] = []
     for index, watch in enumerate(watches):
-        upper, found = h, None
-        previous, x_previous = 0.0, x0
-        for i in range(checks + 1):
-            if i == checks:
-                s, xs = h, x1
-            else:
-                s = offsets[i]
-                if i == len(states):
-                    states.append(interpolant(s))
-                xs = states[i]
-            if watch.stop(xs, t0 + s):
-                found, upper = (previous, x_previous, s, xs), s
-                break
-            previous, x_previous = s, xs
+        c0 = start_components[index]
+        if best is None:
+            holds, _, c1 = watch.test(x1, t0 + h)
+            if c1 is None and watch.components is not None:
+                c1 = watch.components(x1, t0 + h)
+            end_components.append(c1)
+            found = _earliest_for(watch, step, t0, x0, c0, h, x1, holds, c1, tol)
+        else:
+            end_components.append(None)  # the flow stops in this step: no next step
+            probe = max(0.0, best.b - 2.0 * tol)
+            x_probe = interpolant(probe)
+            holds, _, c_probe = watch.test(x_probe, t0 + probe)
+            if c_probe is None and watch.components is not None and c0 is not None:
+                c_probe = watch.components(x_probe, t0 + probe)
+            found = _earliest_for(watch, step, t0, x0, c0, probe, x_probe, holds, c_probe, tol)
         if found is not None:
-            a, xa, b, xb = found
-            a, xa, b, xb = locate(watch.stop, watch.value, interpolant, t0, a, b, tol, xa, xb)
-            stops.append(Stop(index, a, xa, b, xb))
-        c0, c1 = start_components[index], end_components[index]
-        if c0 is None or c1 is None:
-            continue
-        for k in np.flatnonzero((c0 < 0.0) != (c1 < 0.0)):
-            a, xa, b, xb = _component_crossing(
-                watch, int(k), float(c0[k]), interpolant, t0, h, tol, x0, x1
-            )
-            if b < upper and watch.stop(xb, t0 + b):
-                stops.append(Stop(index, a, xa, b, xb))
-    if not stops:
-        return None
-    earliest = min(stop.b for stop in stops)
-    return min(
-        (stop for stop in stops if stop.b <= earliest + 2.0 * tol),
-        key=lambda stop: (stop.index, stop.b),
-    )
+            best = Stop(index, *found)
+    return best, end_components

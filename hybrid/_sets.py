@@ -39,11 +39,16 @@ __all__ = [
 class SetValueError(TypeError):
     """A set's function returned something that is not a membership value: an
     :class:`Indicator` a non-bool, an :class:`Inequalities` a bool, a NaN or a
-    non-number. The solver re-raises it naming the set (``flow_set``, ``jump_set``)."""
+    non-number. ``owner`` is the set whose function it was; the solver re-raises
+    the error naming the system's set that holds it (``flow_set``, ``jump_set``)."""
+
+    def __init__(self, message: str, owner: HybridSet) -> None:
+        super().__init__(message)
+        self.owner = owner
 
     def naming(self, role: str) -> SetValueError:
         """The same error, its message prefixed with the set's role."""
-        return SetValueError(f"`{role}`: {self}")
+        return SetValueError(f"`{role}`: {self}", self.owner)
 
 
 def _describe(fn: Callable[..., Any]) -> str:
@@ -55,11 +60,14 @@ def _describe(fn: Callable[..., Any]) -> str:
 
 def _real_values(values: Any, owner: HybridSet, x: np.ndarray) -> np.ndarray:
     """``values`` as a 1-D float array; a bool, a non-number or a NaN is an error."""
+    if type(values) is np.ndarray and values.dtype == np.float64 and values.ndim == 1:
+        return values  # the common case, at no cost
     if isinstance(values, float):
         if values != values:  # NaN
             raise SetValueError(
                 f"{owner!r} returned nan at x={np.asarray(x).tolist()}: an inequality "
-                "component must not be NaN"
+                "component must not be NaN",
+                owner,
             )
         return np.array([values])
     array = np.asarray(values)
@@ -68,7 +76,8 @@ def _real_values(values: Any, owner: HybridSet, x: np.ndarray) -> np.ndarray:
             f"{owner!r} returned {values!r} of type {type(values).__name__} at "
             f"x={np.asarray(x).tolist()}; Inequalities functions return real numbers (a scalar "
             "or a 1-D array), signed distances that are >= 0 on the set; for a boolean "
-            "membership test use Indicator(fn)"
+            "membership test use Indicator(fn)",
+            owner,
         )
     return array.reshape(-1).astype(float, copy=False)
 
@@ -113,6 +122,15 @@ class HybridSet:
     def is_nowhere(self) -> bool:
         return False
 
+    @property
+    def members(self) -> tuple[HybridSet, ...]:
+        """The sets this one is built from (none for a basic set)."""
+        return ()
+
+    def holds(self, other: HybridSet) -> bool:
+        """Whether ``other`` is this set or one it is built from, at any depth."""
+        return other is self or any(m.holds(other) for m in self.members)
+
     def __and__(self, other: object) -> HybridSet:
         return Intersection(self, as_set(other, "other"))
 
@@ -156,12 +174,17 @@ class Inequalities(HybridSet):
         return f"Inequalities({_describe(self.fn)})"
 
     def margin(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> float:
-        values = _real_values(self._fn(x, t, j), self, x)
-        m = float(values.min()) if values.shape[0] else math.inf
-        if math.isnan(m):
+        return self.margin_of(_real_values(self._fn(x, t, j), self, x), x)
+
+    def margin_of(self, values: np.ndarray, x: np.ndarray) -> float:
+        """The margin from the components ``values`` at ``x`` (their minimum)."""
+        n = values.shape[0]
+        m = float(values[0]) if n == 1 else float(values.min()) if n else math.inf
+        if m != m:
             raise SetValueError(
                 f"{self!r} returned {values.tolist()} at x={np.asarray(x).tolist()}: "
-                "an inequality component must not be NaN"
+                "an inequality component must not be NaN",
+                self,
             )
         return m
 
@@ -207,7 +230,8 @@ class Indicator(HybridSet):
         raise SetValueError(
             f"{self!r} returned {value!r} of type {type(value).__name__} at "
             f"x={np.asarray(x).tolist()}; an Indicator must return a bool (for a function "
-            "that is >= 0 on the set, use Inequalities(fn))"
+            "that is >= 0 on the set, use Inequalities(fn))",
+            self,
         )
 
     @property
@@ -271,6 +295,10 @@ class _Combination(HybridSet):
         return self.a.event_functions + self.b.event_functions
 
     @property
+    def members(self) -> tuple[HybridSet, ...]:
+        return (self.a, self.b)
+
+    @property
     def is_everywhere(self) -> bool:
         return self.join((self.a.is_everywhere, self.b.is_everywhere))
 
@@ -322,6 +350,10 @@ class Complement(HybridSet):
     @property
     def event_functions(self) -> tuple[Callable[[Any, float, int], Any], ...]:
         return self.a.event_functions
+
+    @property
+    def members(self) -> tuple[HybridSet, ...]:
+        return (self.a,)
 
     @property
     def is_everywhere(self) -> bool:

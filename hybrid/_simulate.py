@@ -61,7 +61,7 @@ from hybrid._arc import FlowPiece, HybridArc
 from hybrid._layout import as_index
 from hybrid._locate import Stop, Watch, first_stop
 from hybrid._options import Settings, ZenoGuard, check_options, check_spans
-from hybrid._sets import HybridSet, SetValueError
+from hybrid._sets import Inequalities, SetValueError
 from hybrid._signature import as_ode_rhs, as_xtj
 from hybrid._steppers import ClosedFormStepper, Held, ODEStepper
 from hybrid._system import HybridSystem
@@ -102,33 +102,6 @@ def _non_finite_cause(x: np.ndarray) -> TerminationCause | None:
     return TerminationCause.STATE_IS_INFINITE
 
 
-class _Named:
-    """A flow or jump set whose evaluation errors name its role in the system."""
-
-    __slots__ = ("role", "set")
-
-    def __init__(self, s: HybridSet, role: str) -> None:
-        self.set, self.role = s, role
-
-    def contains(self, x, t, j) -> bool:
-        try:
-            return self.set.contains(x, t, j)
-        except SetValueError as error:
-            raise error.naming(self.role) from None
-
-    def margin(self, x, t, j) -> float:
-        try:
-            return self.set.margin(x, t, j)
-        except SetValueError as error:
-            raise error.naming(self.role) from None
-
-    def components(self, x, t, j) -> np.ndarray | None:
-        try:
-            return self.set.components(x, t, j)
-        except SetValueError as error:
-            raise error.naming(self.role) from None
-
-
 # why a flow ended, besides a TerminationCause
 _LEFT_C, _ENTERED_D, _T_END = "left C", "entered D", "t_end"
 
@@ -149,8 +122,7 @@ class _Run:
 
     def __init__(self, system: HybridSystem, n: int, settings: Settings) -> None:
         self.system, self.n, self.opts = system, n, settings
-        self.C = _Named(system.flow_set, "flow_set")
-        self.D = _Named(system.jump_set, "jump_set")
+        self.C, self.D = system.flow_set, system.jump_set
         self.ode_rhs = as_ode_rhs(system.flow_map, "flow_map")
         discrete = _discrete_indices(system, n)
         # the components the ODE solver integrates (None: all of them)
@@ -173,7 +145,8 @@ class _Run:
         if not callable(jac):
             if jac.shape != (n, n):
                 raise ValueError(f"`jac` must have shape ({n}, {n}), got {jac.shape}")
-            constant = jac if index is None else jac[np.ix_(_as_array(index, n), _as_array(index, n))]
+            rows = _as_array(index, n) if index is not None else None
+            constant = jac if rows is None else jac[np.ix_(rows, rows)]
             return lambda x, j: constant
         fn = as_xtj(jac, "jac")
         if index is None:
@@ -192,7 +165,7 @@ class _Run:
         self.xs.append(np.array(x, dtype=float))
 
     def starts_in_c(self, x, t, j) -> bool:
-        if self.system.flow_set.has_margin:
+        if self.C.has_margin:
             return self.C.margin(x, t, j) >= -self.opts.boundary_tol
         return self.C.contains(x, t, j)
 
@@ -244,27 +217,34 @@ class _Run:
         rule), then leaving C."""
         C, D = self.C, self.D
         watches: list[tuple[str, Watch]] = []
-        if not flow_only and not self.system.jump_set.is_nowhere:
-            value = (lambda x, t: D.margin(x, t, j)) if self.system.jump_set.has_margin else None
-            entered = Watch(
-                lambda x, t: D.contains(x, t, j), value, lambda x, t: D.components(x, t, j)
-            )
+        if not flow_only and not D.is_nowhere:
+            d_components = lambda x, t: D.components(x, t, j)  # noqa: E731
+            if D.has_margin:  # x in D <=> margin >= 0
+                entered = Watch(
+                    value=lambda x, t: D.margin(x, t, j),
+                    components=d_components,
+                    value_of=D.margin_of if type(D) is Inequalities else None,
+                )
+            else:
+                entered = Watch(stop=lambda x, t: D.contains(x, t, j), components=d_components)
             watches.append((_ENTERED_D, entered))
-        flow_set = self.system.flow_set
-        if flow_set.is_everywhere:
+        if C.is_everywhere:
             return watches
-        components = lambda x, t: C.components(x, t, j)  # noqa: E731
-        if flow_set.has_margin:
+        c_components = lambda x, t: C.components(x, t, j)  # noqa: E731
+        if C.has_margin:
             # a start accepted within boundary_tol outside C leaves C when the margin
             # drops below its starting value, so the start itself is not a stop
             floor = min(0.0, C.margin(x, t, j))
             left = Watch(
-                lambda x, t: C.margin(x, t, j) < floor,
-                lambda x, t: floor - C.margin(x, t, j),
-                components,
+                value=lambda x, t: floor - C.margin(x, t, j),
+                components=c_components,
+                value_of=(lambda c, x: floor - C.margin_of(c, x))
+                if type(C) is Inequalities
+                else None,
+                strict=True,
             )
         else:
-            left = Watch(lambda x, t: not C.contains(x, t, j), None, components)
+            left = Watch(stop=lambda x, t: not C.contains(x, t, j), components=c_components)
         watches.append((_LEFT_C, left))
         return watches
 
@@ -292,6 +272,12 @@ class _Run:
         records once it knows which of a located bracket's ends the solution goes on
         from; a TerminationCause in ``why`` ends the whole solution.
         """
+        # a NaN or inf rate makes the solver reject steps until it fails; R8 reports
+        # that as the cause instead of one floating-point warning per rejected step
+        with np.errstate(invalid="ignore", over="ignore"):
+            return self._flow(t, j, x, t_end, flow_only, bar)
+
+    def _flow(self, t, j, x, t_end, flow_only, bar) -> _FlowEnd:
         stepper = self.stepper(t, j, x, t_end)
         pairs = self.watches(t, j, x, flow_only)
         reasons, watches = [why for why, _ in pairs], [w for _, w in pairs]
@@ -312,12 +298,10 @@ class _Run:
             if watches or opts.dense_output:
                 interpolant, h = stepper.interpolant()
             if watches:
-                ends = [w.components(x_new, t_new) for w in watches]
-                stop = first_stop(
-                    watches, interpolant, t_prev, h, x_prev, x_new, components, ends,
+                stop, components = first_stop(
+                    watches, interpolant, t_prev, h, x_prev, x_new, components,
                     opts.checks, opts.event_tol,
                 )  # fmt: skip
-                components = ends
             t_last = t_new if stop is None else t_prev + stop.b
             if opts.dense_output:
                 self.pieces.append(FlowPiece(j, t_prev, t_last, _absolute(interpolant, t_prev)))
@@ -352,6 +336,14 @@ class _Run:
 
     # -- the solution ------------------------------------------------------------
     def run(self, x0, t0, t_end, j0, j_end) -> HybridArc:
+        try:
+            return self._run(x0, t0, t_end, j0, j_end)
+        except SetValueError as error:
+            sets = (("flow_set", self.C), ("jump_set", self.D))
+            roles = [role for role, s in sets if s.holds(error.owner)]
+            raise error.naming(" and ".join(roles) or "a set of the system") from None
+
+    def _run(self, x0, t0, t_end, j0, j_end) -> HybridArc:
         opts, n = self.opts, self.n
         C, D, g = self.C, self.D, self.system.g
         t, j, x = t0, j0, x0
@@ -475,6 +467,9 @@ def _progress_bar(t0: float, t_end: float):
     return tqdm(total=t_end - t0, unit="s", desc="simulate", leave=False)
 
 
+_DEFAULT_ZENO = ZenoGuard()
+
+
 def simulate(
     system: HybridSystem,
     x0: Sequence[float] | np.ndarray,
@@ -490,7 +485,7 @@ def simulate(
     event_tol: float = 1e-12,
     boundary_tol: float = 1e-10,
     checks: int = 3,
-    zeno: ZenoGuard = ZenoGuard(),
+    zeno: ZenoGuard = _DEFAULT_ZENO,
     dense_output: bool = True,
     progress: bool = False,
     rng: np.random.Generator | int | None = None,

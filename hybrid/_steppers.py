@@ -18,7 +18,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
-from scipy.integrate import DOP853, LSODA, RK23, RK45, BDF, OdeSolver, Radau
+from scipy.integrate import BDF, DOP853, LSODA, RK23, RK45, OdeSolver, Radau
 
 __all__ = ["METHODS", "ClosedFormStepper", "Held", "ODEStepper"]
 
