@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import itertools
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
@@ -59,7 +60,8 @@ class HybridArc:
         The solver's message when ``termination_cause`` is ``SOLVER_FAILED``, else ``""``.
     state_names : tuple of str
     pieces : tuple of FlowPiece
-        Dense interpolants (empty unless ``simulate(..., dense_output=True)``).
+        Dense interpolants, one per solver step (empty when simulated with
+        ``dense_output=False``).
     """
 
     t: np.ndarray
@@ -258,30 +260,66 @@ class HybridArc:
         return replace(self, t=t[order], j=j[order], x=x[order])
 
     # -- evaluation ------------------------------------------------------------
-    def interpolate(self, t: float, j: int | None = None) -> np.ndarray:
-        """The state at time ``t`` on flow interval ``j``.
+    def interpolate(self, t: float | Sequence[float] | np.ndarray, j: Any = None) -> np.ndarray:
+        """The state at time(s) ``t`` on flow interval ``j``.
 
         At a jump time the state is two-valued; ``j`` chooses the interval (the
         left limit is on the interval before the jump, the right limit on the
         one after). Without ``j``, the first interval containing ``t`` is used.
-        Uses the solver's dense interpolant where the arc has one
-        (``simulate(..., dense_output=True)``), else linear interpolation
-        between samples.
+        Uses the solver's dense interpolant where the arc has one (the default of
+        :func:`~hybrid.simulate`), else linear interpolation between samples.
+
+        Parameters
+        ----------
+        t
+            A time, or an array of times.
+        j
+            ``None``, one flow interval for all times, or one per time.
+
+        Returns
+        -------
+        ndarray
+            Shape ``(n,)`` for one time, ``(len(t), n)`` for an array of times.
 
         Raises
         ------
         ValueError
-            If ``t`` lies on no flow interval (of ``j``).
+            If a time lies on no flow interval (of its ``j``), naming it.
+
+        Examples
+        --------
+        >>> arc = HybridArc([0.0, 1.0, 1.0, 2.0], [0, 0, 1, 1], [[0.0], [1.0], [0.0], [1.0]],
+        ...                 TerminationCause.T_REACHED_END_OF_TSPAN)
+        >>> arc.interpolate([0.5, 1.0, 1.5]).ravel().tolist(), arc.interpolate(1.0, j=1).tolist()
+        ([0.5, 1.0, 0.5], [0.0])
         """
+        times = np.asarray(t, dtype=float)
+        flat = times.reshape(-1)
+        js = None if j is None else np.broadcast_to(np.asarray(j), times.shape).reshape(-1)
+        out = np.empty((flat.shape[0], self.n_states))
+        for i, ti in enumerate(flat):
+            out[i] = self._state_at(float(ti), None if js is None else int(js[i]))
+        return out[0] if times.ndim == 0 else out.reshape((*times.shape, self.n_states))
+
+    @functools.cached_property
+    def _piece_table(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The pieces' ``j``, ``t0`` and ``t1`` as arrays, for look-up."""
+        return (
+            np.array([p.j for p in self.pieces], dtype=int),
+            np.array([p.t0 for p in self.pieces], dtype=float),
+            np.array([p.t1 for p in self.pieces], dtype=float),
+        )
+
+    def _state_at(self, t: float, j: int | None) -> np.ndarray:
         mask = self.j == j if j is not None else np.ones(len(self), dtype=bool)
-        candidates = np.unique(self.j[mask & (self.t <= t)])
-        for jj in candidates:
+        pj, p0, p1 = self._piece_table
+        for jj in np.unique(self.j[mask & (self.t <= t)]):
             on = self.j == jj
             ts = self.t[on]
             if ts[0] <= t <= ts[-1]:
-                for p in self.pieces:
-                    if p.j == jj and p.t0 <= t <= p.t1:
-                        return np.asarray(p.interpolant(t), dtype=float)
+                hit = np.flatnonzero((pj == jj) & (p0 <= t) & (t <= p1))
+                if hit.size:
+                    return np.asarray(self.pieces[hit[0]].interpolant(t), dtype=float)
                 xs = self.x[on]
                 return np.array([np.interp(t, ts, xs[:, k]) for k in range(self.n_states)])
         where = f" on flow interval j={j}" if j is not None else ""

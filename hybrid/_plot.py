@@ -3,7 +3,9 @@
 Flows are solid lines (drawn through the solver's interpolants where the arc
 has them, see :meth:`HybridArc.refine`); each jump is a dashed line from the state before to the
 state after it, with an open marker at the pre-jump point and a filled one at
-the post-jump point. Every function returns the Axes it drew on.
+the post-jump point. Every function returns the Axes it drew on; without an
+``ax``, :func:`plot_flows` and :func:`plot_jumps` draw each component in a subplot
+of its own, labelled with its name, as the HyEQ Toolbox does.
 """
 
 from __future__ import annotations
@@ -27,6 +29,32 @@ def _axes(ax: Any) -> Any:
     import matplotlib.pyplot as plt
 
     return plt.figure().add_subplot()
+
+
+def _subplots(n: int) -> np.ndarray:
+    """A new figure with ``n`` stacked subplots sharing the horizontal axis."""
+    import matplotlib.pyplot as plt
+
+    _, axes = plt.subplots(n, 1, sharex=True, squeeze=False, figsize=(6.4, 1.2 + 1.6 * n))
+    return axes[:, 0]
+
+
+def _per_component(arc, components, ax, horizontal, xlabel, kw) -> Any:
+    """Draw each component against ``horizontal``: all in ``ax`` with a legend, or,
+    without ``ax``, one subplot each with the name on its vertical axis."""
+    indices = _component_indices(arc, components)
+    if ax is not None:
+        for k in indices:
+            _draw(ax, arc, horizontal, arc.x[:, k], arc.state_names[k], **kw)
+        ax.set_xlabel(xlabel)
+        ax.legend()
+        return ax
+    axes = _subplots(len(indices))
+    for sub, k in zip(axes, indices):
+        _draw(sub, arc, horizontal, arc.x[:, k], arc.state_names[k], **kw)
+        sub.set_ylabel(arc.state_names[k])
+    axes[-1].set_xlabel(xlabel)
+    return axes
 
 
 def _component_indices(arc: HybridArc, components: Sequence[int | str] | None) -> list[int]:
@@ -63,9 +91,15 @@ def plot_flows(
     components
         Indices or state names to draw (default: all).
     ax
-        Axes to draw on (default: a new figure's).
+        Axes to draw all components on, with a legend (default: a new figure with
+        one subplot per component).
     **kw
         Passed to matplotlib's ``plot`` for the flows.
+
+    Returns
+    -------
+    Axes or ndarray of Axes
+        ``ax`` when given, else the subplots, one per component.
 
     Examples
     --------
@@ -76,15 +110,12 @@ def plot_flows(
     >>> ball = HybridSystem(lambda x: np.array([x[1], -9.81]),
     ...                     lambda x: np.array([x[0], -0.8 * x[1]]),
     ...                     Inequalities(lambda x: x[0]), Inequalities(lambda x: -x))
-    >>> ax = plot_flows(simulate(ball, [1.0, 0.0], (0, 3), 20), ["x0"])
+    >>> axes = plot_flows(simulate(ball, [1.0, 0.0], (0, 3), 20))
+    >>> [a.get_ylabel() for a in axes]
+    ['x0', 'x1']
     """
-    ax = _axes(ax)
     arc = arc.refine()
-    for k in _component_indices(arc, components):
-        _draw(ax, arc, arc.t, arc.x[:, k], arc.state_names[k], **kw)
-    ax.set_xlabel("t")
-    ax.legend()
-    return ax
+    return _per_component(arc, components, ax, arc.t, "t", kw)
 
 
 def plot_jumps(
@@ -96,13 +127,13 @@ def plot_jumps(
     ----------
     arc, components, ax, **kw
         As for :func:`plot_flows`.
+
+    Returns
+    -------
+    Axes or ndarray of Axes
+        As for :func:`plot_flows`.
     """
-    ax = _axes(ax)
-    for k in _component_indices(arc, components):
-        _draw(ax, arc, arc.j.astype(float), arc.x[:, k], arc.state_names[k], **kw)
-    ax.set_xlabel("j")
-    ax.legend()
-    return ax
+    return _per_component(arc, components, ax, arc.j.astype(float), "j", kw)
 
 
 def plot_hybrid_time_domain(arc: HybridArc, *, ax: Any = None, **kw: Any) -> Any:

@@ -9,7 +9,7 @@ from tests.hybrid.examples import GRAVITY, ball_jump_times, bouncing_ball, timer
 
 @pytest.fixture
 def ball_arc():
-    return simulate(bouncing_ball(0.8), [1.0, 0.0], (0.0, 2.0), 10, dense_output=True)
+    return simulate(bouncing_ball(0.8), [1.0, 0.0], (0.0, 2.0), 10)
 
 
 def test_jump_bookkeeping(ball_arc):
@@ -46,8 +46,22 @@ def test_interpolate_chooses_the_left_or_right_limit_at_a_jump(ball_arc):
     np.testing.assert_allclose(right[1], -0.8 * left[1], rtol=1e-12)
 
 
+def test_interpolate_takes_a_vector_of_times_and_of_intervals(ball_arc):
+    """The default arc is dense: at 200 times across three bounces the state is the
+    analytic one to 1e-9 (a ball that is never below ground)."""
+    t1, t2 = ball_jump_times(2)
+    times = np.linspace(t1 + 1e-6, t2 - 1e-6, 200)
+    s = times - t1
+    v1 = 0.8 * GRAVITY * t1
+    expected = np.column_stack([v1 * s - 0.5 * GRAVITY * s**2, v1 - GRAVITY * s])
+    np.testing.assert_allclose(ball_arc.interpolate(times), expected, atol=1e-9)
+    both = ball_arc.interpolate([t1, t1], j=[0, 1])
+    np.testing.assert_allclose(both[1, 1], -0.8 * both[0, 1], rtol=1e-12)
+    assert ball_arc.interpolate(np.zeros((2, 3))).shape == (2, 3, 2)
+
+
 def test_interpolate_without_dense_output_is_linear_between_samples():
-    arc = simulate(timer(0.1), [0.0], (0.0, 0.35), 10)
+    arc = simulate(timer(0.1), [0.0], (0.0, 0.35), 10, dense_output=False)
     np.testing.assert_allclose(arc.interpolate(0.25, j=2), [0.05], atol=1e-9)
 
 
