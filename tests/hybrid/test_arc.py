@@ -55,7 +55,8 @@ def test_interpolate_takes_a_vector_of_times_and_of_intervals(ball_arc):
     v1 = 0.8 * GRAVITY * t1
     expected = np.column_stack([v1 * s - 0.5 * GRAVITY * s**2, v1 - GRAVITY * s])
     np.testing.assert_allclose(ball_arc.interpolate(times), expected, atol=1e-9)
-    both = ball_arc.interpolate([t1, t1], j=[0, 1])
+    t_jump = ball_arc.jump_times[0]
+    both = ball_arc.interpolate([t_jump, t_jump], j=[0, 1])
     np.testing.assert_allclose(both[1, 1], -0.8 * both[0, 1], rtol=1e-12)
     assert ball_arc.interpolate(np.zeros((2, 3))).shape == (2, 3, 2)
 
