@@ -147,7 +147,7 @@ class _Run:
                 raise ValueError(f"`jac` must have shape ({n}, {n}), got {jac.shape}")
             rows = _as_array(index, n) if index is not None else None
             constant = jac if rows is None else jac[np.ix_(rows, rows)]
-            return lambda x, j: constant
+            return lambda x, j: lambda t, y: constant  # a callable for every method
         fn = as_xtj(jac, "jac")
         if index is None:
             return lambda x, j: lambda t, y: fn(y, t, j)
