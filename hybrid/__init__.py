@@ -38,9 +38,11 @@ from hybrid._sets import Indicator as Indicator
 from hybrid._sets import Inequalities as Inequalities
 from hybrid._sets import Intersection as Intersection
 from hybrid._sets import Nowhere as Nowhere
+from hybrid._sets import SetValueError as SetValueError
 from hybrid._sets import Union as Union
 from hybrid._simulate import ZenoGuard as ZenoGuard
 from hybrid._simulate import simulate as simulate
+from hybrid._streams import MemberStreams as MemberStreams
 from hybrid._system import HybridSystem as HybridSystem
 from hybrid._termination import TerminationCause as TerminationCause
 
@@ -62,12 +64,14 @@ __all__ = [
     "Indicator",
     "Inequalities",
     "Intersection",
+    "MemberStreams",
     "Mode",
     "MovingAverage",
     "Nowhere",
     "PeriodicSampler",
     "SampledDataSystem",
     "Saturation",
+    "SetValueError",
     "TerminationCause",
     "Union",
     "ZenoGuard",

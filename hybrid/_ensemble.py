@@ -27,6 +27,7 @@ import numpy as np
 
 from hybrid._layout import as_component_major
 from hybrid._sampled import SampledDataSystem
+from hybrid._streams import MemberStreams
 from hybrid._termination import TerminationCause
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -138,9 +139,15 @@ class EnsembleResult:
         return self.t[keep], self.plant[keep, i]
 
 
-def _check(system, plant0, controller0, parameters, n_samples, record_every, workers):
+def _check(system, plant0, controller0, parameters, n_samples, record_every, workers, t0, streams):
     if not isinstance(system, SampledDataSystem):
         raise TypeError(f"`system` must be a SampledDataSystem, got {type(system).__name__}")
+    if isinstance(t0, bool) or not isinstance(t0, (int, float, np.integer, np.floating)):
+        raise ValueError(f"`t0` must be a finite number, got {t0!r}")
+    if not math.isfinite(t0):
+        raise ValueError(f"`t0` must be finite, got {t0!r}")
+    if streams is not None and not isinstance(streams, MemberStreams):
+        raise TypeError(f"`streams` must be a MemberStreams or None, got {streams!r}")
     plant0 = np.array(plant0, dtype=float)
     controller0 = np.array(controller0, dtype=float)
     for name, value, n in (
@@ -174,7 +181,18 @@ def _check(system, plant0, controller0, parameters, n_samples, record_every, wor
     return plant0, controller0, parameters
 
 
-def _run_chunk(system, xp, xc, p, t0, n_samples, record_every, observe, offset):
+def _checked_update(xc, u, system, n: int, k: int):
+    """The controller's update, refused when its shapes are not one row per member."""
+    for name, value, m in (("a state", xc, system.n_controller), ("an input", u, system.n_input)):
+        if np.shape(value) != (n, m):
+            raise ValueError(
+                f"the controller returned {name} of shape {np.shape(value)} at sample {k} "
+                f"for {n} members; it must be ({n}, {m}), one row per member"
+            )
+    return xc, u
+
+
+def _run_chunk(system, xp, xc, p, t0, n_samples, record_every, observe, offset, streams):
     """Advance one chunk of members; returns its histories and final states."""
     B = xp.shape[0]
     xp, xc = as_component_major(xp), as_component_major(xc)
@@ -223,7 +241,11 @@ def _run_chunk(system, xp, xc, p, t0, n_samples, record_every, observe, offset):
                 advance, measure, alive = system.advance, system.measure, system.alive
         if k == n_samples:
             break
+        if streams is not None:
+            streams.select(members + offset)
         xc, u = system.controller(xc, measure(xp, t), t, k)
+        if k == 0:
+            xc, u = _checked_update(xc, u, system, members.size, k)
         xp = advance(xp, u, t, T)
     final_p[members], final_c[members], final_u[members] = xp, xc, u
     plant = np.array(history) if record_every is not None else None
@@ -234,12 +256,15 @@ _JOB: tuple | None = None  # what forked workers run, set just before the fork
 
 
 def _run_part(chunk: tuple[int, int], job: tuple | None = None):
-    system, plant0, controller0, parameters, t0, n_samples, record_every, observe = job or _JOB
+    system, plant0, controller0, parameters, t0, n_samples, record_every, observe, streams = (
+        job or _JOB
+    )
     a, b = chunk
     p = None if parameters is None else parameters[a:b]
     return _run_chunk(
-        system, plant0[a:b], controller0[a:b], p, t0, n_samples, record_every, observe, a
-    )
+        system, plant0[a:b], controller0[a:b], p, t0, n_samples, record_every, observe, a,
+        streams,
+    )  # fmt: skip
 
 
 def _run_chunks(job: tuple, chunks: list[tuple[int, int]]) -> list:
@@ -247,7 +272,7 @@ def _run_chunks(job: tuple, chunks: list[tuple[int, int]]) -> list:
     global _JOB
     if len(chunks) <= 1:
         return [_run_part(c, job) for c in chunks]
-    observe = job[-1]
+    observe = job[7]
     if observe is None and "fork" in multiprocessing.get_all_start_methods():
         _JOB = job
         try:
@@ -270,6 +295,7 @@ def simulate_ensemble(
     observe: Observer | None = None,
     workers: int = 1,
     parameters: np.ndarray | None = None,
+    streams: MemberStreams | None = None,
 ) -> EnsembleResult:
     """Simulate ``B`` members of a sampled-data system in lock-step for ``n_samples`` periods.
 
@@ -299,7 +325,13 @@ def simulate_ensemble(
         the system's closures need no pickling; where ``fork`` is not
         available, and whenever ``observe`` is given, threads are used
         instead, which scale poorly because most array calls are short).
-        Results do not depend on it.
+        Results do not depend on it (random draws included, when they come from
+        ``streams``).
+    streams
+        The :class:`~hybrid.MemberStreams` the model draws its noise from (pass the
+        same object to the model as its generator): the engine selects the running
+        members before each controller update, so each member's numbers depend only
+        on the seed and its index in the batch.
 
     Returns
     -------
@@ -310,13 +342,14 @@ def simulate_ensemble(
     See :class:`~hybrid.SampledDataSystem`.
     """
     plant0, controller0, parameters = _check(
-        system, plant0, controller0, parameters, n_samples, record_every, workers
+        system, plant0, controller0, parameters, n_samples, record_every, workers, t0, streams
     )
+    t0 = float(t0)
     B = plant0.shape[0]
     bounds = np.linspace(0, B, min(workers, max(B, 1)) + 1).astype(int)
     chunks = [(a, b) for a, b in itertools.pairwise(bounds) if b > a]
 
-    job = (system, plant0, controller0, parameters, t0, n_samples, record_every, observe)
+    job = (system, plant0, controller0, parameters, t0, n_samples, record_every, observe, streams)
     parts = _run_chunks(job, chunks)
     names = system.state_names
     a, b = system.n_plant, system.n_plant + system.n_controller

@@ -39,8 +39,16 @@ __all__ = [
 class SetValueError(TypeError):
     """A set's function returned something that is not a membership value: an
     :class:`Indicator` a non-bool, an :class:`Inequalities` a bool, a NaN or a
-    non-number. ``owner`` is the set whose function it was; the solver re-raises
-    the error naming the system's set that holds it (``flow_set``, ``jump_set``)."""
+    non-number. The solver re-raises it naming the system's set that holds the
+    culprit (``flow_set``, ``jump_set``).
+
+    Parameters
+    ----------
+    message
+        What was returned, where, and what is allowed.
+    owner
+        The set whose function returned it.
+    """
 
     def __init__(self, message: str, owner: HybridSet) -> None:
         super().__init__(message)

@@ -1,10 +1,14 @@
 """The lock-step ensemble engine against exact discretisations and against `simulate`."""
 
+import dataclasses
+import math
+
 import control
 import numpy as np
 import pytest
 
 from hybrid import (
+    MemberStreams,
     SampledDataSystem,
     TerminationCause,
     as_component_major,
@@ -272,3 +276,72 @@ def test_parameters_are_checked():
         )
     with pytest.raises(ValueError, match="needs `parameters` of length 1"):
         loop.hybrid_system()
+
+
+# -- random draws that belong to members ------------------------------------------------
+def _noisy_integrator(streams):
+    """z' = u, u = -z + noise: each member's path is a function of its own draws."""
+    return SampledDataSystem(
+        plant_flow=lambda xp, u, t: u,
+        controller=lambda xc, y, t, k: (xc, -y + streams.normal(0.0, 0.1, size=(y.shape[0], 1))),
+        period=0.1,
+        n_plant=1,
+        n_controller=0,
+        n_input=1,
+        plant_solution=lambda xp, u, t, dt: xp + dt * u,
+    )
+
+
+def _noisy_run(workers, n=9, block=4, alive=None, plant0=None):
+    streams = MemberStreams(11, block=block)
+    loop = _noisy_integrator(streams)
+    if alive is not None:
+        loop = dataclasses.replace(loop, alive=alive)
+    plant0 = np.ones((n, 1)) if plant0 is None else plant0
+    return simulate_ensemble(
+        loop, plant0, np.zeros((n, 0)), n_samples=50, workers=workers, streams=streams
+    )
+
+
+def test_noise_from_member_streams_does_not_depend_on_the_workers():
+    one, two = _noisy_run(1), _noisy_run(2)
+    np.testing.assert_array_equal(one.plant_final, two.plant_final)
+    np.testing.assert_array_equal(one.plant, two.plant)
+    assert np.unique(one.plant_final).size == one.plant_final.size  # members differ
+
+
+def test_a_members_noise_does_not_depend_on_which_others_stop():
+    """Members 0-3 start at z = 10 and stop when z falls below 9 (alive < 0), or run on;
+    members 4-8, in their block and the next, draw the same numbers either way."""
+    plant0 = np.r_[np.full(4, 10.0), np.ones(5)][:, None]
+    stop_high = lambda xp, t: np.where(xp[:, 0] > 5.0, xp[:, 0] - 9.0, 1.0)  # noqa: E731
+    free = _noisy_run(1, plant0=plant0)
+    stopping = _noisy_run(2, plant0=plant0, alive=stop_high)
+    assert np.all(stopping.end_time[:4] < free.end_time[:4])
+    np.testing.assert_array_equal(stopping.plant_final[4:], free.plant_final[4:])
+
+
+def test_member_streams_are_reproducible_and_differ_by_seed():
+    a = MemberStreams(3).select(range(3)).normal(size=3)
+    b = MemberStreams(3).select(range(3)).normal(size=3)
+    c = MemberStreams(4).select(range(3)).normal(size=3)
+    np.testing.assert_array_equal(a, b)
+    assert not np.array_equal(a, c)
+
+
+@pytest.mark.parametrize("t0", [math.nan, math.inf, "0"])
+def test_t0_must_be_finite(t0):
+    loop = _noisy_integrator(MemberStreams(1))
+    with pytest.raises(ValueError, match="`t0` must be"):
+        simulate_ensemble(loop, np.ones((2, 1)), np.zeros((2, 0)), n_samples=3, t0=t0)
+
+
+def test_a_controller_input_of_the_wrong_shape_is_refused():
+    loop = SampledDataSystem(
+        plant_flow=lambda xp, u, t: u,
+        controller=lambda xc, y, t, k: (xc, np.zeros(1)),  # one input for all members
+        period=0.1, n_plant=1, n_controller=0, n_input=1,
+        plant_solution=lambda xp, u, t, dt: xp + dt * u,
+    )  # fmt: skip
+    with pytest.raises(ValueError, match=r"returned an input of shape \(1,\) at sample 0 for 3"):
+        simulate_ensemble(loop, np.ones((3, 1)), np.zeros((3, 0)), n_samples=3)
