@@ -248,6 +248,11 @@ def _run_chunk(system, xp, xc, p, t0, n_samples, record_every, observe, offset, 
             xc, u = _checked_update(xc, u, system, members.size, k)
         xp = advance(xp, u, t, T)
     final_p[members], final_c[members], final_u[members] = xp, xc, u
+    if record_every is not None:  # a chunk whose members all stopped early: hold them
+        for k in range(k + 1, n_samples + 1):
+            if k % record_every == 0 or k == n_samples:
+                times.append(t0 + k * T)
+                history.append(last.copy())
     plant = np.array(history) if record_every is not None else None
     return np.array(times), plant, final_p, final_c, final_u, end_time, cause
 

@@ -319,6 +319,9 @@ def test_a_members_noise_does_not_depend_on_which_others_stop():
     stopping = _noisy_run(2, plant0=plant0, alive=stop_high)
     assert np.all(stopping.end_time[:4] < free.end_time[:4])
     np.testing.assert_array_equal(stopping.plant_final[4:], free.plant_final[4:])
+    # regression: a worker's chunk whose members all stop at once keeps the full history
+    alone = _noisy_run(1, plant0=plant0, alive=stop_high)
+    np.testing.assert_array_equal(stopping.plant, alone.plant)
 
 
 def test_member_streams_are_reproducible_and_differ_by_seed():
