@@ -53,6 +53,8 @@ html_theme_options = {
     "secondary_sidebar_items": ["page-toc"],
 }
 html_show_sourcelink = False
+html_static_path = ["_static"]
+html_css_files = ["hybridkit.css"]
 
 sphinx_gallery_conf = {
     "examples_dirs": "examples",
