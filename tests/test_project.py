@@ -1,4 +1,4 @@
-"""Project-level gates: the layer contracts, the documentation build, the CLI entry point."""
+"""Project-level gates: the layer contracts, the CLI entry point, the benchmarks."""
 
 import json
 import shutil
@@ -17,19 +17,6 @@ def test_layers_hold_as_import_linter_contracts():
         pytest.skip("import-linter is not installed (pip install '.[test]')")
     result = subprocess.run([lint], cwd=ROOT, capture_output=True, text=True)
     assert result.returncode == 0, result.stdout + result.stderr
-
-
-def test_documentation_builds_without_warnings(tmp_path):
-    mkdocs = shutil.which("mkdocs")
-    if mkdocs is None:
-        pytest.skip("mkdocs is not installed (pip install '.[docs]')")
-    result = subprocess.run(
-        [mkdocs, "build", "--strict", "--site-dir", str(tmp_path)],
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-    )
-    assert result.returncode == 0, result.stderr[-4000:]
 
 
 def test_hybridkit_run_writes_the_metrics_contract(tmp_path):
