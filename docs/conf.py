@@ -12,6 +12,8 @@ import os
 import sys
 from pathlib import Path
 
+import sphinx.ext.autosummary
+
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 os.environ.setdefault("MPLBACKEND", "Agg")
 
@@ -29,7 +31,7 @@ extensions = [
 ]
 
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
-exclude_patterns = ["_build", "scripts", "examples", "**/sg_execution_times.rst"]
+exclude_patterns = ["_build", "scripts", "examples"]
 templates_path = ["_templates"]
 
 # Markdown pages: $...$ and $$...$$ math, ::: fences for admonitions.
@@ -41,6 +43,8 @@ autosummary_generate = True
 autosummary_ignore_module_all = False
 autodoc_default_options = {"members": True, "member-order": "bysource"}
 autodoc_typehints = "none"  # the numpydoc Parameters sections give the types
+# A summary is a docstring's first sentence; the thesis's references do not end one.
+sphinx.ext.autosummary.WELL_KNOWN_ABBREVIATIONS += ("Eq.", "Eqs.", "Fig.", "Figs.", "Sec.")
 numpydoc_show_class_members = False
 numpydoc_xref_param_type = False
 add_module_names = False

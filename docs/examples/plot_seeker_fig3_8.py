@@ -40,16 +40,23 @@ for i in range(len(poses)):
     print(f"run {i}: final distance {distance[-1]:.3f} m, within 0.1 m at {arrival}")
 
 # %%
-# The paths of the vehicle's centre, as in Fig. 3-8 (a):
+# The paths of the vehicle's centre and their distance to the source, as in
+# Fig. 3-8 (a) and (b). After arriving, each run overshoots and turns back
+# through the source along a line, again and again.
 
-fig, ax = plt.subplots(figsize=(6, 6), constrained_layout=True)
+fig, (paths, distances) = plt.subplots(1, 2, figsize=(10, 4.5), constrained_layout=True)
 for i in range(len(poses)):
-    _, plant = run.member_history(i)
-    ax.plot(plant[:, 0], plant[:, 1], linewidth=0.8)
-ax.plot(*source, marker="*", color="red", markersize=14, linestyle="none", label="source")
-ax.plot(*preset.initial_position, marker="o", color="black", linestyle="none", label="start")
-ax.set_aspect("equal", adjustable="datalim")
-ax.set_xlabel("x [m]")
-ax.set_ylabel("y [m]")
-ax.legend()
+    t, plant = run.member_history(i)
+    paths.plot(plant[:, 0], plant[:, 1], linewidth=0.8)
+    distances.plot(t, np.hypot(*(plant[:, :2] - source).T), linewidth=0.8)
+paths.plot(*source, marker="*", color="red", markersize=14, linestyle="none", label="source")
+paths.plot(*preset.initial_position, marker="o", color="black", linestyle="none", label="start")
+paths.set_aspect("equal", adjustable="datalim")
+paths.set_xlabel("x [m]")
+paths.set_ylabel("y [m]")
+paths.legend()
+distances.axhline(0.1, color="red", linestyle=":", label="0.1 m")
+distances.set_xlabel("t [s]")
+distances.set_ylabel("distance to source [m]")
+distances.legend()
 plt.show()
