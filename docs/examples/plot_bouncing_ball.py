@@ -48,5 +48,6 @@ print(f"largest error over {arc.n_jumps} jumps: {error.max():.1e} s")
 
 fig, (top, bottom) = plt.subplots(2, 1, figsize=(7, 5), sharex=True, constrained_layout=True)
 plot_flows(arc, ["height"], ax=top)
+top.set_xlabel("")
 plot_hybrid_time_domain(arc, ax=bottom)
 plt.show()

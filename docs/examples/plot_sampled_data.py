@@ -22,22 +22,23 @@ import numpy as np
 
 from hybrid import HybridSystem, Inequalities, plot_flows, simulate
 
-period, gain = 0.1, 2.0
+period, K = 0.1, 2.0  # T and the gain K
 loop = HybridSystem(
     flow_map=lambda x: np.array([x[1], 0.0, 1.0]),
-    jump_map=lambda x: np.array([x[0], -gain * x[0], 0.0]),
+    jump_map=lambda x: np.array([x[0], -K * x[0], 0.0]),
     flow_set=Inequalities(lambda x: period - x[2]),  # tau <= T
     jump_set=Inequalities(lambda x: x[2] - period),  # tau >= T
     state_names=("z", "u", "tau"),
 )
-arc = simulate(loop, [1.0, -gain, 0.0], t_span=(0.0, 2.0 - 1e-9), j_span=100)
+# the sample at t = 0 is in the initial state: u(0) = -K z(0), tau(0) = 0
+arc = simulate(loop, [1.0, -K, 0.0], t_span=(0.0, 2.0 - 1e-9), j_span=100)
 
 # %%
 # The samples happen every :math:`T`, and the state just after each one
 # matches the recursion to rounding:
 
 z_after = arc.x[arc.jump_indices + 1, 0]
-exact = (1.0 - gain * period) ** np.arange(1, len(z_after) + 1)
+exact = (1.0 - K * period) ** np.arange(1, len(z_after) + 1)
 print("sample times:", np.round(arc.jump_times[:5], 12), "...")
 print(f"{arc.n_jumps} samples; largest |z - exact| = {np.abs(z_after - exact).max():.1e}")
 
@@ -47,5 +48,6 @@ print(f"{arc.n_jumps} samples; largest |z - exact| = {np.abs(z_after - exact).ma
 fig, axes = plt.subplots(3, 1, figsize=(7, 6), sharex=True, constrained_layout=True)
 for ax, name in zip(axes, loop.state_names):
     plot_flows(arc, [name], ax=ax)
-axes[-1].set_xlabel("t")
+for ax in axes[:-1]:
+    ax.set_xlabel("")
 plt.show()
