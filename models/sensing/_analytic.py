@@ -1,0 +1,209 @@
+"""The scan-and-extract pipeline in closed form, per circle: no ray casting (Section 4-2-1).
+
+For basin studies of thousands of vehicles at 10 Hz, casting every ray and
+grouping every scan costs more than the controller. The extraction only ever
+uses the *end points* of a circle's group, and those follow from geometry:
+
+* a circle at distance ``D`` and bearing ``alpha`` (LiDAR frame) with radius
+  ``r < D`` is seen over the arc ``alpha +- beta``, ``sin beta = r / D`` (the
+  tangent rays); a ray ``delta`` off ``alpha`` meets it at range
+  ``D cos delta - sqrt(r**2 - D**2 sin**2 delta)``, which grows from
+  ``D - r`` to the tangent length ``sqrt(D**2 - r**2)`` at ``|delta| = beta``;
+  rays beyond ``range_max`` are cut at the half-angle ``psi`` where that range
+  equals ``range_max`` (law of cosines);
+* the first and last rays inside that arc are found by rounding, then checked
+  by the exact ray-circle intersection on a few rays around each end (so the
+  rounding never decides a grazing ray);
+* near a tangent the hit points spread out: from each end the points whose gap
+  to the next exceeds the grouping threshold are peeled off, as the grouping
+  leaves them as single points (the gaps shrink monotonically inwards);
+* the group's first and last points then give the circle of Eq. (4-2.4), the
+  same function on the same numbers as the extraction, so noise-free the two
+  agree to rounding.
+
+Occlusion: a circle whose arc overlaps the arc of a circle with a nearer
+centre is reported as not detected (the scan would cut its arc), and the rays
+next to the group's ends are checked against all circles for the visibility
+rule. Not modelled: a circle nearer than ``range_min`` at its closest point
+(the scan loses the middle of the arc; reported as not detected), points of
+different circles grouped together (circles closer to each other than the
+grouping threshold), and the regression fit or merging (only the end points
+are known). Noise, when a generator is given, is added to the two end ranges
+only.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from models.sensing._checks import check_circles, check_poses
+from models.sensing._extraction import Extraction
+from models.sensing._fit import circle_from_segment
+from models.sensing._lidar import Lidar, hit_range, sensor_frame
+
+__all__ = ["analytic_detections"]
+
+#: Rays examined at each end of an arc: the first hit, and the points peeled off
+#: before the group starts (a grazing ray's point can be metres from the next one,
+#: the one after that is already within a threshold for any realistic scanner).
+_WINDOW = 8
+
+
+def analytic_detections(
+    lidar: Lidar,
+    poses,
+    circles,
+    *,
+    extraction: Extraction | None = None,
+    rng: np.random.Generator | None = None,
+) -> np.ndarray:
+    """The circles that scanning and extraction would detect, computed per circle.
+
+    Parameters
+    ----------
+    lidar : Lidar
+        The scanner (rays, range interval, noise, mount).
+    poses : array_like, shape (..., 3)
+        Robot poses ``(x, y, theta)`` in the world frame.
+    circles : array_like, shape (n_circles, 3) or (..., n_circles, 3)
+        True circles ``(cx, cy, r)`` in the world frame.
+    extraction : Extraction, optional
+        Extraction parameters (default ``Extraction()``); ``segment_fit`` must
+        be ``"endpoints"`` and ``merge`` False.
+    rng : numpy.random.Generator, optional
+        Noise of the two end ranges of each circle (two standard normals per
+        circle, drawn for the batch at once); none without it.
+
+    Returns
+    -------
+    ndarray, shape (..., n_circles, 3)
+        Slot ``k`` is circle ``k`` as detected, ``(x, y, r)`` in the robot
+        frame, NaN where it is not detected.
+
+    Examples
+    --------
+    >>> from models.sensing import RPLIDAR_A2
+    >>> analytic_detections(RPLIDAR_A2, [6.0, 6.0, 0.0], [[3.0, 3.0, 0.5]]).round(4)
+    array([[-3.0165, -3.0165,  0.5112]])
+    """
+    extraction = Extraction() if extraction is None else extraction
+    if extraction.segment_fit != "endpoints" or extraction.merge:
+        raise ValueError(
+            "the analytic model knows only the end points: extraction.segment_fit must be "
+            f"'endpoints' and extraction.merge False, got {extraction.segment_fit!r}, "
+            f"{extraction.merge!r}"
+        )
+    poses = check_poses(poses)
+    circles = check_circles(circles)
+    dx, dy, q = sensor_frame(lidar, poses, circles)
+    r = np.broadcast_to(circles[..., 2], dx.shape)
+    distance = np.hypot(dx, dy)
+    bearing = np.arctan2(dy, dx)
+    outside = q > 0.0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        beta = np.arcsin(np.where(outside, r / distance, 0.0))
+        rmax = lidar.range_max
+        cos_psi = (distance * distance + rmax * rmax - r * r) / (2.0 * distance * rmax)
+    tangent = np.sqrt(np.maximum(q, 0.0))
+    half = np.where(tangent <= rmax, beta, np.arccos(np.clip(cos_psi, -1.0, 1.0)))
+    near = distance - r
+    candidate = outside & (near >= lidar.range_min) & (near <= rmax)
+
+    step, a0 = lidar.angle_increment, lidar.angle_min
+    if step > 0.0:
+        k_lo = np.ceil((bearing - half - a0) / step)
+        k_hi = np.floor((bearing + half - a0) / step)
+    else:  # one ray
+        k_lo = k_hi = np.zeros_like(bearing)
+    k_lo = np.where(candidate, k_lo, 0.0).astype(np.int64)
+    k_hi = np.where(candidate, k_hi, 0.0).astype(np.int64)
+
+    proportion = extraction.proportion(lidar)
+    threshold = extraction.max_group_distance
+    start, rho_s, has_start = _group_end(lidar, dx, dy, q, k_lo - 1, +1, threshold, proportion)
+    stop, rho_e, has_stop = _group_end(lidar, dx, dy, q, k_hi + 1, -1, threshold, proportion)
+    found = candidate & has_start & has_stop
+    found &= stop - start + 1 >= extraction.min_group_points
+
+    found &= ~_hidden(bearing, half, beta, distance, outside)
+    if extraction.circles_from_visibles:
+        found &= ~_occluded_ends(lidar, dx, dy, q, start, stop, rho_s, rho_e)
+
+    if rng is not None:
+        noise = lidar.noise_mean + lidar.noise_std * rng.standard_normal((*dx.shape, 2))
+        rho_s = rho_s + noise[..., 0]
+        rho_e = rho_e + noise[..., 1]
+    _, cos_a, sin_a = lidar._table
+    i_s, i_e = _ray_index(lidar, start), _ray_index(lidar, stop)
+    p1 = np.stack((rho_s * cos_a[i_s], rho_s * sin_a[i_s]), axis=-1)
+    p2 = np.stack((rho_e * cos_a[i_e], rho_e * sin_a[i_e]), axis=-1)
+    with np.errstate(invalid="ignore"):
+        detected = extraction.finish(lidar, circle_from_segment(p1, p2))
+    return np.where(found[..., None], detected, np.nan)
+
+
+def _ray_index(lidar: Lidar, k: np.ndarray) -> np.ndarray:
+    """Table index of unwrapped ray number ``k`` (wrapped for 360°, clipped otherwise)."""
+    if lidar.full_circle:
+        return np.mod(k, lidar.n_rays)
+    return np.clip(k, 0, lidar.n_rays - 1)
+
+
+def _ranges_on(lidar: Lidar, dx, dy, q, k: np.ndarray) -> np.ndarray:
+    """Exact in-range hit ranges of rays ``k`` (broadcast with ``dx`` + trailing axes)."""
+    _, cos_a, sin_a = lidar._table
+    index = _ray_index(lidar, k)
+    t = hit_range(dx, dy, q, cos_a[index], sin_a[index])
+    if not lidar.full_circle:
+        t = np.where((k >= 0) & (k < lidar.n_rays), t, np.inf)
+    return lidar.clip(t)
+
+
+def _group_end(lidar, dx, dy, q, k_outer, direction, threshold, proportion):
+    """Unwrapped ray number, range and existence of the first point (``direction=+1``,
+    walking up from ``k_outer``) or last point (``-1``) of the circle's group.
+
+    Walking inwards, the first hit is found, then points are peeled off while
+    the gap to the next point inwards is at least the grouping threshold. The
+    threshold of a pair uses the range of its later point in scan order.
+    """
+    k = k_outer[..., None] + direction * np.arange(2 * _WINDOW)
+    t = _ranges_on(lidar, dx[..., None], dy[..., None], q[..., None], k)
+    _, cos_a, sin_a = lidar._table
+    index = _ray_index(lidar, k)
+    with np.errstate(invalid="ignore"):  # inf * 0 on a ray along an axis: NaN, not joined
+        px, py = t * cos_a[index], t * sin_a[index]
+        gap = np.hypot(px[..., 1:] - px[..., :-1], py[..., 1:] - py[..., :-1])
+    later = t[..., 1:] if direction > 0 else t[..., :-1]
+    joined = (
+        np.isfinite(t[..., :-1]) & np.isfinite(t[..., 1:]) & (gap < threshold + later * proportion)
+    )
+    has = joined.any(axis=-1)
+    first = np.argmax(joined, axis=-1)
+    ray = np.take_along_axis(k, first[..., None], axis=-1)[..., 0]
+    rho = np.take_along_axis(t, first[..., None], axis=-1)[..., 0]
+    return ray, np.where(has, rho, np.nan), has
+
+
+def _hidden(bearing, half, beta, distance, outside):
+    """Circles whose (in-range) arc overlaps the arc of a circle with a nearer centre."""
+    gap = bearing[..., :, None] - bearing[..., None, :]
+    gap = np.abs(np.mod(gap + math.pi, 2.0 * math.pi) - math.pi)
+    overlap = gap < half[..., :, None] + beta[..., None, :]
+    nearer = distance[..., None, :] < distance[..., :, None]
+    blocker = overlap & nearer & outside[..., None, :] & outside[..., :, None]
+    return blocker.any(axis=-1)
+
+
+def _occluded_ends(lidar, dx, dy, q, start, stop, rho_s, rho_e):
+    """The visibility rule of the extraction: a nearer return on the ray next to an end."""
+    m = dx.shape[-1]
+    occluded = np.zeros(start.shape, dtype=bool)
+    for k, rho in ((start - 1, rho_s), (stop + 1, rho_e)):
+        # every circle's neighbouring ray against every circle: (..., m, m)
+        t = _ranges_on(lidar, dx[..., None, :], dy[..., None, :], q[..., None, :], k[..., None])
+        t = np.broadcast_to(t, (*k.shape, m)).min(axis=-1)
+        occluded |= t < rho
+    return occluded
