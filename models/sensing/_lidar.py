@@ -44,7 +44,7 @@ class Lidar:
     fov : float
         Field of view [rad], in ``(0, 2 pi]``. A full circle has rays at
         ``-pi + k 2 pi / n_rays`` (no ray repeated); a partial one ``n_rays``
-        rays from ``-fov/2`` to ``fov/2`` inclusive.
+        rays from ``-fov/2`` to ``fov/2`` inclusive (one ray: straight ahead).
     rate : float
         Scans per second [Hz] (the period at which a simulation should call
         :meth:`scan`; the scan itself is instantaneous).
@@ -104,8 +104,10 @@ class Lidar:
 
     @property
     def angle_min(self) -> float:
-        """Angle of ray 0 [rad]: ``-pi`` for a full circle, else ``-fov/2``."""
-        return -math.pi if self.full_circle else -0.5 * self.fov
+        """Angle of ray 0 [rad]: ``-pi`` for a full circle, else ``-fov/2`` (0 for one ray)."""
+        if self.full_circle:
+            return -math.pi
+        return -0.5 * self.fov if self.n_rays > 1 else 0.0
 
     @property
     def angle_increment(self) -> float:
