@@ -28,8 +28,9 @@ rule. Not modelled: a circle nearer than ``range_min`` at its closest point
 (the scan loses the middle of the arc; reported as not detected), points of
 different circles grouped together (circles closer to each other than the
 grouping threshold), and the regression fit or merging (only the end points
-are known). Noise, when a generator is given, is added to the two end ranges
-only.
+are known). Noise, when a generator is given, is drawn for the rays around
+each end (the end points and the grouping decisions there, where noise
+matters), not for the interior of the arc.
 """
 
 from __future__ import annotations
@@ -73,8 +74,9 @@ def analytic_detections(
         Extraction parameters (default ``Extraction()``); ``segment_fit`` must
         be ``"endpoints"`` and ``merge`` False.
     rng : numpy.random.Generator, optional
-        Noise of the two end ranges of each circle (two standard normals per
-        circle, drawn for the batch at once); none without it.
+        Range noise of the rays around both ends of each circle's arc
+        (``2 x 16`` standard normals per circle, drawn for the batch at once);
+        none without it.
 
     Returns
     -------
@@ -117,13 +119,22 @@ def analytic_detections(
         k_hi = np.floor((bearing + half - a0) / step)
     else:  # one ray
         k_lo = k_hi = np.zeros_like(bearing)
+    if not lidar.full_circle:  # an arc cut by the edge of the field of view starts there
+        k_lo, k_hi = np.maximum(k_lo, 0.0), np.minimum(k_hi, lidar.n_rays - 1.0)
     k_lo = np.where(candidate, k_lo, 0.0).astype(np.int64)
     k_hi = np.where(candidate, k_hi, 0.0).astype(np.int64)
 
     proportion = extraction.proportion(lidar)
     threshold = extraction.max_group_distance
-    start, rho_s, has_start = _group_end(lidar, dx, dy, q, k_lo - 1, +1, threshold, proportion)
-    stop, rho_e, has_stop = _group_end(lidar, dx, dy, q, k_hi + 1, -1, threshold, proportion)
+    noise = [None, None]
+    if rng is not None:  # one draw per ray of both end windows
+        draws = rng.standard_normal((*dx.shape, 2, 2 * _WINDOW))
+        noise = [lidar.noise_mean + lidar.noise_std * draws[..., e, :] for e in (0, 1)]
+    ends = [
+        _group_end(lidar, dx, dy, q, k_lo - 1, +1, threshold, proportion, noise[0]),
+        _group_end(lidar, dx, dy, q, k_hi + 1, -1, threshold, proportion, noise[1]),
+    ]
+    (start, rho_s, has_start), (stop, rho_e, has_stop) = ends
     found = candidate & has_start & has_stop
     found &= stop - start + 1 >= extraction.min_group_points
 
@@ -131,10 +142,6 @@ def analytic_detections(
     if extraction.circles_from_visibles:
         found &= ~_occluded_ends(lidar, dx, dy, q, start, stop, rho_s, rho_e)
 
-    if rng is not None:
-        noise = lidar.noise_mean + lidar.noise_std * rng.standard_normal((*dx.shape, 2))
-        rho_s = rho_s + noise[..., 0]
-        rho_e = rho_e + noise[..., 1]
     _, cos_a, sin_a = lidar._table
     i_s, i_e = _ray_index(lidar, start), _ray_index(lidar, stop)
     p1 = np.stack((rho_s * cos_a[i_s], rho_s * sin_a[i_s]), axis=-1)
@@ -151,26 +158,30 @@ def _ray_index(lidar: Lidar, k: np.ndarray) -> np.ndarray:
     return np.clip(k, 0, lidar.n_rays - 1)
 
 
-def _ranges_on(lidar: Lidar, dx, dy, q, k: np.ndarray) -> np.ndarray:
-    """Exact in-range hit ranges of rays ``k`` (broadcast with ``dx`` + trailing axes)."""
+def _ranges_on(lidar: Lidar, dx, dy, q, k: np.ndarray, noise=None) -> np.ndarray:
+    """In-range hit ranges of rays ``k`` (broadcast with ``dx`` + trailing axes), exact or
+    with ``noise`` added before the range check (as :meth:`Lidar.scan`)."""
     _, cos_a, sin_a = lidar._table
     index = _ray_index(lidar, k)
     t = hit_range(dx, dy, q, cos_a[index], sin_a[index])
     if not lidar.full_circle:
         t = np.where((k >= 0) & (k < lidar.n_rays), t, np.inf)
+    if noise is not None:
+        t = t + noise
     return lidar.clip(t)
 
 
-def _group_end(lidar, dx, dy, q, k_outer, direction, threshold, proportion):
+def _group_end(lidar, dx, dy, q, k_outer, direction, threshold, proportion, noise):
     """Unwrapped ray number, range and existence of the first point (``direction=+1``,
     walking up from ``k_outer``) or last point (``-1``) of the circle's group.
 
     Walking inwards, the first hit is found, then points are peeled off while
     the gap to the next point inwards is at least the grouping threshold. The
     threshold of a pair uses the range of its later point in scan order.
+    ``noise`` (shape of the window) is added to the window's ranges.
     """
     k = k_outer[..., None] + direction * np.arange(2 * _WINDOW)
-    t = _ranges_on(lidar, dx[..., None], dy[..., None], q[..., None], k)
+    t = _ranges_on(lidar, dx[..., None], dy[..., None], q[..., None], k, noise)
     _, cos_a, sin_a = lidar._table
     index = _ray_index(lidar, k)
     with np.errstate(invalid="ignore"):  # inf * 0 on a ray along an axis: NaN, not joined
