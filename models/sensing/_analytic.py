@@ -21,8 +21,8 @@ uses the *end points* of a circle's group, and those follow from geometry:
   same function on the same numbers as the extraction, so noise-free the two
   agree to rounding.
 
-Occlusion: a circle whose arc overlaps the arc of a circle with a nearer
-centre is reported as not detected (the scan would cut its arc), and the rays
+Occlusion: a circle sharing a ray with a circle whose centre is nearer is
+reported as not detected (the scan would cut its arc), and the rays
 next to the group's ends are checked against all circles for the visibility
 rule. Not modelled: a circle nearer than ``range_min`` at its closest point
 (the scan loses the middle of the arc; reported as not detected), points of
@@ -34,8 +34,6 @@ matters), not for the interior of the arc.
 """
 
 from __future__ import annotations
-
-import math
 
 import numpy as np
 
@@ -138,7 +136,7 @@ def analytic_detections(
     found = candidate & has_start & has_stop
     found &= stop - start + 1 >= extraction.min_group_points
 
-    found &= ~_hidden(bearing, half, beta, distance, outside)
+    found &= ~_hidden(lidar, k_lo, k_hi, distance, candidate)
     if extraction.circles_from_visibles:
         found &= ~_occluded_ends(lidar, dx, dy, q, start, stop, rho_s, rho_e)
 
@@ -198,13 +196,16 @@ def _group_end(lidar, dx, dy, q, k_outer, direction, threshold, proportion, nois
     return ray, np.where(has, rho, np.nan), has
 
 
-def _hidden(bearing, half, beta, distance, outside):
-    """Circles whose (in-range) arc overlaps the arc of a circle with a nearer centre."""
-    gap = bearing[..., :, None] - bearing[..., None, :]
-    gap = np.abs(np.mod(gap + math.pi, 2.0 * math.pi) - math.pi)
-    overlap = gap < half[..., :, None] + beta[..., None, :]
+def _hidden(lidar: Lidar, k_lo, k_hi, distance, candidate):
+    """Circles sharing a ray with a circle whose centre is nearer (in range)."""
+    a_i, b_i = k_lo[..., :, None], k_hi[..., :, None]
+    a_j, b_j = k_lo[..., None, :], k_hi[..., None, :]
+    shifts = (-lidar.n_rays, 0, lidar.n_rays) if lidar.full_circle else (0,)
+    share = np.zeros(np.broadcast_shapes(a_i.shape, a_j.shape), dtype=bool)
+    for shift in shifts:
+        share |= np.maximum(a_i, a_j + shift) <= np.minimum(b_i, b_j + shift)
     nearer = distance[..., None, :] < distance[..., :, None]
-    blocker = overlap & nearer & outside[..., None, :] & outside[..., :, None]
+    blocker = share & nearer & candidate[..., None, :] & candidate[..., :, None]
     return blocker.any(axis=-1)
 
 

@@ -17,6 +17,7 @@ the chord grows with the arc, so ``l`` is bracketed by the chord of the rays
 tangent chord.
 """
 
+import itertools
 import math
 
 import numpy as np
@@ -107,7 +108,7 @@ def test_a_noise_free_scan_converges_to_the_continuum_bias(ratio):
 @given(R=st.floats(0.1, 1.0), ratio=st.floats(1.3, 12.0), phase=st.floats(-1.0, 1.0))
 def test_the_fitted_radius_stays_within_the_discrete_bracket(R, ratio, phase):
     D = ratio * R
-    x, y, r, step = _fit_ahead(R, D, 201, phase * math.pi / 200)  # the A2's 0.9 deg
+    *_, r, step = _fit_ahead(R, D, 201, phase * math.pi / 200)  # the A2's 0.9 deg
     if math.asin(R / D) < 3 * step:  # too few rays for a group
         return
     lower, upper = _bracket(R, D, step)
@@ -150,9 +151,9 @@ def test_noise_degrades_the_fit_gracefully():
         centre_rms.append(np.sqrt(np.mean(np.sum((first[ok, :2] - exact[:2]) ** 2, axis=-1))))
     assert rms[0] == pytest.approx(math.sqrt(2 / 3) * sin_beta * 0.0025, rel=0.25)
     assert centre_rms[0] < 0.0025 and centre_rms[1] < 0.005
-    assert all(a < b for a, b in zip(centre_rms, centre_rms[1:]))
+    assert all(a < b for a, b in itertools.pairwise(centre_rms))
     assert max(centre_rms) < 0.2  # 5 % of the distance at four times the thesis's noise
-    assert all(a < b for a, b in zip(rms, rms[1:]))  # grows with sigma
+    assert all(a < b for a, b in itertools.pairwise(rms))  # grows with sigma
     assert max(rms) < 0.2 * 0.5  # bounded: a fifth of the radius at four times the thesis's noise
     assert min(found) >= 0.98
 

@@ -192,7 +192,7 @@ def test_bad_poses_and_circles_are_refused_by_name():
         RPLIDAR_A2.scan([[0.0, 0.0, 0.0], [0.0, np.nan, 0.0]], [[1.0, 1.0, 0.5]])
     with pytest.raises(ValueError, match=r"poses must have shape \(..., 3\)"):
         RPLIDAR_A2.scan([0.0, 0.0], [[1.0, 1.0, 0.5]])
-    with pytest.raises(ValueError, match="circles' radii must be > 0, got -0.5"):
+    with pytest.raises(ValueError, match=r"circles' radii must be > 0, got -0\.5"):
         RPLIDAR_A2.scan([0.0, 0.0, 0.0], [[1.0, 1.0, -0.5]])
     with pytest.raises(ValueError, match=r"circles must have shape"):
         RPLIDAR_A2.scan([0.0, 0.0, 0.0], [1.0, 1.0, 0.5])
