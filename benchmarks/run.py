@@ -464,12 +464,50 @@ def bench_preset(quick: bool) -> list[dict]:
     ]
 
 
+# -- sensing (Chapter 4) -------------------------------------------------------------
+def _sensing_times(poses: np.ndarray, repeat: int, number: int) -> dict[str, float]:
+    """Seconds per call: one scan, a scan + extraction, the analytic model (3 circles)."""
+    from models.sensing import RPLIDAR_A2, Extraction, analytic_detections
+
+    circles = np.array([[3.0, 3.0, 0.5], [4.0, 6.5, 0.15], [6.5, 4.0, 0.15]])
+    extraction, rng = Extraction(), np.random.default_rng(1)
+    timed = _timed(
+        repeat,
+        number,
+        scan=lambda: RPLIDAR_A2.scan(poses, circles, rng=rng),
+        raycast=lambda: extraction.extract(RPLIDAR_A2, RPLIDAR_A2.scan(poses, circles, rng=rng)),
+        analytic=lambda: analytic_detections(RPLIDAR_A2, poses, circles, rng=rng),
+    )
+    return {name: seconds for name, (seconds, _) in timed.items()}
+
+
+def bench_sensing(quick: bool) -> list[dict]:
+    """Scans per second of the RPLIDAR A2 (400 rays) at the thesis's obstacle and two
+    robots: ray casting + extraction vs the analytic model, for 1 and 1,000 vehicles."""
+    rows = []
+    for n in (1, 100 if quick else 1000):
+        poses = _reference_init(n)
+        t = _sensing_times(poses[0] if n == 1 else poses, 3 if n > 1 else 20, 1 if n > 1 else 10)
+        rows.append(
+            _record(
+                f"sensing_{n}_vehicles",
+                n / t["analytic"],
+                "scans/s",
+                n / t["raycast"],
+                f"{n} vehicle(s), 3 circles: analytic model vs ray casting + extraction "
+                f"(ray casting alone {n / t['scan']:.3g} scans/s); the LiDAR runs at 10 Hz",
+            )
+        )
+    return rows
+
+
 BENCHMARKS: dict[str, Callable[[bool], dict | list[dict]]] = {
     "timer40hz": bench_timer40hz,
     "bouncing_ball": bench_bouncing_ball,
     "ensemble_zoh": bench_ensemble_zoh,
     "continuous_loop": bench_continuous_loop,
     "preset": bench_preset,
+    "sensing": bench_sensing,
 }
 
 

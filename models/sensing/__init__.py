@@ -5,7 +5,8 @@
   scans of a batch of vehicles (:meth:`Lidar.scan`);
 * :class:`Extraction`: grouping, visibility and the circle of Eq. (4-2.4), in
   the manner of the obstacle_detector package;
-* :func:`analytic_detections`: the same detections per circle in closed form;
+* :func:`analytic_detections`: the same detections per circle in closed form
+  (:func:`visible_arcs`: each circle's tangent angles and first and last ray);
   :func:`perfect_detections`: the true circles in range;
 * :class:`Sensing`: one entry point choosing among the three;
 * :class:`CircleTracker`: Kalman tracking of the detections;
@@ -14,7 +15,9 @@
   :func:`nearest_detection`.
 """
 
+from models.sensing._analytic import VisibleArcs as VisibleArcs
 from models.sensing._analytic import analytic_detections as analytic_detections
+from models.sensing._analytic import visible_arcs as visible_arcs
 from models.sensing._detections import detections_to_world as detections_to_world
 from models.sensing._detections import nearest_detection as nearest_detection
 from models.sensing._detections import perfect_detections as perfect_detections
@@ -34,8 +37,10 @@ __all__ = [
     "Lidar",
     "Sensing",
     "TrackState",
+    "VisibleArcs",
     "analytic_detections",
     "detections_to_world",
     "nearest_detection",
     "perfect_detections",
+    "visible_arcs",
 ]

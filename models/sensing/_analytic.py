@@ -35,6 +35,8 @@ matters), not for the interior of the arc.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from models.sensing._checks import check_circles, check_poses
@@ -42,7 +44,7 @@ from models.sensing._extraction import Extraction
 from models.sensing._fit import circle_from_segment
 from models.sensing._lidar import Lidar, hit_range, sensor_frame
 
-__all__ = ["analytic_detections"]
+__all__ = ["VisibleArcs", "analytic_detections", "visible_arcs"]
 
 #: Rays examined at each end of an arc: the first hit, and the points peeled off
 #: before the group starts (a grazing ray's point can be metres from the next one,
@@ -95,33 +97,9 @@ def analytic_detections(
             f"'endpoints' and extraction.merge False, got {extraction.segment_fit!r}, "
             f"{extraction.merge!r}"
         )
-    poses = check_poses(poses)
-    circles = check_circles(circles)
-    dx, dy, q = sensor_frame(lidar, poses, circles)
-    r = np.broadcast_to(circles[..., 2], dx.shape)
-    distance = np.hypot(dx, dy)
-    bearing = np.arctan2(dy, dx)
-    outside = q > 0.0
-    with np.errstate(divide="ignore", invalid="ignore"):
-        beta = np.arcsin(np.where(outside, r / distance, 0.0))
-        rmax = lidar.range_max
-        cos_psi = (distance * distance + rmax * rmax - r * r) / (2.0 * distance * rmax)
-    tangent = np.sqrt(np.maximum(q, 0.0))
-    half = np.where(tangent <= rmax, beta, np.arccos(np.clip(cos_psi, -1.0, 1.0)))
-    near = distance - r
-    candidate = outside & (near >= lidar.range_min) & (near <= rmax)
-
-    step, a0 = lidar.angle_increment, lidar.angle_min
-    if step > 0.0:
-        k_lo = np.ceil((bearing - half - a0) / step)
-        k_hi = np.floor((bearing + half - a0) / step)
-    else:  # one ray
-        k_lo = k_hi = np.zeros_like(bearing)
-    if not lidar.full_circle:  # an arc cut by the edge of the field of view starts there
-        k_lo, k_hi = np.maximum(k_lo, 0.0), np.minimum(k_hi, lidar.n_rays - 1.0)
-    k_lo = np.where(candidate, k_lo, 0.0).astype(np.int64)
-    k_hi = np.where(candidate, k_hi, 0.0).astype(np.int64)
-
+    arc = _Arc.of(lidar, poses, circles)
+    dx, dy, q, k_lo, k_hi = arc.dx, arc.dy, arc.q, arc.k_lo, arc.k_hi
+    candidate = arc.candidate
     proportion = extraction.proportion(lidar)
     threshold = extraction.max_group_distance
     noise = [None, None]
@@ -136,7 +114,7 @@ def analytic_detections(
     found = candidate & has_start & has_stop
     found &= stop - start + 1 >= extraction.min_group_points
 
-    found &= ~_hidden(lidar, k_lo, k_hi, distance, candidate)
+    found &= ~_hidden(lidar, k_lo, k_hi, arc.distance, candidate)
     if extraction.circles_from_visibles:
         found &= ~_occluded_ends(lidar, dx, dy, q, start, stop, rho_s, rho_e)
 
@@ -147,6 +125,117 @@ def analytic_detections(
     with np.errstate(invalid="ignore"):
         detected = extraction.finish(lidar, circle_from_segment(p1, p2))
     return np.where(found[..., None], detected, np.nan)
+
+
+@dataclass(frozen=True)
+class VisibleArcs:
+    """Where each circle lies in a scan: see :func:`visible_arcs`.
+
+    Parameters
+    ----------
+    bearing : ndarray, shape (..., n_circles)
+        Direction of the centre in the LiDAR frame [rad].
+    half_angle : ndarray, shape (..., n_circles)
+        Half-angle of the tangent cone, ``arcsin(r / D)`` [rad] (NaN if the
+        LiDAR is inside the circle).
+    first_ray, last_ray : ndarray of int, shape (..., n_circles)
+        First and last ray, counter-clockwise, that return a point of the
+        circle within the range interval (-1 for both if none); across the
+        seam of a 360° scan ``first_ray > last_ray``.
+    """
+
+    bearing: np.ndarray
+    half_angle: np.ndarray
+    first_ray: np.ndarray
+    last_ray: np.ndarray
+
+
+def visible_arcs(lidar: Lidar, poses, circles) -> VisibleArcs:
+    """Tangent angles and first and last hitting rays of each circle, in closed form.
+
+    The rays come from the tangent angles and the range limits (see the module
+    docstring), checked by the exact intersection; other circles are ignored
+    (each circle as if alone).
+
+    Parameters
+    ----------
+    lidar : Lidar
+        The scanner.
+    poses : array_like, shape (..., 3)
+        Robot poses ``(x, y, theta)`` in the world frame.
+    circles : array_like, shape (n_circles, 3) or (..., n_circles, 3)
+        World-frame circles ``(cx, cy, r)``.
+
+    Returns
+    -------
+    VisibleArcs
+
+    Examples
+    --------
+    A circle 26.7° wide each side of the heading, rays a degree apart from -180°:
+
+    >>> from models.sensing import Lidar
+    >>> arcs = visible_arcs(Lidar(n_rays=360), [0.0, 0.0, 0.0], [[2.0, 0.0, 0.9]])
+    >>> round(float(np.degrees(arcs.half_angle[0])), 2), int(arcs.first_ray[0]), int(arcs.last_ray[0])
+    (26.74, 154, 206)
+    """
+    arc = _Arc.of(lidar, poses, circles)
+    rays = []
+    for k_outer, direction in ((arc.k_lo - 1, +1), (arc.k_hi + 1, -1)):
+        k = k_outer[..., None] + direction * np.arange(3)  # the rounding is off by <= 1
+        t = _ranges_on(lidar, arc.dx[..., None], arc.dy[..., None], arc.q[..., None], k)
+        hit = np.isfinite(t)
+        first = np.take_along_axis(k, np.argmax(hit, axis=-1)[..., None], axis=-1)[..., 0]
+        ok = arc.candidate & hit.any(axis=-1)
+        rays.append((np.where(ok, _ray_index(lidar, first), -1), ok))
+    (first, ok_first), (last, ok_last) = rays
+    none = ~(ok_first & ok_last)
+    return VisibleArcs(arc.bearing, arc.beta, np.where(none, -1, first), np.where(none, -1, last))
+
+
+@dataclass(frozen=True)
+class _Arc:
+    """Circles in the LiDAR frame and the rounded ray interval of their in-range arc."""
+
+    dx: np.ndarray
+    dy: np.ndarray
+    q: np.ndarray
+    distance: np.ndarray
+    bearing: np.ndarray
+    beta: np.ndarray
+    candidate: np.ndarray
+    k_lo: np.ndarray
+    k_hi: np.ndarray
+
+    @classmethod
+    def of(cls, lidar: Lidar, poses, circles) -> _Arc:
+        poses = check_poses(poses)
+        circles = check_circles(circles)
+        dx, dy, q = sensor_frame(lidar, poses, circles)
+        r = np.broadcast_to(circles[..., 2], dx.shape)
+        distance = np.hypot(dx, dy)
+        bearing = np.arctan2(dy, dx)
+        outside = q > 0.0
+        with np.errstate(divide="ignore", invalid="ignore"):
+            beta = np.where(outside, np.arcsin(np.where(outside, r / distance, 0.0)), np.nan)
+            rmax = lidar.range_max
+            cos_psi = (distance * distance + rmax * rmax - r * r) / (2.0 * distance * rmax)
+        tangent = np.sqrt(np.maximum(q, 0.0))
+        half = np.where(tangent <= rmax, beta, np.arccos(np.clip(cos_psi, -1.0, 1.0)))
+        near = distance - r
+        candidate = outside & (near >= lidar.range_min) & (near <= rmax)
+        step, a0 = lidar.angle_increment, lidar.angle_min
+        if step > 0.0:
+            with np.errstate(invalid="ignore"):
+                k_lo = np.ceil((bearing - half - a0) / step)
+                k_hi = np.floor((bearing + half - a0) / step)
+        else:  # one ray
+            k_lo = k_hi = np.zeros_like(bearing)
+        if not lidar.full_circle:  # an arc cut by the edge of the field of view starts there
+            k_lo, k_hi = np.maximum(k_lo, 0.0), np.minimum(k_hi, lidar.n_rays - 1.0)
+        k_lo = np.where(candidate, k_lo, 0.0).astype(np.int64)
+        k_hi = np.where(candidate, k_hi, 0.0).astype(np.int64)
+        return cls(dx, dy, q, distance, bearing, beta, candidate, k_lo, k_hi)
 
 
 def _ray_index(lidar: Lidar, k: np.ndarray) -> np.ndarray:

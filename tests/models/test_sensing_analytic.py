@@ -21,6 +21,7 @@ from models.sensing import (
     analytic_detections,
     detections_to_world,
     perfect_detections,
+    visible_arcs,
 )
 
 CIRCLES = np.array([[0.0, 0.0, 0.5], [3.0, 3.0, 0.3], [-3.0, 2.0, 0.15]])
@@ -133,3 +134,30 @@ def test_the_sensing_front_validates_its_options():
         Sensing(lidar="rplidar")
     with pytest.raises(TypeError, match="extraction must be an Extraction"):
         Sensing(extraction={})
+
+
+@pytest.mark.parametrize("name", list(LIDARS))
+def test_visible_arcs_are_the_first_and_last_hitting_rays(name, rng):
+    lidar = LIDARS[name]
+    poses = _random_poses(rng, 300)
+    for k, circle in enumerate(CIRCLES):
+        arcs = visible_arcs(lidar, poses, CIRCLES)
+        ranges = lidar.scan(poses, circle[None])
+        mx = lidar.mount[0]  # on the heading axis in these lidars
+        at = poses[:, :2] + mx * np.column_stack([np.cos(poses[:, 2]), np.sin(poses[:, 2])])
+        D = np.hypot(*(circle[:2] - at).T)
+        np.testing.assert_allclose(arcs.half_angle[:, k], np.arcsin(circle[2] / D), rtol=1e-12)
+        for i, scan in enumerate(ranges):
+            hits = np.flatnonzero(np.isfinite(scan))
+            if len(hits) == 0:
+                assert arcs.first_ray[i, k] == arcs.last_ray[i, k] == -1
+                continue
+            gaps = np.flatnonzero(np.diff(hits) > 1)  # a 360 deg arc across the seam
+            first, last = (hits[gaps[0] + 1], hits[gaps[0]]) if len(gaps) else (hits[0], hits[-1])
+            assert (arcs.first_ray[i, k], arcs.last_ray[i, k]) == (first, last)
+
+
+def test_visible_arcs_of_a_circle_out_of_range_or_around_the_lidar():
+    arcs = visible_arcs(RPLIDAR_A2, [0.0, 0.0, 0.0], [[20.0, 0.0, 1.0], [0.0, 0.0, 1.0]])
+    assert arcs.first_ray.tolist() == arcs.last_ray.tolist() == [-1, -1]
+    assert np.isnan(arcs.half_angle[1])
