@@ -176,8 +176,10 @@ def visible_arcs(lidar: Lidar, poses, circles) -> VisibleArcs:
 
     >>> from models.sensing import Lidar
     >>> arcs = visible_arcs(Lidar(n_rays=360), [0.0, 0.0, 0.0], [[2.0, 0.0, 0.9]])
-    >>> round(float(np.degrees(arcs.half_angle[0])), 2), int(arcs.first_ray[0]), int(arcs.last_ray[0])
-    (26.74, 154, 206)
+    >>> round(float(np.degrees(arcs.half_angle[0])), 2)
+    26.74
+    >>> int(arcs.first_ray[0]), int(arcs.last_ray[0])
+    (154, 206)
     """
     arc = _Arc.of(lidar, poses, circles)
     rays = []
