@@ -244,7 +244,7 @@ def hit_range(dx, dy, q, cos_phi, sin_phi):
     disc = b * b - q
     hit = (disc >= 0.0) & (b > 0.0) & (q > 0.0)
     root = np.sqrt(np.where(hit, disc, 0.0))
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", over="ignore", invalid="ignore"):  # misses only
         t = q / (b + root)
     return np.where(hit, t, np.inf)
 
