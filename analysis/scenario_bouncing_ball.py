@@ -29,7 +29,7 @@ def run(options: RunOptions) -> ScenarioResult:
     import matplotlib.pyplot as plt
 
     ball = BouncingBall()
-    arc = simulate(ball.system, ball.x0, (0.0, 10.0), N_JUMPS, dense_output=True)
+    arc = simulate(ball, ball.initial_state(), (0.0, 10.0), N_JUMPS, dense_output=True)
     exact = ball.jump_times(arc.n_jumps)
     error = np.abs(arc.jump_times - exact)
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(7, 6), constrained_layout=True)

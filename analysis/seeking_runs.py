@@ -120,11 +120,9 @@ def run_preset(
         runs = []
         for pose in poses:
             loop = zoh_seeker(params, rng=preset.noise_rng() if params.noise_std else None)
-            z0 = loop.hybrid_initial_state(pose, zoh_controller_state(pose, params))
+            z0 = loop.initial_state(pose, zoh_controller_state(pose, params))
             # the samples themselves; the horizon stops just short of the last one
-            arc = simulate(
-                loop.hybrid_system(), z0, (0.0, n_samples * params.T - 1e-9), 10 * n_samples
-            )
+            arc = simulate(loop, z0, (0.0, n_samples * params.T - 1e-9), 10 * n_samples)
             at_samples = arc.x[arc.jump_indices]
             runs.append((arc.t[arc.jump_indices], loop.split(at_samples)[0]))
     return SeekingRuns(preset, model, engine, tuple(runs))

@@ -147,7 +147,7 @@ def bench_bouncing_ball(quick: bool) -> dict:
     ground.terminal, ground.direction = True, -1
 
     def scipy_loop():
-        t, y, times = 0.0, ball.x0.copy(), []
+        t, y, times = 0.0, ball.initial_state(), []
         while len(times) < 30:
             sol = solve_ivp(
                 lambda s, x: [x[1], -ball.gravity],
@@ -163,7 +163,7 @@ def bench_bouncing_ball(quick: bool) -> dict:
         return np.array(times)
 
     timed = _timed(
-        7, 20, ours=lambda: simulate(ball.system, ball.x0, (0.0, 10.0), 30), base=scipy_loop
+        7, 20, ours=lambda: simulate(ball, ball.initial_state(), (0.0, 10.0), 30), base=scipy_loop
     )
     (ours, arc), (base, times) = timed["ours"], timed["base"]
     error = float(np.max(np.abs(arc.jump_times - exact)))
@@ -359,9 +359,9 @@ def bench_continuous_loop(quick: bool) -> list[dict]:
         3,
         # the same tolerances as simulate's defaults (solve_ivp's own are 1e-3 / 1e-6)
         base=lambda: solve_ivp(_monolithic_rhs, (0.0, t_end), [*pose, eta0], rtol=1e-6, atol=1e-9),
-        composed=lambda: simulate(composed.system, z0, (0.0, t_end), 0),
+        composed=lambda: simulate(composed, z0, (0.0, t_end), 0),
         fused=lambda: simulate(fused, np.r_[pose, eta0], (0.0, t_end), 0),
-        scalar=lambda: simulate(scalar.system, z0_scalar, (0.0, t_end), 0),
+        scalar=lambda: simulate(scalar, z0_scalar, (0.0, t_end), 0),
         mono=lambda: simulate(monolithic, [*pose, eta0], (0.0, t_end), 0),
     )
     base, t_comp, t_fused, t_scalar, t_mono = (

@@ -1,6 +1,9 @@
 """hybridkit's framework: hybrid systems ``H = (C, f, D, g)``, their solutions and plots.
 
-This module is the public API; everything else in the package is private.
+This module is the public API; the modules named with a leading underscore
+are private. Two public modules sit beside it: :mod:`hybrid.validate`
+(argument checks with one message format, for code built on the framework)
+and :mod:`hybrid.batch` (batch layouts for fast model code).
 """
 
 from hybrid._arc import FlowPiece as FlowPiece
@@ -9,21 +12,16 @@ from hybrid._automaton import Edge as Edge
 from hybrid._automaton import HybridAutomaton as HybridAutomaton
 from hybrid._automaton import Mode as Mode
 from hybrid._automaton import plot_modes as plot_modes
-from hybrid._components import ContinuousLTI as ContinuousLTI
-from hybrid._components import DiscreteLTI as DiscreteLTI
-from hybrid._components import Gain as Gain
-from hybrid._components import MovingAverage as MovingAverage
-from hybrid._components import PeriodicSampler as PeriodicSampler
-from hybrid._components import Saturation as Saturation
-from hybrid._components import ZeroOrderHold as ZeroOrderHold
+from hybrid._components import gain as gain
+from hybrid._components import moving_average as moving_average
+from hybrid._components import periodic_sampler as periodic_sampler
+from hybrid._components import saturation as saturation
+from hybrid._components import zero_order_hold as zero_order_hold
+from hybrid._composite import CompositeHybridSystem as CompositeHybridSystem
+from hybrid._composite import interconnect as interconnect
 from hybrid._ensemble import EnsembleResult as EnsembleResult
 from hybrid._ensemble import simulate_ensemble as simulate_ensemble
-from hybrid._interconnect import CompositeHybridSystem as CompositeHybridSystem
-from hybrid._interconnect import HybridSubsystem as HybridSubsystem
-from hybrid._interconnect import interconnect as interconnect
-from hybrid._layout import as_component_major as as_component_major
-from hybrid._layout import component_last as component_last
-from hybrid._layout import stack_states as stack_states
+from hybrid._lti import lti as lti
 from hybrid._plot import plot_flows as plot_flows
 from hybrid._plot import plot_hybrid_time_domain as plot_hybrid_time_domain
 from hybrid._plot import plot_jumps as plot_jumps
@@ -39,21 +37,20 @@ from hybrid._sets import Inequalities as Inequalities
 from hybrid._sets import Intersection as Intersection
 from hybrid._sets import Nowhere as Nowhere
 from hybrid._sets import Union as Union
+from hybrid._simulable import as_hybrid_system as as_hybrid_system
 from hybrid._simulate import ZenoGuard as ZenoGuard
 from hybrid._simulate import simulate as simulate
+from hybrid._subsystem import HybridSubsystem as HybridSubsystem
 from hybrid._system import HybridSystem as HybridSystem
 from hybrid._termination import TerminationCause as TerminationCause
 
 __all__ = [
     "Complement",
     "CompositeHybridSystem",
-    "ContinuousLTI",
-    "DiscreteLTI",
     "Edge",
     "EnsembleResult",
     "Everywhere",
     "FlowPiece",
-    "Gain",
     "HybridArc",
     "HybridAutomaton",
     "HybridSet",
@@ -63,26 +60,26 @@ __all__ = [
     "Inequalities",
     "Intersection",
     "Mode",
-    "MovingAverage",
     "Nowhere",
-    "PeriodicSampler",
     "SampledDataSystem",
-    "Saturation",
     "TerminationCause",
     "Union",
     "ZenoGuard",
-    "ZeroOrderHold",
-    "as_component_major",
-    "component_last",
+    "as_hybrid_system",
+    "gain",
     "interconnect",
+    "lti",
+    "moving_average",
+    "periodic_sampler",
     "plot_flows",
     "plot_hybrid_time_domain",
     "plot_jumps",
     "plot_modes",
     "plot_phase",
     "replicate",
+    "saturation",
     "simulate",
     "simulate_ensemble",
     "split_replicas",
-    "stack_states",
+    "zero_order_hold",
 ]

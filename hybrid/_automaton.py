@@ -183,7 +183,8 @@ class HybridAutomaton:
     Attributes
     ----------
     system : HybridSystem
-        The compiled system, for :func:`~hybrid.simulate`.
+        The compiled system (what :func:`~hybrid.simulate` runs when given
+        the automaton).
 
     Examples
     --------
@@ -198,7 +199,7 @@ class HybridAutomaton:
     ...     edges=[Edge("heat", "cool", Inequalities(lambda x: x[0] - 22.0)),
     ...            Edge("cool", "heat", Inequalities(lambda x: 18.0 - x[0]))],
     ...     state_names=["temperature"])
-    >>> arc = simulate(thermostat.system, thermostat.initial_state("heat", [20.0]), (0, 10), 10)
+    >>> arc = simulate(thermostat, thermostat.initial_state("heat", [20.0]), (0, 10), 10)
     >>> thermostat.mode_sequence(arc)
     ('heat', 'cool', 'heat', 'cool')
     >>> np.round(arc.jump_times, 9).tolist()
@@ -288,6 +289,10 @@ class HybridAutomaton:
             ),
         )
 
+    def __hybrid_system__(self) -> HybridSystem:
+        """The compiled system, what :func:`~hybrid.simulate` runs for this automaton."""
+        return self.system
+
     @property
     def mode_names(self) -> tuple[str, ...]:
         """The modes' names; ``q = k`` is ``mode_names[k]``."""
@@ -349,7 +354,7 @@ def plot_modes(arc: HybridArc, automaton: HybridAutomaton, *, ax: Any = None, **
     Parameters
     ----------
     arc
-        A solution of ``automaton.system``.
+        A solution of ``automaton``.
     automaton
         The automaton, for its modes' names.
     ax
@@ -367,7 +372,7 @@ def plot_modes(arc: HybridArc, automaton: HybridAutomaton, *, ax: Any = None, **
     ...     [Mode("on", lambda x: np.ones(1)), Mode("off", lambda x: np.ones(1))],
     ...     [Edge("on", "off", Inequalities(lambda x: x[0] - 1.0), lambda x: np.zeros(1)),
     ...      Edge("off", "on", Inequalities(lambda x: x[0] - 1.0), lambda x: np.zeros(1))])
-    >>> arc = simulate(blink.system, blink.initial_state("on", [0.0]), (0, 3.5), 10)
+    >>> arc = simulate(blink, blink.initial_state("on", [0.0]), (0, 3.5), 10)
     >>> [t.get_text() for t in plot_modes(arc, blink).get_yticklabels()]
     ['on', 'off']
     """

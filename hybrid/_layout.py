@@ -1,4 +1,4 @@
-"""Batched states with contiguous components.
+"""Batched states with contiguous components (public as :mod:`hybrid.batch`), and index helpers.
 
 A batch of states has the canonical shape ``(..., n)`` (state last). Stored
 the usual way (C order), component ``k`` of a batch, ``x[..., k]``, is a
@@ -28,6 +28,7 @@ def stack_states(components: Sequence[np.ndarray]) -> np.ndarray:
     Examples
     --------
     >>> import numpy as np
+    >>> from hybrid.batch import stack_states
     >>> x = stack_states([np.zeros(4), np.ones(4)])
     >>> x.shape, x[:, 1].flags.c_contiguous
     ((4, 2), True)

@@ -206,11 +206,16 @@ class SampledDataSystem:
         c = b + self.n_input
         return z[..., :a], z[..., a:b], z[..., b:c], z[..., c]
 
-    def hybrid_initial_state(self, xp0: Sequence[float], xc0: Sequence[float]) -> np.ndarray:
-        """The hybrid-form state at ``t0``: the timer at ``T``, so sample 0 is taken at once."""
+    def initial_state(self, xp0: Sequence[float], xc0: Sequence[float]) -> np.ndarray:
+        """The hybrid-form state ``(xp, xc, u, tau)`` at ``t0``: the held input zero, the
+        timer at ``T``, so sample 0 is taken at once."""
         xp0 = np.asarray(xp0, dtype=float).reshape(self.n_plant)
         xc0 = np.asarray(xc0, dtype=float).reshape(self.n_controller)
         return np.concatenate([xp0, xc0, np.zeros(self.n_input), [self.period]])
+
+    def __hybrid_system__(self) -> HybridSystem:
+        """:meth:`hybrid_system` with its defaults: what :func:`~hybrid.simulate` runs."""
+        return self.hybrid_system()
 
     def hybrid_system(
         self, t0: float = 0.0, *, closed_form: bool = True, parameters: np.ndarray | None = None
@@ -230,7 +235,10 @@ class SampledDataSystem:
         """
         if parameters is not None or self.n_parameters:
             if parameters is None:
-                raise ValueError(f"this system needs `parameters` of length {self.n_parameters}")
+                raise ValueError(
+                    f"this system needs `parameters` of length {self.n_parameters}: "
+                    "hybrid_system(parameters=p) or bind(p)"
+                )
             return self.bind(parameters).hybrid_system(t0, closed_form=closed_form)
         T, split, n_in = self.period, self.split, self.n_input
         names = self.state_names

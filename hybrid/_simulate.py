@@ -614,8 +614,9 @@ def simulate(
     >>> np.round(arc.jump_times, 12).tolist(), arc.termination_cause.name
     ([0.25, 0.5, 0.75, 1.0], 'T_REACHED_END_OF_TSPAN')
     """
-    if not isinstance(system, HybridSystem):
-        raise TypeError(f"`system` must be a HybridSystem, got {type(system).__name__}")
+    from hybrid._simulable import as_hybrid_system  # the one test of what can be simulated
+
+    system = as_hybrid_system(system)
     settings = _check_options(
         priority,
         method,

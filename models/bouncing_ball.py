@@ -43,6 +43,7 @@ class BouncingBall:
 
     @property
     def system(self) -> HybridSystem:
+        """``H = (C, f, D, g)`` of the ball, state ``(height, velocity)``."""
         g, e = self.gravity, self.restitution
         return HybridSystem(
             flow_map=lambda x: np.array([x[1], -g]),
@@ -52,8 +53,12 @@ class BouncingBall:
             state_names=("height", "velocity"),
         )
 
-    @property
-    def x0(self) -> np.ndarray:
+    def __hybrid_system__(self) -> HybridSystem:
+        """:attr:`system`, so that :func:`hybrid.simulate` takes the ball as it is."""
+        return self.system
+
+    def initial_state(self) -> np.ndarray:
+        """``(height, 0)``: released at rest."""
         return np.array([self.height, 0.0])
 
     def jump_times(self, n: int) -> np.ndarray:

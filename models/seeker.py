@@ -29,11 +29,10 @@ from hybrid import (
     HybridSystem,
     Nowhere,
     SampledDataSystem,
-    Saturation,
-    component_last,
     interconnect,
-    stack_states,
+    saturation,
 )
+from hybrid.batch import component_last, stack_states
 from models.source_seeking import (
     SourceSeekingParameters,
     closed_loop_state_labels,
@@ -295,7 +294,7 @@ def compose_fig_3_2(
             feedthrough=True,
             output_map=controller_map,
         ),
-        Saturation(
+        saturation(
             ([-limits.v_max, -limits.omega_max], [limits.v_max, limits.omega_max]),
             2,
             input="u_raw",

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hybrid import component_last, stack_states
+from hybrid.batch import component_last, stack_states
 
 from ._operands import clip, component, operand
 from ._trig import cos, cos_sin, sin

@@ -17,14 +17,14 @@ import numpy as np
 from matplotlib.lines import Line2D
 
 from hybrid import (
-    ContinuousLTI,
-    Gain,
-    Saturation,
-    ZeroOrderHold,
+    gain,
     interconnect,
+    lti,
     plot_flows,
     plot_modes,
+    saturation,
     simulate,
+    zero_order_hold,
 )
 from tests.hybrid.examples import three_modes  # the automaton the tests check
 
@@ -38,13 +38,13 @@ T = 1 / 40
 
 
 def zoh_loop():
-    plant = ContinuousLTI.from_control(control.ss(A, B, np.eye(2), 0), initial=[1.0, -0.5])
+    plant = lti(control.ss(A, B, np.eye(2), 0), initial=[1.0, -0.5])
     return interconnect(
         [
             plant,
-            Gain(-K, input="x", output="v"),
-            Saturation((-2.0, 2.0), input="v", output="v_sat"),
-            ZeroOrderHold(T, input="v_sat", output="u"),
+            gain(-K, input="x", output="v"),
+            saturation((-2.0, 2.0), input="v", output="v_sat"),
+            zero_order_hold(T, input="v_sat", output="u"),
         ],
         {
             "gain.x": "plant.y",
@@ -61,7 +61,7 @@ def main() -> None:
     # 1. plant + 40 Hz state feedback through a ZOH, beside the continuous loop
     loop = zoh_loop()
     arc = simulate(
-        loop.system,
+        loop,
         loop.initial_state(),
         (0.0, 3.0),
         1000,
@@ -70,11 +70,11 @@ def main() -> None:
         dense_output=True,
     )
     arcs = loop.split(arc)
-    continuous = ContinuousLTI.from_control(
+    continuous = lti(
         control.ss(A - B @ K, np.zeros((2, 1)), np.eye(2), 0), name="cl", initial=[1.0, -0.5]
     )
     cl = interconnect([continuous], inputs={"cl.u": [0.0]})
-    cl_arc = simulate(cl.system, cl.initial_state(), (0.0, 3.0), 0, max_step=0.01)
+    cl_arc = simulate(cl, cl.initial_state(), (0.0, 3.0), 0, max_step=0.01)
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     top.plot(cl_arc.t, cl_arc.x[:, 0], color="0.6", label="continuous u = -K x")
     plot_flows(arcs["plant"], ["x0"], ax=top)
@@ -90,7 +90,7 @@ def main() -> None:
 
     # 2. the three-mode automaton: mode vs t and the continuous state
     automaton = three_modes()
-    arc = simulate(automaton.system, automaton.initial_state("rise", [0.0, 0.0]), (0, 10.5), 20)
+    arc = simulate(automaton, automaton.initial_state("rise", [0.0, 0.0]), (0, 10.5), 20)
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
     plot_flows(arc, ["level", "timer"], ax=top)
     plot_modes(arc, automaton, ax=bottom)
@@ -100,14 +100,14 @@ def main() -> None:
     plt.close(fig)
 
     # 3. rate conversion: a 100 Hz sensor read by a 40 Hz controller
-    sensor = ZeroOrderHold(0.01, name="sensor", output="measured")
-    controller = ZeroOrderHold(
+    sensor = zero_order_hold(0.01, name="sensor", output="measured")
+    controller = zero_order_hold(
         0.025, name="controller", input="measured", output="command", first_sample=1e-6
     )
     rates = interconnect(
         [sensor, controller], inputs={"sensor.u": lambda t: np.array([np.sin(2 * np.pi * t)])}
     )
-    arc = simulate(rates.system, rates.initial_state(), (0.0, 0.3), 1000)
+    arc = simulate(rates, rates.initial_state(), (0.0, 0.3), 1000)
     split = rates.split(arc)
     fig, ax = plt.subplots(figsize=(8, 3.5))
     t = np.linspace(0, 0.3, 400)

@@ -26,7 +26,7 @@ def test_three_modes_reproduce_the_hand_computed_sequence():
     # rise 2 s, hold 1 s, fall 1 s from t = 4: jumps at 2, 3, 4, 6, 7, 8, 10
     automaton = three_modes()
     assert automaton.system.flow_set.has_margin and automaton.system.jump_set.has_margin
-    arc = simulate(automaton.system, automaton.initial_state("rise", [0.0, 0.0]), (0, 10.5), 20)
+    arc = simulate(automaton, automaton.initial_state("rise", [0.0, 0.0]), (0, 10.5), 20)
     assert automaton.mode_sequence(arc) == ("rise", "hold", "fall") * 2 + ("rise", "hold")
     np.testing.assert_allclose(arc.jump_times, [2, 3, 4, 6, 7, 8, 10], rtol=0, atol=1e-9)
     assert arc.state_names == ("level", "timer", "q")
@@ -41,7 +41,7 @@ def test_guards_are_root_found_on_nonlinear_flows():
         [Mode("grow", lambda x: x), Mode("done", lambda x: np.zeros(1))],
         [Edge("grow", "done", Inequalities(lambda x: x[0] - 2.0))],
     )
-    arc = simulate(grow.system, grow.initial_state("grow", [1.0]), (0, 3), 5, **TIGHT)
+    arc = simulate(grow, grow.initial_state("grow", [1.0]), (0, 3), 5, **TIGHT)
     np.testing.assert_allclose(arc.jump_times, [math.log(2.0)], rtol=0, atol=1e-10)
     assert grow.mode_sequence(arc) == ("grow", "done")
 
@@ -57,7 +57,7 @@ def test_overlapping_guards_take_the_first_edge_in_order():
 
     for order in (("left", "right"), ("right", "left")):
         a = automaton(order)
-        arc = simulate(a.system, a.initial_state("start", [0.0]), (0, 2), 5)
+        arc = simulate(a, a.initial_state("start", [0.0]), (0, 2), 5)
         assert a.mode_sequence(arc) == ("start", order[0])
 
 
@@ -69,7 +69,7 @@ def test_mode_without_edges_ends_when_its_invariant_is_left():
         ],
         [Edge("go", "stuck", Inequalities(lambda x: x[0] - 0.5))],
     )
-    arc = simulate(trap.system, trap.initial_state("go", [0.0]), (0, 5), 5)
+    arc = simulate(trap, trap.initial_state("go", [0.0]), (0, 5), 5)
     assert arc.termination_cause is TerminationCause.STATE_NOT_IN_C_UNION_D
     np.testing.assert_allclose(arc.t_final, 1.0, atol=1e-9)
     assert trap.mode_sequence(arc) == ("go", "stuck")
@@ -80,7 +80,7 @@ def test_indicator_guards_work_by_bisection():
         [Mode("a", lambda x: np.ones(1)), Mode("b", lambda x: np.zeros(1))],
         [Edge("a", "b", Indicator(lambda x: x[0] >= 0.7))],
     )
-    arc = simulate(a.system, a.initial_state("a", [0.0]), (0, 2), 5)
+    arc = simulate(a, a.initial_state("a", [0.0]), (0, 2), 5)
     np.testing.assert_allclose(arc.jump_times, [0.7], atol=1e-9)
 
 
@@ -96,7 +96,7 @@ def _counted_chain(second_guard):
         [Mode(name, lambda x: np.ones(1)) for name in "abc"],
         [Edge("a", "b", Inequalities(first)), Edge("b", "c", second_guard)],
     )
-    arc = simulate(chain.system, chain.initial_state("a", [0.0]), (0, 2), 5)
+    arc = simulate(chain, chain.initial_state("a", [0.0]), (0, 2), 5)
     return arc, len(calls)
 
 
@@ -123,14 +123,14 @@ def test_time_dependent_flow_and_self_loop_repeat_the_mode():
         ],
         initial_mode="fly",
     )
-    arc = simulate(bounce.system, bounce.initial_state(x=[1.0, 0.0]), (0, 3.0), 3)
+    arc = simulate(bounce, bounce.initial_state(x=[1.0, 0.0]), (0, 3.0), 3)
     assert bounce.mode_sequence(arc) == ("fly",) * 4
     assert arc.termination_cause is TerminationCause.J_REACHED_END_OF_JSPAN
 
 
 def test_plot_modes_labels_the_modes_and_dashes_the_jumps():
     automaton = three_modes()
-    arc = simulate(automaton.system, automaton.initial_state("rise", [0.0, 0.0]), (0, 5), 20)
+    arc = simulate(automaton, automaton.initial_state("rise", [0.0, 0.0]), (0, 5), 20)
     ax = plot_modes(arc, automaton)
     assert isinstance(ax, matplotlib.axes.Axes)
     assert [t.get_text() for t in ax.get_yticklabels()] == ["rise", "hold", "fall"]

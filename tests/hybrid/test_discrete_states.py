@@ -50,14 +50,14 @@ def _assert_same_arc(arc, alone, columns):
 
 def test_a_composite_steps_like_its_one_flowing_subsystem():
     lone = interconnect([HybridSubsystem(_oscillator_flow, name="osc", states=2, initial=X0)])
-    composite = simulate(lone.system, lone.initial_state(), SPAN, 0)
+    composite = simulate(lone, lone.initial_state(), SPAN, 0)
     _assert_same_arc(composite, _alone(), [0, 1])
     np.testing.assert_array_equal(composite.x[:, 2], 0.0)
 
 
 def test_an_automaton_mode_is_held_not_integrated():
     one_mode = HybridAutomaton([Mode("only", _oscillator_flow)], [])
-    arc = simulate(one_mode.system, one_mode.initial_state(x=X0), SPAN, 0)
+    arc = simulate(one_mode, one_mode.initial_state(x=X0), SPAN, 0)
     _assert_same_arc(arc, _alone(), [0, 1])
 
 

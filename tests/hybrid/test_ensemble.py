@@ -4,14 +4,8 @@ import control
 import numpy as np
 import pytest
 
-from hybrid import (
-    SampledDataSystem,
-    TerminationCause,
-    as_component_major,
-    simulate,
-    simulate_ensemble,
-    stack_states,
-)
+from hybrid import SampledDataSystem, TerminationCause, simulate, simulate_ensemble
+from hybrid.batch import as_component_major, stack_states
 
 A = np.array([[0.0, 1.0], [-2.0, -0.3]])
 B = np.array([[0.0], [1.0]])
@@ -68,7 +62,7 @@ def test_simulate_of_the_hybrid_form_matches_control_c2d_at_every_sample(closed_
     x0 = np.array([1.0, -0.5])
     arc = simulate(
         loop.hybrid_system(closed_form=closed_form),
-        loop.hybrid_initial_state(x0, []),
+        loop.initial_state(x0, []),
         (0.0, 3.0 - 1e-9),
         1000,
         rtol=1e-11,
@@ -242,7 +236,7 @@ def test_per_member_parameters_sweep_a_gain():
     # the same member through simulate, its parameters bound
     arc = simulate(
         loop.hybrid_system(parameters=scales[2]),
-        loop.hybrid_initial_state(x0[2], []),
+        loop.initial_state(x0[2], []),
         (0.0, 2.0 - 1e-9),
         100,
         method="DOP853",

@@ -6,15 +6,14 @@ import numpy as np
 import pytest
 
 from hybrid import (
-    ContinuousLTI,
-    DiscreteLTI,
-    Gain,
     HybridSubsystem,
     Inequalities,
     TerminationCause,
-    ZeroOrderHold,
+    gain,
     interconnect,
+    lti,
     simulate,
+    zero_order_hold,
 )
 from tests.hybrid.examples import ball_jump_times
 
@@ -38,15 +37,15 @@ def _c2d_samples(n: int) -> np.ndarray:
 
 
 def _plant():
-    return ContinuousLTI.from_control(control.ss(A, B, np.eye(2), 0), initial=X0)
+    return lti(control.ss(A, B, np.eye(2), 0), initial=X0)
 
 
 def test_state_feedback_through_zoh_matches_c2d_at_every_sample():
     loop = interconnect(
-        [_plant(), ZeroOrderHold(T, 1, output="held"), Gain(-K, input="x", output="v")],
+        [_plant(), zero_order_hold(T, 1, output="held"), gain(-K, input="x", output="v")],
         [("zoh.u", "gain.v"), ("gain.x", "plant.y"), ("plant.u", "zoh.held")],
     )
-    arc = simulate(loop.system, loop.initial_state(), (0.0, 1.0), 1000, **TIGHT)
+    arc = simulate(loop, loop.initial_state(), (0.0, 1.0), 1000, **TIGHT)
     arcs = loop.split(arc)
     samples = arcs["zoh"].jump_indices
     assert len(samples) == 40
@@ -57,11 +56,11 @@ def test_state_feedback_through_zoh_matches_c2d_at_every_sample():
 
 
 def test_discrete_lti_state_feedback_matches_c2d_at_every_sample():
-    controller = DiscreteLTI.from_control(control.ss([], [], [], -K, T), input="x", output="v")
+    controller = lti(control.ss([], [], [], -K, T), input="x", output="v")
     loop = interconnect(
         [_plant(), controller], {"controller.x": "plant.y", "plant.u": "controller.v"}
     )
-    arc = simulate(loop.system, loop.initial_state(), (0.0, 1.0), 1000, **TIGHT)
+    arc = simulate(loop, loop.initial_state(), (0.0, 1.0), 1000, **TIGHT)
     samples = loop.split(arc)["controller"].jump_indices
     np.testing.assert_allclose(
         loop.split(arc)["plant"].x[samples], _c2d_samples(len(samples)), rtol=0, atol=1e-9
@@ -82,7 +81,7 @@ def _ball(name, restitution, height):
 
 def test_two_bouncing_balls_keep_separate_jump_counters():
     pair = interconnect([_ball("a", 0.8, 1.0), _ball("b", 0.6, 2.0)])
-    arc = simulate(pair.system, pair.initial_state(), (0.0, 2.0), 100, **TIGHT)
+    arc = simulate(pair, pair.initial_state(), (0.0, 2.0), 100, **TIGHT)
     arcs = pair.split(arc)
     for name, e, h in (("a", 0.8, 1.0), ("b", 0.6, 2.0)):
         own = arcs[name]
@@ -101,7 +100,7 @@ def test_split_arcs_interpolate_on_their_own_flow_intervals():
     """Ball b is still in its first fall (its j = 0) at 0.55 s, after ball a's first bounce
     at 0.45 s (the composite's j = 1); its dense interpolant must be found under j = 0."""
     pair = interconnect([_ball("a", 0.8, 1.0), _ball("b", 0.6, 2.0)])
-    arc = simulate(pair.system, pair.initial_state(), (0.0, 1.0), 100, dense_output=True, **TIGHT)
+    arc = simulate(pair, pair.initial_state(), (0.0, 1.0), 100, dense_output=True, **TIGHT)
     b = pair.split(arc)["b"]
     for t in (0.3, 0.55):
         np.testing.assert_allclose(
@@ -113,7 +112,7 @@ def test_split_arcs_interpolate_on_their_own_flow_intervals():
 
 def test_select_takes_components_by_name_or_index_and_checks_the_counter():
     pair = interconnect([_ball("a", 0.8, 1.0), _ball("b", 0.6, 2.0)])
-    arc = simulate(pair.system, pair.initial_state(), (0.0, 1.0), 100, dense_output=True)
+    arc = simulate(pair, pair.initial_state(), (0.0, 1.0), 100, dense_output=True)
     heights = arc.select(["b.h", 0])
     assert heights.state_names == ("b.h", "a.h")
     np.testing.assert_array_equal(heights.x, arc.x[:, [2, 0]])
@@ -139,7 +138,7 @@ def test_subsystems_in_their_jump_sets_at_one_instant_jump_simultaneously():
         )
 
     pair = interconnect([timer("p"), timer("q")])
-    arc = simulate(pair.system, pair.initial_state(), (0.0, 1.2), 10)
+    arc = simulate(pair, pair.initial_state(), (0.0, 1.2), 10)
     np.testing.assert_allclose(arc.jump_times, [0.5, 1.0], atol=1e-12)
     arcs = pair.split(arc)
     assert arcs["p"].n_jumps == arcs["q"].n_jumps == 2 == arc.n_jumps
@@ -147,10 +146,10 @@ def test_subsystems_in_their_jump_sets_at_one_instant_jump_simultaneously():
 
 def test_simultaneous_jumps_use_the_pre_jump_inputs():
     # two holds sampling at the same instants: the second reads the first's *old* value
-    first = ZeroOrderHold(0.1, name="first", output="y1")
-    second = ZeroOrderHold(0.1, name="second", input="y1", output="y2")
+    first = zero_order_hold(0.1, name="first", output="y1")
+    second = zero_order_hold(0.1, name="second", input="y1", output="y2")
     chain = interconnect([first, second], inputs={"first.u": lambda t: np.array([t])})
-    arc = simulate(chain.system, chain.initial_state(), (0.0, 0.35), 100)
+    arc = simulate(chain, chain.initial_state(), (0.0, 0.35), 100)
     assert chain.split(arc)["second"].n_jumps == 4  # 0, 0.1, 0.2, 0.3
     np.testing.assert_allclose(chain.signal(arc, "second.y2")[-1], [0.2], atol=1e-9)
     np.testing.assert_allclose(chain.signal(arc, "first.y1")[-1], [0.3], atol=1e-9)
@@ -170,16 +169,16 @@ def test_input_dependent_jump_set_is_root_found_on_the_input():
     )
     loop = interconnect([ramp, counter])
     assert loop.system.jump_set.has_margin and loop.system.flow_set.has_margin
-    arc = simulate(loop.system, loop.initial_state(), (0.0, 2.5), 10)
+    arc = simulate(loop, loop.initial_state(), (0.0, 2.5), 10)
     np.testing.assert_allclose(arc.jump_times, [0.3, 1.3, 2.3], rtol=0, atol=1e-11)
 
 
 def test_feedthrough_chain_is_evaluated_in_dependency_order():
     source = HybridSubsystem(name="src", states=1, outputs="s", initial=[1.5])
-    g2 = Gain(3.0, name="g2", input="a", output="b")
-    g1 = Gain(2.0, name="g1", input="s", output="a")
+    g2 = gain(3.0, name="g2", input="a", output="b")
+    g1 = gain(2.0, name="g1", input="s", output="a")
     loop = interconnect([g2, source, g1])  # listed out of order
-    arc = simulate(loop.system, loop.initial_state(), (0.0, 0.1), 0)
+    arc = simulate(loop, loop.initial_state(), (0.0, 0.1), 0)
     np.testing.assert_array_equal(loop.signal(arc, "g2.b")[:, 0], 9.0)
     np.testing.assert_array_equal(loop.signal(arc, "g2.a")[:, 0], 3.0)  # an input, by its name
 
@@ -187,7 +186,7 @@ def test_feedthrough_chain_is_evaluated_in_dependency_order():
 def test_external_input_function_of_time_drives_the_flow():
     integrator = HybridSubsystem(lambda x, u: u, name="int", states=1, inputs="w", initial=[0])
     loop = interconnect([integrator], inputs={"int.w": lambda t: np.array([np.cos(t)])})
-    arc = simulate(loop.system, loop.initial_state(), (0.0, 2.0), 0, **TIGHT)
+    arc = simulate(loop, loop.initial_state(), (0.0, 2.0), 0, **TIGHT)
     assert arc.termination_cause is TerminationCause.T_REACHED_END_OF_TSPAN
     np.testing.assert_allclose(arc.x_final[0], np.sin(2.0), rtol=0, atol=1e-10)
 
@@ -209,7 +208,7 @@ def test_composite_flow_set_is_the_intersection():
 
 # -- bad input: errors that name the signal -------------------------------------------
 def _ctrl():
-    return DiscreteLTI.from_control(control.ss([], [], [], -K, T), input="x", output="v")
+    return lti(control.ss([], [], [], -K, T), input="x", output="v")
 
 
 @pytest.mark.parametrize(
@@ -252,11 +251,11 @@ def test_external_input_of_the_wrong_size_is_reported():
 
 
 def test_algebraic_loop_is_reported_by_signal_names():
-    g1 = Gain(2.0, name="g1", input="a", output="b")
-    g2 = Gain(0.5, name="g2", input="b", output="a")
+    g1 = gain(2.0, name="g1", input="a", output="b")
+    g2 = gain(0.5, name="g2", input="b", output="a")
     with pytest.raises(ValueError, match=r"algebraic loop.*g1\.b -> g2\.b, g2\.a -> g1\.a"):
         interconnect([g1, g2])
-    loop_on_itself = Gain(1.0, name="g", input="y", output="y")
+    loop_on_itself = gain(1.0, name="g", input="y", output="y")
     with pytest.raises(ValueError, match=r"algebraic loop.*g\.y -> g\.y"):
         interconnect([loop_on_itself], [("g.y", "g.y")])
 
@@ -265,15 +264,15 @@ def test_loop_through_a_non_feedthrough_subsystem_is_fine():
     plant = HybridSubsystem(
         lambda x, u: u, name="p", states=1, inputs="u", outputs="y", initial=[1.0]
     )
-    loop = interconnect([plant, Gain(-1.0, name="k", input="y", output="u")])
-    arc = simulate(loop.system, loop.initial_state(), (0.0, 1.0), 0, **TIGHT)
+    loop = interconnect([plant, gain(-1.0, name="k", input="y", output="u")])
+    arc = simulate(loop, loop.initial_state(), (0.0, 1.0), 0, **TIGHT)
     np.testing.assert_allclose(arc.x_final[0], np.exp(-1.0), rtol=1e-10)
 
 
 def test_implicit_connection_ambiguity_names_the_outputs():
     a = HybridSubsystem(name="a", states=1, outputs="y", initial=[0])
     b = HybridSubsystem(name="b", states=1, outputs="y", initial=[0])
-    sink = Gain(1.0, name="sink", input="y", output="z")
+    sink = gain(1.0, name="sink", input="y", output="z")
     with pytest.raises(
         ValueError, match=r"'sink\.y' matches several outputs by name \(a\.y, b\.y\)"
     ):

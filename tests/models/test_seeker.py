@@ -26,7 +26,7 @@ POSES = np.array([[3.0, 3.0, -2.356], [-2.0, 4.0, 0.3], [4.0, -1.0, 3.0]])
 
 def _simulate_member(loop, pose, params, seconds, **kwargs):
     system = loop.hybrid_system()
-    z0 = loop.hybrid_initial_state(pose, zoh_controller_state(pose, params))
+    z0 = loop.initial_state(pose, zoh_controller_state(pose, params))
     arc = simulate(system, z0, (0.0, seconds), 10**6, **kwargs)
     return arc, loop.split(arc.x[arc.jump_indices])[0]  # plant at each sample instant
 
@@ -53,7 +53,7 @@ def test_numerical_flow_agrees_with_the_exact_arc():
     pose = POSES[0]
     _, exact = _simulate_member(loop, pose, OSCILLATING, 5.0)
     system = loop.hybrid_system(closed_form=False)
-    z0 = loop.hybrid_initial_state(pose, zoh_controller_state(pose, OSCILLATING))
+    z0 = loop.initial_state(pose, zoh_controller_state(pose, OSCILLATING))
     # DOP853: its 7th-order interpolant gives the state at each sample instant to ~1e-13
     # (RK45's 4th-order one, at the same rtol, ~1e-9 per sample, amplified by the loop)
     arc = simulate(system, z0, (0.0, 5.0), 10**6, method="DOP853", rtol=1e-12, atol=1e-14)
@@ -115,7 +115,7 @@ def test_fig_3_2_composed_block_by_block_is_the_fused_loop_to_the_bit(params):
     eta0 = float(initial_filter_state(pose, params))
     composed = composed_continuous_seeker(params)
     blocks = simulate(
-        composed.system, composed.initial_state({"unicycle": pose, "hpf": [eta0]}), (0, 30), 0
+        composed, composed.initial_state({"unicycle": pose, "hpf": [eta0]}), (0, 30), 0
     )
     fused = simulate(continuous_seeker(params), [*pose, eta0], (0, 30), 0)
     np.testing.assert_array_equal(blocks.t, fused.t)

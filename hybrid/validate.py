@@ -1,0 +1,234 @@
+"""Argument checks with one message format, for the framework and the code built on it.
+
+Every check takes the argument's name and its value, returns the value in
+its canonical type, and raises before any work with a message that names
+the argument, shows the value and says what is allowed::
+
+    ValueError: `period` must be > 0, got -1
+
+A value of the wrong type raises :class:`ParameterTypeError`, a
+``TypeError`` that is also a ``ValueError`` (as NumPy's ``AxisError`` is both
+a ``ValueError`` and an ``IndexError``), so code that reports bad parameter
+values to a user (a command line, a parameter file) reports it too.
+
+:func:`parse_toml` reads a parameter file's text, naming the file when it is
+not valid TOML.
+
+Examples
+--------
+>>> from hybrid import validate
+>>> validate.positive("period", 0.025)
+0.025
+>>> validate.count("n", 0)
+Traceback (most recent call last):
+...
+ValueError: `n` must be an integer >= 1, got 0
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+import sys
+from typing import Any
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+__all__ = [
+    "ParameterTypeError",
+    "count",
+    "finite",
+    "in_range",
+    "nonnegative",
+    "parse_toml",
+    "point",
+    "positive",
+]
+
+
+class ParameterTypeError(TypeError, ValueError):
+    """A parameter of the wrong type (both a ``TypeError`` and a ``ValueError``)."""
+
+
+def finite(name: str, value: Any) -> float:
+    """``value`` as a float; it must be a finite real number (not a bool).
+
+    Parameters
+    ----------
+    name
+        The argument's name, for the message.
+    value
+        The value to check.
+
+    Raises
+    ------
+    ParameterTypeError
+        If ``value`` is not a real number.
+    ValueError
+        If it is not finite.
+
+    Examples
+    --------
+    >>> finite("c", 80)
+    80.0
+    >>> finite("c", float("inf"))
+    Traceback (most recent call last):
+    ...
+    ValueError: `c` must be finite, got inf
+    """
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ParameterTypeError(
+            f"`{name}` must be a real number, got {value!r} of type {type(value).__name__}"
+        )
+    v = float(value)
+    if not math.isfinite(v):
+        raise ValueError(f"`{name}` must be finite, got {value!r}")
+    return v
+
+
+def positive(name: str, value: Any) -> float:
+    """``value`` as a float; it must be finite and ``> 0``.
+
+    Parameters
+    ----------
+    name
+        The argument's name, for the message.
+    value
+        The value to check.
+
+    Examples
+    --------
+    >>> positive("period", -1)
+    Traceback (most recent call last):
+    ...
+    ValueError: `period` must be > 0, got -1
+    """
+    v = finite(name, value)
+    if not v > 0.0:
+        raise ValueError(f"`{name}` must be > 0, got {value!r}")
+    return v
+
+
+def nonnegative(name: str, value: Any) -> float:
+    """``value`` as a float; it must be finite and ``>= 0``.
+
+    Parameters
+    ----------
+    name
+        The argument's name, for the message.
+    value
+        The value to check.
+
+    Examples
+    --------
+    >>> nonnegative("b", 0)
+    0.0
+    """
+    v = finite(name, value)
+    if not v >= 0.0:
+        raise ValueError(f"`{name}` must be >= 0, got {value!r}")
+    return v
+
+
+def in_range(
+    name: str, value: Any, low: float, high: float, *, closed: tuple[bool, bool] = (True, True)
+) -> float:
+    """``value`` as a float; it must lie in the interval from ``low`` to ``high``.
+
+    Parameters
+    ----------
+    name
+        The argument's name, for the message.
+    value
+        The value to check.
+    low, high
+        The interval's ends.
+    closed
+        Whether each end belongs to the interval (default both: ``[low, high]``).
+
+    Examples
+    --------
+    >>> in_range("restitution", 1.0, 0.0, 1.0, closed=(True, False))
+    Traceback (most recent call last):
+    ...
+    ValueError: `restitution` must be in [0.0, 1.0), got 1.0
+    """
+    v = finite(name, value)
+    above = v >= low if closed[0] else v > low
+    below = v <= high if closed[1] else v < high
+    if not (above and below):
+        interval = f"{'[('[not closed[0]]}{low!r}, {high!r}{'])'[not closed[1]]}"
+        raise ValueError(f"`{name}` must be in {interval}, got {value!r}")
+    return v
+
+
+def count(name: str, value: Any, minimum: int = 1) -> int:
+    """``value`` as an int; it must be an integer (not a bool) ``>= minimum``.
+
+    Parameters
+    ----------
+    name
+        The argument's name, for the message.
+    value
+        The value to check.
+    minimum
+        The smallest allowed value (default 1).
+
+    Examples
+    --------
+    >>> count("memory", 0, minimum=0)
+    0
+    """
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < minimum:
+        raise ValueError(f"`{name}` must be an integer >= {minimum}, got {value!r}")
+    return int(value)
+
+
+def point(name: str, value: Any) -> tuple[float, float]:
+    """``value`` as a pair ``(x, y)`` of finite floats.
+
+    Parameters
+    ----------
+    name
+        The argument's name, for the message.
+    value
+        The value to check.
+
+    Examples
+    --------
+    >>> point("source", [0, 1.5])
+    (0.0, 1.5)
+    """
+    try:
+        x, y = value
+    except (TypeError, ValueError):
+        raise ValueError(f"`{name}` must be a pair (x, y), got {value!r}") from None
+    return (finite(f"{name}[0]", x), finite(f"{name}[1]", y))
+
+
+def parse_toml(text: str, source: str) -> dict[str, Any]:
+    """The table of a TOML document, or a ValueError naming its ``source``.
+
+    Parameters
+    ----------
+    text
+        The document.
+    source
+        Where it comes from (a file name or a preset's), for the message.
+
+    Examples
+    --------
+    >>> parse_toml("T = 0.025", "preset")
+    {'T': 0.025}
+    >>> parse_toml("T = ", "gains.toml")
+    Traceback (most recent call last):
+    ...
+    ValueError: gains.toml: invalid TOML: Invalid value (at end of document)
+    """
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise ValueError(f"{source}: invalid TOML: {error}") from None
