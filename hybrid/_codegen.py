@@ -223,11 +223,13 @@ def _rates(w: _Writer) -> list[str]:
 def _jump(w: _Writer, check: bool) -> list[str]:
     plan, subs = w.plan, w.subs
     name = "check_jump" if check else "jump"
+    jumping = [k for k, s in enumerate(subs) if not s.jump_set.is_nowhere]
+    if not jumping:
+        return [f"def {name}(t, x):", "    return array(x, dtype=float)"]
     preamble = w.preamble(check=check, maps=("jump_map", "output_map"))
     lines = [f"def {name}(t, x):", *preamble, "    out = array(x, dtype=float)"]
-    for k, s in enumerate(subs):
-        if s.jump_set.is_nowhere:
-            continue
+    for k in jumping:
+        s = subs[k]
         w.ns[f"D{k}"] = s.jump_set.contains
         lines.append(f"    if D{k}({w.x(k)}, {w.u(k)}, t):")
         if s.jump_map is not None and s.n_states:

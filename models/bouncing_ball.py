@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hybrid import HybridSystem, Inequalities
+from hybrid import HybridSystem, Inequalities, validate
 
 __all__ = ["BouncingBall"]
 
@@ -34,12 +34,9 @@ class BouncingBall:
     height: float = 1.0
 
     def __post_init__(self) -> None:
-        if not self.gravity > 0:
-            raise ValueError(f"gravity must be > 0, got {self.gravity}")
-        if not 0 <= self.restitution < 1:
-            raise ValueError(f"restitution must be in [0, 1), got {self.restitution}")
-        if not self.height > 0:
-            raise ValueError(f"height must be > 0, got {self.height}")
+        validate.positive("gravity", self.gravity)
+        validate.in_range("restitution", self.restitution, 0.0, 1.0, closed=(True, False))
+        validate.positive("height", self.height)
 
     @property
     def system(self) -> HybridSystem:

@@ -19,8 +19,9 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
+from hybrid import validate
+
 from ._operands import operand
-from ._validation import check_nonnegative, check_point, check_positive, check_real
 
 __all__ = ["GaussianField", "QuadraticField", "RotatedQuadraticField", "SignalField"]
 
@@ -61,10 +62,10 @@ class QuadraticField:
     source: tuple[float, float] = (0.0, 0.0)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "f_star", check_real("f_star", self.f_star))
-        object.__setattr__(self, "q_x", check_positive("q_x", self.q_x))
-        object.__setattr__(self, "q_y", check_positive("q_y", self.q_y))
-        object.__setattr__(self, "source", check_point("source", self.source))
+        object.__setattr__(self, "f_star", validate.finite("f_star", self.f_star))
+        object.__setattr__(self, "q_x", validate.positive("q_x", self.q_x))
+        object.__setattr__(self, "q_y", validate.positive("q_y", self.q_y))
+        object.__setattr__(self, "source", validate.point("source", self.source))
 
     def value(self, x, y):
         """Field value ``J(x, y)`` (Eq. 3-1.5), broadcast over ``x`` and ``y``."""
@@ -112,11 +113,11 @@ class RotatedQuadraticField:
     source: tuple[float, float] = (0.0, 0.0)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "f_star", check_real("f_star", self.f_star))
-        object.__setattr__(self, "q_major", check_positive("q_major", self.q_major))
-        object.__setattr__(self, "q_minor", check_positive("q_minor", self.q_minor))
-        object.__setattr__(self, "angle", check_real("angle", self.angle))
-        object.__setattr__(self, "source", check_point("source", self.source))
+        object.__setattr__(self, "f_star", validate.finite("f_star", self.f_star))
+        object.__setattr__(self, "q_major", validate.positive("q_major", self.q_major))
+        object.__setattr__(self, "q_minor", validate.positive("q_minor", self.q_minor))
+        object.__setattr__(self, "angle", validate.finite("angle", self.angle))
+        object.__setattr__(self, "source", validate.point("source", self.source))
 
     def _rotated(self, x, y):
         dx, dy = _offsets(x, y, self.source)
@@ -170,10 +171,10 @@ class GaussianField:
     source: tuple[float, float] = (0.0, 0.0)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "f_star", check_positive("f_star", self.f_star))
-        object.__setattr__(self, "sigma", check_positive("sigma", self.sigma))
-        object.__setattr__(self, "tail", check_nonnegative("tail", self.tail))
-        object.__setattr__(self, "source", check_point("source", self.source))
+        object.__setattr__(self, "f_star", validate.positive("f_star", self.f_star))
+        object.__setattr__(self, "sigma", validate.positive("sigma", self.sigma))
+        object.__setattr__(self, "tail", validate.nonnegative("tail", self.tail))
+        object.__setattr__(self, "source", validate.point("source", self.source))
 
     def _bump(self, dx, dy):
         d2 = dx * dx + dy * dy

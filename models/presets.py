@@ -24,13 +24,9 @@ from importlib import resources
 
 import numpy as np
 
-from ._validation import check_nonnegative, check_point, check_positive
-from .source_seeking import SourceSeekingParameters
+from hybrid import validate
 
-try:
-    import tomllib
-except ModuleNotFoundError:  # Python < 3.11
-    import tomli as tomllib
+from .source_seeking import SourceSeekingParameters
 
 __all__ = ["Preset", "ReportedPerformance", "get_preset", "list_presets"]
 
@@ -108,15 +104,14 @@ class Preset:
 
     def __post_init__(self) -> None:
         object.__setattr__(
-            self, "initial_position", check_point("initial_position", self.initial_position)
+            self, "initial_position", validate.point("initial_position", self.initial_position)
         )
-        if isinstance(self.n_runs, bool) or not isinstance(self.n_runs, int) or self.n_runs < 1:
-            raise ValueError(f"n_runs must be an integer >= 1, got {self.n_runs!r}")
-        object.__setattr__(self, "t_final", check_positive("t_final", self.t_final))
+        object.__setattr__(self, "n_runs", validate.count("n_runs", self.n_runs))
+        object.__setattr__(self, "t_final", validate.positive("t_final", self.t_final))
         object.__setattr__(
             self,
             "heading_jitter_std",
-            check_nonnegative("heading_jitter_std", self.heading_jitter_std),
+            validate.nonnegative("heading_jitter_std", self.heading_jitter_std),
         )
         unknown = set(self.inferred) - set(_PARAMETER_KEYS)
         if unknown:
@@ -161,7 +156,7 @@ class Preset:
 @cache
 def _load() -> dict[str, Preset]:
     text = resources.files("models").joinpath("presets", _DATA).read_text(encoding="utf-8")
-    data = tomllib.loads(text)
+    data = validate.parse_toml(text, _DATA)
     defaults = data["defaults"]
     presets = {}
     for name, entry in data["presets"].items():

@@ -37,9 +37,10 @@ from typing import Literal
 
 import numpy as np
 
+from hybrid import validate
+
 from ._operands import component, operand
 from ._trig import cos, cos_sin, sin
-from ._validation import check_nonnegative, check_positive, check_real
 from .fields import QuadraticField, SignalField
 from .unicycle import (
     ActuatorLag,
@@ -118,7 +119,7 @@ class SourceSeekingParameters:
     ...                         R=0.1, b=0.5, V_c=0.005)
     Traceback (most recent call last):
     ...
-    ValueError: h must be > 0, got -1.0
+    ValueError: `h` must be > 0, got -1.0
     """
 
     sensor: Literal["fixed", "oscillating"]
@@ -145,15 +146,15 @@ class SourceSeekingParameters:
                 f"got {self.discrete_filter_sign!r}"
             )
         checks = {
-            "omega": check_positive,
-            "h": check_positive,
-            "T": check_positive,
-            "R": check_nonnegative,
-            "noise_std": check_nonnegative,
-            "c": check_real,
-            "alpha": check_real,
-            "b": check_real,
-            "V_c": check_real,
+            "omega": validate.positive,
+            "h": validate.positive,
+            "T": validate.positive,
+            "R": validate.nonnegative,
+            "noise_std": validate.nonnegative,
+            "c": validate.finite,
+            "alpha": validate.finite,
+            "b": validate.finite,
+            "V_c": validate.finite,
         }
         for name, check in checks.items():
             object.__setattr__(self, name, check(name, getattr(self, name)))

@@ -16,11 +16,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hybrid import validate
 from hybrid.batch import component_last, stack_states
 
 from ._operands import clip, component, operand
 from ._trig import cos, cos_sin, sin
-from ._validation import check_positive
 
 __all__ = [
     "ActuatorLag",
@@ -73,8 +73,8 @@ class UnicycleLimits:
     omega_max: float = 7.33
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "v_max", check_positive("v_max", self.v_max))
-        object.__setattr__(self, "omega_max", check_positive("omega_max", self.omega_max))
+        object.__setattr__(self, "v_max", validate.positive("v_max", self.v_max))
+        object.__setattr__(self, "omega_max", validate.positive("omega_max", self.omega_max))
 
 
 @dataclass(frozen=True)
@@ -90,7 +90,7 @@ class ActuatorLag:
     tau: float
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "tau", check_positive("tau", self.tau))
+        object.__setattr__(self, "tau", validate.positive("tau", self.tau))
 
 
 def saturate(v, omega, limits: UnicycleLimits, out=None):

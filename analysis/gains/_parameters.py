@@ -5,17 +5,14 @@ from __future__ import annotations
 import dataclasses
 import math
 import re
-import sys
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
+from hybrid.validate import finite as _require_finite
+from hybrid.validate import parse_toml
 
 __all__ = [
     "PARAMETER_NAMES",
@@ -156,13 +153,6 @@ class LeaderLimits:
             f"v_L = min(|V_c| + |b|*xi_max, v_max) = min({abs(self.V_c):g} + {xi}, "
             f"{self.v_max:g}) = {self.speed_bound:g} (Eq. 3-1.4b with saturation)"
         )
-
-
-def _require_finite(name: str, value: Any) -> None:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ValueError(f"{name} must be a number, got {value!r} of type {type(value).__name__}")
-    if not math.isfinite(value):
-        raise ValueError(f"{name} must be finite, got {value!r}")
 
 
 @dataclass(frozen=True)
@@ -426,8 +416,5 @@ def load_parameters(source: str | Path) -> GainParameters:
                 f"{str(source)!r} is neither a preset ({', '.join(presets)}) nor a file"
             )
         text, name = path.read_text(encoding="utf-8"), str(path)
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as error:
-        raise ValueError(f"{name}: invalid TOML: {error}") from None
+    data = parse_toml(text, name)
     return GainParameters.from_mapping(data, name=name)

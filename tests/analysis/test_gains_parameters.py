@@ -83,7 +83,7 @@ def test_overrides_convert_types_and_apply_in_order():
         ("psi_d=2", r"need -pi <= psi_min < psi_d < psi_max <= pi"),
         ("psi_range=pi", r"need -pi <= psi_min"),
         ("v_L=-0.1", r"v_L must be >= 0, got -0.1"),
-        ("v_F=inf", r"v_F must be finite, got inf"),
+        ("v_F=inf", r"`v_F` must be finite, got inf"),
         ("z_range=0", r"z_range must be > 0, got 0.0"),
         ("k_obs=0.5", r"go together; missing \['beta_obs', 'psi_obs_d'\]"),
         ("leader.v_max=0", r"leader.v_max must be > 0"),

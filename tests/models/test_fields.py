@@ -81,14 +81,14 @@ def test_rotated_field_reduces_to_quadratic_and_rotates():
 @pytest.mark.parametrize(
     ("make", "message"),
     [
-        (lambda: QuadraticField(q_x=0.0), r"q_x must be > 0, got 0.0"),
-        (lambda: QuadraticField(q_y=-1.0), r"q_y must be > 0, got -1.0"),
-        (lambda: QuadraticField(source=(1.0,)), r"source must be a pair"),
-        (lambda: QuadraticField(f_star=float("nan")), r"f_star must be finite"),
-        (lambda: RotatedQuadraticField(q_minor=0.0), r"q_minor must be > 0"),
-        (lambda: GaussianField(sigma=0.0), r"sigma must be > 0"),
-        (lambda: GaussianField(tail=-0.1), r"tail must be >= 0"),
-        (lambda: GaussianField(f_star=-1.0), r"f_star must be > 0"),
+        (lambda: QuadraticField(q_x=0.0), r"`q_x` must be > 0, got 0.0"),
+        (lambda: QuadraticField(q_y=-1.0), r"`q_y` must be > 0, got -1.0"),
+        (lambda: QuadraticField(source=(1.0,)), r"`source` must be a pair"),
+        (lambda: QuadraticField(f_star=float("nan")), r"`f_star` must be finite"),
+        (lambda: RotatedQuadraticField(q_minor=0.0), r"`q_minor` must be > 0"),
+        (lambda: GaussianField(sigma=0.0), r"`sigma` must be > 0"),
+        (lambda: GaussianField(tail=-0.1), r"`tail` must be >= 0"),
+        (lambda: GaussianField(f_star=-1.0), r"`f_star` must be > 0"),
     ],
 )
 def test_bad_parameters(make, message):

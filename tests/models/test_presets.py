@@ -112,9 +112,9 @@ def test_run_variation_is_seeded_heading_jitter():
 
 def test_preset_validation():
     preset = get_preset("fig3-7")
-    with pytest.raises(ValueError, match="n_runs must be an integer >= 1, got 0"):
+    with pytest.raises(ValueError, match="`n_runs` must be an integer >= 1, got 0"):
         dataclasses.replace(preset, n_runs=0)
-    with pytest.raises(ValueError, match="t_final must be > 0"):
+    with pytest.raises(ValueError, match="`t_final` must be > 0"):
         dataclasses.replace(preset, t_final=-1.0)
     with pytest.raises(ValueError, match="inferred names unknown parameters"):
         dataclasses.replace(preset, inferred=("gamma",))

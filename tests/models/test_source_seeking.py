@@ -65,15 +65,15 @@ def _load_bench():
 @pytest.mark.parametrize(
     ("change", "message"),
     [
-        ({"R": -0.1}, r"R must be >= 0, got -0.1"),
-        ({"h": -1.0}, r"h must be > 0, got -1.0"),
-        ({"h": 0.0}, r"h must be > 0, got 0.0"),
-        ({"T": 0.0}, r"T must be > 0, got 0.0"),
-        ({"T": -0.025}, r"T must be > 0, got -0.025"),
-        ({"omega": 0.0}, r"omega must be > 0, got 0.0"),
-        ({"omega": -20.0}, r"omega must be > 0, got -20.0"),
-        ({"noise_std": -1.0}, r"noise_std must be >= 0"),
-        ({"c": math.inf}, r"c must be finite"),
+        ({"R": -0.1}, r"`R` must be >= 0, got -0.1"),
+        ({"h": -1.0}, r"`h` must be > 0, got -1.0"),
+        ({"h": 0.0}, r"`h` must be > 0, got 0.0"),
+        ({"T": 0.0}, r"`T` must be > 0, got 0.0"),
+        ({"T": -0.025}, r"`T` must be > 0, got -0.025"),
+        ({"omega": 0.0}, r"`omega` must be > 0, got 0.0"),
+        ({"omega": -20.0}, r"`omega` must be > 0, got -20.0"),
+        ({"noise_std": -1.0}, r"`noise_std` must be >= 0"),
+        ({"c": math.inf}, r"`c` must be finite"),
         ({"sensor": "rotating"}, r"sensor must be one of .*, got 'rotating'"),
         ({"discrete_filter_sign": "minus"}, r"discrete_filter_sign must be one of"),
     ],
@@ -84,7 +84,7 @@ def test_bad_parameters_raise_clear_errors(change, message):
 
 
 def test_bad_parameter_types():
-    with pytest.raises(TypeError, match=r"alpha must be a real number, got '1\.8' of type str"):
+    with pytest.raises(TypeError, match=r"`alpha` must be a real number, got '1\.8' of type str"):
         dataclasses.replace(BENCH_PARAMS, alpha="1.8")
     with pytest.raises(TypeError, match="field must have value"):
         dataclasses.replace(BENCH_PARAMS, field=None)

@@ -28,13 +28,13 @@ INPUTS = [
 
 def test_limits_defaults_and_validation():
     assert UnicycleLimits() == UnicycleLimits(v_max=1.0, omega_max=7.33)
-    with pytest.raises(ValueError, match=r"v_max must be > 0, got -1.0"):
+    with pytest.raises(ValueError, match=r"`v_max` must be > 0, got -1.0"):
         UnicycleLimits(v_max=-1.0)
-    with pytest.raises(ValueError, match="omega_max must be > 0"):
+    with pytest.raises(ValueError, match="`omega_max` must be > 0"):
         UnicycleLimits(omega_max=0.0)
-    with pytest.raises(TypeError, match="omega_max must be a real number"):
+    with pytest.raises(TypeError, match="`omega_max` must be a real number"):
         UnicycleLimits(omega_max="7.33")
-    with pytest.raises(ValueError, match="tau must be > 0"):
+    with pytest.raises(ValueError, match="`tau` must be > 0"):
         ActuatorLag(tau=0.0)
 
 
