@@ -140,7 +140,11 @@ class EnsembleResult:
 
 def _check(system, plant0, controller0, parameters, n_samples, record_every, workers):
     if not isinstance(system, SampledDataSystem):
-        raise TypeError(f"`system` must be a SampledDataSystem, got {type(system).__name__}")
+        raise TypeError(
+            f"`system` must be a SampledDataSystem (its members share the sample instants), "
+            f"got {type(system).__name__}; simulate a HybridSystem, HybridAutomaton or "
+            "composite with simulate(), one initial state at a time"
+        )
     plant0 = np.array(plant0, dtype=float)
     controller0 = np.array(controller0, dtype=float)
     for name, value, n in (

@@ -138,7 +138,7 @@ def _continuous(A, B, C, D, name, input, output, initial) -> HybridSubsystem:
         outputs={output: p} if p else {},
         output_map=h if p else None,
         feedthrough=feedthrough,
-        initial=initial,
+        initial=np.zeros(n) if initial is None else initial,
     )
 
 

@@ -22,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from hybrid import validate
 from hybrid._layout import as_index
 from hybrid._sets import Everywhere, HybridSet, Inequalities
 from hybrid._system import HybridSystem
@@ -124,14 +125,10 @@ class SampledDataSystem:
     input_names: Sequence[str] | None = None
 
     def __post_init__(self) -> None:
-        if not self.period > 0:
-            raise ValueError(f"period must be > 0, got {self.period!r}")
+        validate.positive("period", self.period)
         for name in ("n_plant", "n_controller", "n_input", "n_parameters"):
-            value = getattr(self, name)
-            if not (isinstance(value, (int, np.integer)) and value >= 0):
-                raise ValueError(f"{name} must be an integer >= 0, got {value!r}")
-        if not (isinstance(self.substeps, int) and self.substeps >= 1):
-            raise ValueError(f"substeps must be an integer >= 1, got {self.substeps!r}")
+            validate.count(name, getattr(self, name), minimum=0)
+        validate.count("substeps", self.substeps)
         for name in ("plant_flow", "controller"):
             if not callable(getattr(self, name)):
                 raise TypeError(f"`{name}` must be callable, got {getattr(self, name)!r}")

@@ -155,3 +155,43 @@ def test_gain_and_sampler_validation():
         zero_order_hold(0.1, 0)
     with pytest.raises(ValueError, match=r"`initial` of 'sampler' has 2 components"):
         periodic_sampler(0.1, lambda m, u: m, 1, inputs={}, outputs="y", initial=[0.0, 1.0])
+
+
+# -- lti(): python-control's dt picks a continuous or a sampled block ----------------------
+PLANT = control.ss([[0.0, 1.0], [-2.0, -0.5]], [[0.0], [1.0]], [[1.0, 0.0]], [[0.0]])
+
+
+def test_lti_of_a_continuous_system_is_a_continuous_block_matching_forced_response():
+    block = lti(PLANT, initial=[0.5, 0.0])
+    assert block.state_names == ("x0", "x1") and block.jump_set.is_nowhere
+    loop = interconnect([block], inputs={"plant.u": [1.0]})
+    arc = simulate(loop, loop.initial_state(), (0.0, 4.0), 0, dense_output=True, **TIGHT)
+    t = np.linspace(0.0, 4.0, 41)
+    # a constant input: forced_response's hold is exact, so both are the exact solution
+    expected = control.forced_response(PLANT, T=t, U=np.ones_like(t), X0=[0.5, 0.0]).outputs
+    got = np.array([arc.interpolate(s)[0] for s in t])
+    np.testing.assert_allclose(got, expected, atol=1e-9)
+
+
+def test_lti_of_a_sampled_system_matches_c2d_and_the_continuous_block_behind_a_hold():
+    T = 0.05
+    sampled = control.c2d(PLANT, T, "zoh")
+    block = lti(sampled, name="discrete")
+    assert block.state_names[0] == "tau" and not block.jump_set.is_nowhere
+    u = lambda t: np.array([np.sin(3.0 * t)])  # noqa: E731
+    discrete = interconnect([block], inputs={"discrete.u": u})
+    arc_d = simulate(discrete, discrete.initial_state(), (0.0, 1.0), 1000, **TIGHT)
+    after = discrete.split(arc_d)["discrete"].jump_indices + 1
+    t_k = T * np.arange(len(after))
+    expected = control.forced_response(sampled, T=t_k, U=np.sin(3.0 * t_k)).outputs
+    np.testing.assert_allclose(discrete.signal(arc_d, "discrete.y")[after, 0], expected, atol=1e-12)
+    # the continuous block behind a hold at the same instants: y(kT) is y[k] of c2d
+    held = interconnect(
+        [lti(PLANT), zero_order_hold(T, output="u")],
+        {"plant.u": "zoh.u"},
+        inputs={"zoh.u": u},
+    )
+    arc_c = simulate(held, held.initial_state(), (0.0, 1.0), 1000, **TIGHT)
+    samples = held.split(arc_c)["zoh"].jump_indices
+    y_c = held.signal(arc_c, "plant.y")[samples, 0]
+    np.testing.assert_allclose(y_c, expected[: len(y_c)], atol=1e-10)

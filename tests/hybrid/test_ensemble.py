@@ -186,7 +186,7 @@ def test_bad_ensemble_arguments(kwargs, match):
 
 
 def test_bad_sampled_data_system():
-    with pytest.raises(ValueError, match="period must be > 0, got 0"):
+    with pytest.raises(ValueError, match="`period` must be > 0, got 0"):
         SampledDataSystem(lambda x, u, t: u, lambda xc, y, t, k: (xc, y), 0, 1, 0, 1)
     with pytest.raises(ValueError, match="plant_names has 2 names for 1 components"):
         SampledDataSystem(

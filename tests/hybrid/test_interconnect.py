@@ -1,6 +1,8 @@
 """Subsystems and their interconnection: exact sampled-data loops, HyEQ composite semantics,
 and errors that name the signal."""
 
+import traceback
+
 import control
 import numpy as np
 import pytest
@@ -12,6 +14,7 @@ from hybrid import (
     gain,
     interconnect,
     lti,
+    periodic_sampler,
     simulate,
     zero_order_hold,
 )
@@ -310,3 +313,69 @@ def test_initial_state_and_map_shapes_are_checked_by_name():
     x0 = loop.initial_state({"plant": [2.0, 0.0]}, j0=3)
     np.testing.assert_array_equal(x0[-2:], [3.0, 3.0])
     np.testing.assert_array_equal(x0[loop.state_slice("plant")], [2.0, 0.0])
+
+
+# -- maps that take the subsystem's own jump counter, (x, u, t, j) as in HyEQ ---------------
+def _harmonic_timer(name="clock"):
+    """x' = j + 1 on [0, 1], x+ = 0 and m+ = j: the k-th reset is at H_k = 1 + 1/2 + ... + 1/k."""
+    return HybridSubsystem(
+        lambda x, u, t, j: np.array([j + 1.0, 0.0]),
+        lambda x, u, t, j: np.array([0.0, float(j)]),
+        Inequalities(lambda x: 1.0 - x[0]),
+        Inequalities(lambda x: x[0] - 1.0),
+        name=name,
+        states=("x", "m"),
+        outputs="count",
+        output_map=lambda x, u, t, j: np.array([float(j)]),
+        feedthrough=True,
+        initial=[0.0, -1.0],
+    )
+
+
+def test_flow_jump_and_output_maps_get_the_subsystems_own_counter():
+    fast = _harmonic_timer("fast")
+    slow = periodic_sampler(0.7, lambda m, u, t, j: m + j, 1, inputs={}, outputs="sum", name="slow")
+    loop = interconnect([fast, slow])
+    arc = simulate(loop, loop.initial_state(), (0.0, 2.2), 100, **TIGHT)
+    arcs = loop.split(arc)
+    np.testing.assert_allclose(arcs["fast"].jump_times, np.cumsum(1.0 / np.arange(1, 5)), atol=1e-9)
+    # m+ = j records the counter before each reset; the output is the counter itself
+    np.testing.assert_array_equal(arcs["fast"].x_final, [arcs["fast"].x_final[0], 3.0])
+    assert loop.signal(arc, "fast.count")[-1, 0] == 4.0
+    # the sampler's update saw its own sample count j = 0, 1, 2, 3 (samples at 0, 0.7, 1.4, 2.1)
+    assert arcs["slow"].x_final[1] == 0 + 1 + 2 + 3
+
+
+def test_a_flow_map_that_takes_j_reads_the_counters_once_per_flow():
+    loop = interconnect([_harmonic_timer()])
+    assert "def rates_for(c):" in loop.source and "j0 = int(c[0] + 0.5)" in loop.source
+    rates = loop.system.continuous_flow(np.array([0.5, -1.0, 3.0]), 3)
+    np.testing.assert_array_equal(rates(0.0, np.array([0.5, -1.0])), [4.0, 0.0])
+
+
+def test_a_map_with_too_many_arguments_names_the_four_forms():
+    forms = r"must take \(x\), \(x, u\), \(x, u, t\) or \(x, u, t, j\)"
+    with pytest.raises(TypeError, match=forms):
+        HybridSubsystem(lambda x, u, t, j, k: x, name="p", states=1)
+
+
+# -- the plan and the generated code ------------------------------------------------------
+def test_the_wiring_plan_is_one_frozen_value():
+    loop = interconnect([_harmonic_timer(), gain(2.0, 1, input="count", output="y")])
+    plan = loop.plan
+    assert plan.order == (0, 1) and plan.counter_index == (2, 3)
+    assert dict(plan.sources) == {"gain.count": "clock.count"}
+    with pytest.raises(AttributeError):
+        plan.order = (1, 0)
+
+
+def test_a_traceback_through_generated_code_shows_its_lines():
+    def broken(x, u):
+        raise ZeroDivisionError("inside the plant")
+
+    plant = HybridSubsystem(broken, name="plant", states=1, inputs="u", initial=[0.0])
+    loop = interconnect([plant], inputs={"plant.u": [1.0]})
+    with pytest.raises(ZeroDivisionError) as info:
+        loop.system.flow_map(np.zeros(2), 0.0, 0)
+    text = "".join(traceback.format_exception(info.value))
+    assert "<composite" in text and "out[0:1] = f0(x0, e0)" in text
