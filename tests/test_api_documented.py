@@ -10,6 +10,8 @@ import hybrid
 
 MODULES = (
     "hybrid",
+    "hybrid.batch",
+    "hybrid.validate",
     "models.unicycle",
     "models.fields",
     "models.source_seeking",
