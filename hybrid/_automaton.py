@@ -28,7 +28,6 @@ whose invariant is left with no guard enabled ends the solution with
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Sequence
 from dataclasses import KW_ONLY, dataclass, field
 from typing import Any
@@ -36,6 +35,7 @@ from typing import Any
 import numpy as np
 
 from hybrid._arc import HybridArc
+from hybrid._reducer import INTERSECTION, UNION, Reducer
 from hybrid._sets import Everywhere, HybridSet, as_set
 from hybrid._signature import as_ode_rhs, as_xtj
 from hybrid._system import HybridSystem
@@ -122,43 +122,36 @@ def _signed_margin(s: HybridSet, x: np.ndarray, t: float, j: int) -> float:
     return 1.0 if s.contains(x, t, j) else -1.0
 
 
-class _ModeFlowSet(HybridSet):
-    """``{(x, q) : x in invariant_q}``; the margin is the current invariant's."""
+class _ModeSet(HybridSet):
+    """``{(x, q) : x in the member sets of mode q}``, the members combined by ``reducer``.
 
-    def __init__(self, invariants: list[HybridSet]) -> None:
-        self._inv = invariants
-        self._everywhere = all(s.is_everywhere for s in invariants)
+    The flow set has one member per mode (its invariant, :data:`INTERSECTION`),
+    the jump set the guards of the edges leaving it (:data:`UNION`); ``q`` is
+    constant along a flow, so the margin is that of the current mode's members.
+    """
+
+    def __init__(self, members: list[list[HybridSet]], reducer: Reducer) -> None:
+        self._members, self._reducer = members, reducer
+        self._trivial = all(getattr(s, reducer.trivial) for ms in members for s in ms)
 
     def contains(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> bool:
-        return self._inv[int(x[-1] + 0.5)].contains(x[:-1], t, j)
+        xc = x[:-1]
+        return self._reducer.reduce(s.contains(xc, t, j) for s in self._members[int(x[-1] + 0.5)])
 
     def margin(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> float:
-        return _signed_margin(self._inv[int(x[-1] + 0.5)], x[:-1], t, j)
+        xc, members = x[:-1], self._members[int(x[-1] + 0.5)]
+        if len(members) == 1:
+            return _signed_margin(members[0], xc, t, j)
+        margins = (_signed_margin(s, xc, t, j) for s in members)
+        return self._reducer.extreme(margins, default=self._reducer.empty_margin)
 
     @property
     def is_everywhere(self) -> bool:
-        return self._everywhere
-
-
-class _ModeJumpSet(HybridSet):
-    """``{(x, q) : x in the guard of some edge leaving q}``; margin the maximum of theirs."""
-
-    def __init__(self, guards: list[list[HybridSet]]) -> None:
-        self._guards = guards
-        self._nowhere = all(g.is_nowhere for gs in guards for g in gs)
-
-    def contains(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> bool:
-        xc = x[:-1]
-        return any(g.contains(xc, t, j) for g in self._guards[int(x[-1] + 0.5)])
-
-    def margin(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> float:
-        xc = x[:-1]
-        guards = self._guards[int(x[-1] + 0.5)]
-        return max((_signed_margin(g, xc, t, j) for g in guards), default=-math.inf)
+        return self._trivial and self._reducer is INTERSECTION
 
     @property
     def is_nowhere(self) -> bool:
-        return self._nowhere
+        return self._trivial and self._reducer is UNION
 
 
 @dataclass(frozen=True, eq=False)
@@ -281,8 +274,8 @@ class HybridAutomaton:
             HybridSystem(
                 flow_map=flow_map,
                 jump_map=jump_map,
-                flow_set=_ModeFlowSet([m.invariant for m in modes]),
-                jump_set=_ModeJumpSet([[g for g, _, _ in out] for out in outgoing]),
+                flow_set=_ModeSet([[m.invariant] for m in modes], INTERSECTION),
+                jump_set=_ModeSet([[g for g, _, _ in out] for out in outgoing], UNION),
                 state_names=state_names,
                 discrete_states=(-1,),  # q
                 continuous_flow=continuous_flow,

@@ -29,30 +29,20 @@ from typing import Any
 
 import numpy as np
 
+from hybrid._reducer import INTERSECTION, UNION, Reducer
 from hybrid._signature import SUBSYSTEM_ARGUMENTS, arity
 from hybrid._subsystem import EMPTY
 from hybrid._wiring import WiringPlan
 
-__all__ = ["FLOW_SET", "JUMP_SET", "CompiledPlan", "Reducer", "compile_plan"]
+__all__ = ["SETS", "CompiledPlan", "compile_plan"]
 
 _FILES = itertools.count()
 #: The generated code's names of subsystem ``k``'s maps: ``f{k}``, ``g{k}``, ``h{k}``.
 _PREFIX = {"flow_map": "f", "jump_map": "g", "output_map": "h"}
 
 
-@dataclass(frozen=True)
-class Reducer:
-    """How the subsystems' sets combine: ``all``/``min`` (the flow set) or ``any``/``max``."""
-
-    attribute: str  # the subsystems' set: "flow_set" or "jump_set"
-    join: str  # "and" or "or"
-    extreme: str  # "min" or "max"
-    trivial: str  # the set's property when no subsystem restricts it
-
-
-FLOW_SET = Reducer("flow_set", "and", "min", "is_everywhere")
-JUMP_SET = Reducer("jump_set", "or", "max", "is_nowhere")
-_SETS = (FLOW_SET.attribute, JUMP_SET.attribute)
+#: The composite's sets: the subsystems' flow sets intersected, their jump sets united.
+SETS = {"flow_set": INTERSECTION, "jump_set": UNION}
 
 
 @dataclass(frozen=True, eq=False)
@@ -239,24 +229,21 @@ def _jump(w: _Writer, check: bool) -> list[str]:
     return [*lines, "    return out"]
 
 
-def _sets(w: _Writer, reducer: Reducer) -> list[str]:
-    """``contains`` and ``margin`` of the composite's flow or jump set, or nothing when
-    no subsystem restricts it."""
-    members = [
-        k
-        for k, s in enumerate(w.subs)
-        if not getattr(getattr(s, reducer.attribute), reducer.trivial)
-    ]
+def _sets(w: _Writer, tag: str, reducer: Reducer) -> list[str]:
+    """``contains`` and ``margin`` of the composite's set ``tag`` (``"flow_set"`` or
+    ``"jump_set"``), the subsystems' combined by ``reducer``; nothing when no subsystem
+    restricts it."""
+    sets = [getattr(s, tag) for s in w.subs]
+    members = [k for k, s in enumerate(sets) if not getattr(s, reducer.trivial)]
     if not members:
         return []
-    tag = reducer.attribute
     for k in members:
-        s = getattr(w.subs[k], reducer.attribute)
-        w.ns[f"{tag}_in{k}"], w.ns[f"{tag}_m{k}"] = s.contains, s.margin
+        w.ns[f"{tag}_in{k}"], w.ns[f"{tag}_m{k}"] = sets[k].contains, sets[k].margin
     args = {k: f"({w.x(k)}, {w.u(k)}, t)" for k in members}
     contains = f" {reducer.join} ".join(f"{tag}_in{k}{args[k]}" for k in members)
     margins = ", ".join(f"{tag}_m{k}{args[k]}" for k in members)
-    margin = f"{reducer.extreme}({margins})" if len(members) > 1 else f"float({margins})"
+    extreme = reducer.extreme.__name__
+    margin = f"{extreme}({margins})" if len(members) > 1 else f"float({margins})"
     preamble = w.preamble(check=False, maps=("output_map",))
     return [
         f"def {tag}_contains(t, x):",
@@ -298,7 +285,7 @@ def compile_plan(plan: WiringPlan) -> CompiledPlan:
     }
     w = _Writer(plan, ns)
     parts = [_rates(w), _jump(w, False), _jump(w, True), _check(w), _signals(w)]
-    parts += [_sets(w, r) for r in (FLOW_SET, JUMP_SET)]
+    parts += [_sets(w, tag, reducer) for tag, reducer in SETS.items()]
     source = "\n\n\n".join("\n".join(p) for p in parts if p) + "\n"
     filename = f"<composite {next(_FILES)}: {', '.join(plan.names)}>"
     exec(compile(source, filename, "exec"), ns)
@@ -311,10 +298,8 @@ def compile_plan(plan: WiringPlan) -> CompiledPlan:
     compiled = CompiledPlan(
         rates_for=ns["rates_for"],
         jump=ns["jump"],
-        contains={
-            a: ns[f"{a}_contains"] for a in ("flow_set", "jump_set") if f"{a}_contains" in ns
-        },
-        margin={a: ns[f"{a}_margin"] for a in ("flow_set", "jump_set") if f"{a}_margin" in ns},
+        contains={a: ns[f"{a}_contains"] for a in SETS if f"{a}_contains" in ns},
+        margin={a: ns[f"{a}_margin"] for a in SETS if f"{a}_margin" in ns},
         check=check,
         signals=ns["signals"],
         source=source,

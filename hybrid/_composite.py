@@ -35,7 +35,8 @@ from typing import Any
 import numpy as np
 
 from hybrid._arc import HybridArc
-from hybrid._codegen import FLOW_SET, JUMP_SET, CompiledPlan, Reducer, compile_plan
+from hybrid._codegen import SETS, CompiledPlan, compile_plan
+from hybrid._reducer import INTERSECTION, UNION
 from hybrid._sets import HybridSet
 from hybrid._subsystem import EMPTY, HybridSubsystem
 from hybrid._system import HybridSystem
@@ -45,26 +46,24 @@ __all__ = ["CompositeHybridSystem", "interconnect"]
 
 
 class _CompositeSet(HybridSet):
-    """The composite's flow set (``all``/``min`` of the subsystems') or jump set
-    (``any``/``max``), as the ``reducer`` says; evaluated by generated code."""
+    """The composite's flow set (the subsystems' intersected) or jump set (united), as
+    :data:`~hybrid._codegen.SETS` says for ``tag``; evaluated by generated code."""
 
-    def __init__(self, plan: WiringPlan, code: CompiledPlan, reducer: Reducer) -> None:
-        self._reducer = reducer
-        self._trivial = reducer.attribute not in code.contains
+    def __init__(self, plan: WiringPlan, code: CompiledPlan, tag: str) -> None:
+        self._reducer = SETS[tag]
+        self._trivial = tag not in code.contains
         if not self._trivial:
-            self._contains = code.contains[reducer.attribute]
-            self._margin = code.margin[reducer.attribute]
-        sets = [getattr(s, reducer.attribute) for s in plan.subsystems]
-        self._has_margin = all(s.has_margin for s in sets)
+            self._contains, self._margin = code.contains[tag], code.margin[tag]
+        self._has_margin = all(getattr(s, tag).has_margin for s in plan.subsystems)
 
     def contains(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> bool:
         if self._trivial:
-            return self._reducer is FLOW_SET
+            return self._reducer.empty_contains
         return bool(self._contains(t, x))
 
     def margin(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> float:
         if self._trivial:
-            return np.inf if self._reducer is FLOW_SET else -np.inf
+            return self._reducer.empty_margin
         return self._margin(t, x)
 
     @property
@@ -73,11 +72,11 @@ class _CompositeSet(HybridSet):
 
     @property
     def is_everywhere(self) -> bool:
-        return self._trivial and self._reducer is FLOW_SET
+        return self._trivial and self._reducer is INTERSECTION
 
     @property
     def is_nowhere(self) -> bool:
-        return self._trivial and self._reducer is JUMP_SET
+        return self._trivial and self._reducer is UNION
 
 
 def _compile_system(plan: WiringPlan, code: CompiledPlan) -> HybridSystem:
@@ -92,8 +91,8 @@ def _compile_system(plan: WiringPlan, code: CompiledPlan) -> HybridSystem:
     return HybridSystem(
         flow_map=flow_map,
         jump_map=lambda x, t: jump(t, x),
-        flow_set=_CompositeSet(plan, code, FLOW_SET),
-        jump_set=_CompositeSet(plan, code, JUMP_SET),
+        flow_set=_CompositeSet(plan, code, "flow_set"),
+        jump_set=_CompositeSet(plan, code, "jump_set"),
         state_names=tuple(f"{s.name}.{n}" for s in subs for n in s.state_names)
         + tuple(f"{s.name}.j" for s in subs),
         discrete_states=plan.counter_index,
