@@ -63,6 +63,7 @@ from hybrid._locate import Stop, Watch, first_stop
 from hybrid._options import Settings, ZenoGuard, check_options, check_spans
 from hybrid._sets import Inequalities, SetValueError
 from hybrid._signature import as_ode_rhs, as_xtj
+from hybrid._simulable import Simulable, as_hybrid_system
 from hybrid._steppers import ClosedFormStepper, Held, ODEStepper
 from hybrid._system import HybridSystem
 from hybrid._termination import TerminationCause
@@ -471,7 +472,7 @@ _DEFAULT_ZENO = ZenoGuard()
 
 
 def simulate(
-    system: HybridSystem,
+    system: HybridSystem | Simulable,
     x0: Sequence[float] | np.ndarray,
     t_span: tuple[float, float],
     j_span: int | tuple[int, int],
@@ -495,7 +496,9 @@ def simulate(
     Parameters
     ----------
     system
-        The :class:`~hybrid.HybridSystem` ``(C, f, D, g)``.
+        The :class:`~hybrid.HybridSystem` ``(C, f, D, g)``, or what stands for one:
+        a :class:`~hybrid.HybridAutomaton`, :class:`~hybrid.CompositeHybridSystem`,
+        :class:`~hybrid.SampledDataSystem` (any object with ``__hybrid_system__()``).
     x0
         Initial state, 1-D.
     t_span
@@ -563,8 +566,7 @@ def simulate(
     >>> np.round(arc.jump_times, 12).tolist(), arc.termination_cause.name
     ([0.25, 0.5, 0.75, 1.0], 'T_REACHED_END_OF_TSPAN')
     """
-    if not isinstance(system, HybridSystem):
-        raise TypeError(f"`system` must be a HybridSystem, got {type(system).__name__}")
+    system = as_hybrid_system(system)  # the one test of what can be simulated
     settings = check_options(
         priority=priority,
         method=method,

@@ -31,7 +31,7 @@ def _check_detections(detections) -> np.ndarray:
     detections = np.asarray(detections, dtype=float)
     if detections.ndim < 2 or detections.shape[-1] != 3:
         raise ValueError(
-            f"detections must have shape (..., n_slots, 3) = (x, y, r), got {detections.shape}"
+            f"`detections` must have shape (..., n_slots, 3) = (x, y, r), got {detections.shape}"
         )
     return detections
 

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from models._validation import check_nonnegative, check_positive
+from hybrid import validate
 
 __all__ = ["CircleTracker", "TrackState"]
 
@@ -87,17 +87,21 @@ class CircleTracker:
 
     def __post_init__(self):
         set_ = object.__setattr__
-        set_(self, "dt", check_positive("dt", self.dt))
-        set_(self, "process_variance", check_nonnegative("process_variance", self.process_variance))
+        set_(self, "dt", validate.positive("dt", self.dt))
+        set_(
+            self,
+            "process_variance",
+            validate.nonnegative("process_variance", self.process_variance),
+        )
         set_(
             self,
             "process_rate_variance",
-            check_nonnegative("process_rate_variance", self.process_rate_variance),
+            validate.nonnegative("process_rate_variance", self.process_rate_variance),
         )
         set_(
             self,
             "measurement_variance",
-            check_positive("measurement_variance", self.measurement_variance),
+            validate.positive("measurement_variance", self.measurement_variance),
         )
 
     def start(self, detections) -> TrackState:
@@ -179,5 +183,5 @@ class CircleTracker:
 def _check(detections) -> np.ndarray:
     d = np.asarray(detections, dtype=float)
     if d.ndim < 2 or d.shape[-1] != 3:
-        raise ValueError(f"detections must have shape (..., n_slots, 3), got {d.shape}")
+        raise ValueError(f"`detections` must have shape (..., n_slots, 3), got {d.shape}")
     return d

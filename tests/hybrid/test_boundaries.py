@@ -264,3 +264,21 @@ def test_a_linear_flow_through_a_box_enters_it(lo, width, decay, max_step):
     )
     arc = simulate(system, [0.0, 1.0], (0.0, hi + 3.0), 5, max_step=max_step)
     np.testing.assert_allclose(arc.jump_times, [lo], atol=1e-8)
+
+
+@pytest.mark.parametrize("max_step", MAX_STEPS)
+def test_an_automaton_guard_on_a_bounded_interval_is_not_stepped_over(max_step):
+    """Mode "go" (x' = 1) switches to "hit" on the guard x in [1, 1.001] and back to
+    "go" at once (x reset to 0): a switch every second, as HyEQ's bounded guards."""
+    from hybrid import Edge, HybridAutomaton, Mode
+
+    automaton = HybridAutomaton(
+        [Mode("go", lambda x: np.ones(1)), Mode("hit", lambda x: np.zeros(1))],
+        [
+            Edge("go", "hit", Inequalities(lambda x: np.array([x[0] - 1.0, 1.001 - x[0]]))),
+            Edge("hit", "go", Everywhere(), lambda x: np.zeros(1)),
+        ],
+    )
+    arc = simulate(automaton, automaton.initial_state("go", [0.0]), (0.0, 5.5), 100,
+                   max_step=max_step)  # fmt: skip
+    np.testing.assert_allclose(arc.jump_times[::2], np.arange(1.0, 6.0), atol=1e-9)

@@ -246,12 +246,12 @@ def test_a_batch_equals_its_scans_one_by_one():
 @pytest.mark.parametrize(
     ("kwargs", "message"),
     [
-        ({"min_group_points": 1}, "min_group_points must be >= 2, got 1"),
-        ({"max_objects": 0}, "max_objects must be >= 1, got 0"),
-        ({"max_group_distance": -0.1}, "max_group_distance must be >= 0"),
-        ({"segment_fit": "spline"}, "segment_fit must be one of"),
-        ({"min_radius": 1.0, "max_radius": 0.5}, "max_radius must be > min_radius"),
-        ({"radius_enlargement": -0.1}, "radius_enlargement must be >= 0"),
+        ({"min_group_points": 1}, "`min_group_points` must be >= 2, got 1"),
+        ({"max_objects": 0}, "`max_objects` must be >= 1, got 0"),
+        ({"max_group_distance": -0.1}, "`max_group_distance` must be >= 0"),
+        ({"segment_fit": "spline"}, "`segment_fit` must be one of"),
+        ({"min_radius": 1.0, "max_radius": 0.5}, "`max_radius` must be > min_radius"),
+        ({"radius_enlargement": -0.1}, "`radius_enlargement` must be >= 0"),
     ],
 )
 def test_bad_extraction_parameters_are_refused_by_name(kwargs, message):
@@ -260,7 +260,7 @@ def test_bad_extraction_parameters_are_refused_by_name(kwargs, message):
 
 
 def test_bad_scans_are_refused():
-    with pytest.raises(ValueError, match=r"ranges must have shape \(..., 400\)"):
+    with pytest.raises(ValueError, match=r"`ranges` must have shape \(..., 400\)"):
         Extraction().extract(RPLIDAR_A2, np.ones(10))
-    with pytest.raises(ValueError, match="ranges must not contain NaN"):
+    with pytest.raises(ValueError, match="`ranges` must not contain NaN"):
         Extraction().extract(RPLIDAR_A2, np.full(400, np.nan))

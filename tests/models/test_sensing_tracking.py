@@ -102,9 +102,9 @@ def test_a_batch_of_tracks_is_bit_for_bit_the_same_one_by_one(rng):
 @pytest.mark.parametrize(
     ("kwargs", "message"),
     [
-        ({"dt": 0.0}, "dt must be > 0"),
-        ({"measurement_variance": 0.0}, "measurement_variance must be > 0"),
-        ({"process_variance": -1.0}, "process_variance must be >= 0"),
+        ({"dt": 0.0}, "`dt` must be > 0"),
+        ({"measurement_variance": 0.0}, "`measurement_variance` must be > 0"),
+        ({"process_variance": -1.0}, "`process_variance` must be >= 0"),
     ],
 )
 def test_bad_tracker_parameters_are_refused(kwargs, message):
