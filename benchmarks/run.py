@@ -426,7 +426,7 @@ def bench_preset(quick: bool) -> list[dict]:
     """A 10-run Chapter 3 preset (fig3-8, 300 s) on each engine."""
     import dataclasses
 
-    from analysis.seeking_runs import run_preset
+    from analysis.seeking import run_preset
     from models.presets import get_preset
 
     preset = get_preset("fig3-8")

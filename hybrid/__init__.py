@@ -43,6 +43,7 @@ from hybrid._simulate import ZenoGuard as ZenoGuard
 from hybrid._simulate import simulate as simulate
 from hybrid._system import HybridSystem as HybridSystem
 from hybrid._termination import TerminationCause as TerminationCause
+from hybrid._version import __version__ as __version__
 
 __all__ = [
     "Complement",

@@ -3,6 +3,7 @@
 import enum
 import importlib
 import inspect
+import typing
 
 import pytest
 
@@ -18,10 +19,15 @@ MODULES = (
     "models.formation",
     "models.bouncing_ball",
     "analysis.metrics",
-    "analysis.seeking_runs",
-    "analysis.seeking_plots",
-    "analysis.discretisation",
-    "analysis.scenario",
+    "analysis.seeking",
+    "analysis.scenarios",
+    "analysis.scenarios.source_seeking",
+    "analysis.scenarios.bouncing_ball",
+    "analysis.cli",
+    "analysis.cli.run",
+    "analysis.cli.listing",
+    "analysis.cli.discretisation",
+    "analysis.cli.gains",
     "analysis.gains",
 )
 
@@ -31,8 +37,8 @@ def _public_callables():
         module = importlib.import_module(module_name)
         for name in module.__all__:
             obj = getattr(module, name)
-            if not callable(obj):
-                continue
+            if not callable(obj) or typing.get_origin(obj) is not None:
+                continue  # constants, and type aliases such as Callable[[float], None]
             if isinstance(obj, type) and issubclass(obj, enum.Enum):
                 continue
             yield pytest.param(obj, id=f"{module_name}.{name}")

@@ -76,12 +76,16 @@ def parse_value(key: str, value: Any) -> float:
     Raises
     ------
     ValueError
-        If ``value`` is neither a number nor such a string.
+        If ``value`` is neither a number nor such a string, or divides by zero.
 
     Examples
     --------
     >>> parse_value("psi_range", "7/36pi") == 7 / 36 * math.pi
     True
+    >>> parse_value("psi_range", "1/0pi")
+    Traceback (most recent call last):
+    ...
+    ValueError: psi_range divides by zero in '1/0pi'
     """
     if isinstance(value, bool):
         raise ValueError(f"{key} must be a number, got {value!r} of type bool")
@@ -99,6 +103,8 @@ def parse_value(key: str, value: Any) -> float:
                 ) from None
             num = float(match["num"]) if match["num"] else 1.0
             den = float(match["den"]) if match["den"] else 1.0
+            if den == 0.0:
+                raise ValueError(f"{key} divides by zero in {value!r}") from None
             return num / den * math.pi
     raise ValueError(f"{key} must be a number, got {value!r} of type {type(value).__name__}")
 

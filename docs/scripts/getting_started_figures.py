@@ -2,12 +2,9 @@
 
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-
-from analysis.scenario import RunOptions
-from analysis.scenario_bouncing_ball import run
+from analysis.scenarios import RunOptions
+from analysis.scenarios.bouncing_ball import run
 
 if __name__ == "__main__":
-    run(RunOptions(out=Path(__file__).resolve().parents[1] / "figures"))
+    for name, figure in run(RunOptions()).figures.items():
+        figure.savefig(Path(__file__).resolve().parents[1] / "figures" / name)

@@ -22,11 +22,10 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt
 
-from analysis.discretisation import compare_discretisation
 from analysis.metrics import ensemble_metrics
-from analysis.scenario import RunOptions
-from analysis.scenario_source_seeking import run as run_scenario
-from analysis.seeking_runs import run_preset
+from analysis.scenarios import RunOptions
+from analysis.scenarios.source_seeking import run as run_scenario
+from analysis.seeking import compare_discretisation, run_preset
 from models.presets import get_preset, list_presets
 
 OUT = Path(__file__).resolve().parents[1] / "figures"
@@ -83,8 +82,10 @@ def reproduction_table() -> str:
 def three_panel_figures() -> None:
     """fig3-7.png and fig3-8.png through the ``hybridkit run`` scenario (10 runs, ZOH)."""
     for name in ("fig3-7", "fig3-8"):
-        result = run_scenario(name, RunOptions(out=OUT, model="zoh", engine="ensemble"))
-        print(f"\nwrote {result.figures[0]}")
+        result = run_scenario(name, RunOptions(model="zoh", engine="ensemble"))
+        for file_name, figure in result.figures.items():
+            figure.savefig(OUT / file_name)
+            print(f"\nwrote {OUT / file_name}")
 
 
 def discretisation_figure() -> None:

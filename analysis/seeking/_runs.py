@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -20,10 +21,15 @@ from models.presets import Preset
 from models.seeker import continuous_seeker, zoh_controller_state, zoh_seeker
 from models.source_seeking import initial_filter_state
 
-__all__ = ["MODELS", "SeekingRuns", "run_preset"]
+__all__ = ["ENGINES", "MODELS", "SeekingRuns", "resolve_engine", "run_preset", "sample_count"]
 
+#: The models :func:`run_preset` runs.
 MODELS = ("zoh", "continuous")
+#: The engines of the ZOH model.
 ENGINES = ("ensemble", "simulate")
+
+#: Called with the simulated time [s] just completed, summed over runs.
+Progress = Callable[[float], None]
 
 
 @dataclass(frozen=True)
@@ -55,7 +61,33 @@ class SeekingRuns:
         return self.preset.params.field.source
 
 
-def _check(model: str, engine: str | None) -> str:
+def resolve_engine(model: str, engine: str | None) -> str:
+    """The engine that runs ``model``: ``engine``, or the model's default if None.
+
+    Parameters
+    ----------
+    model : str
+        One of :data:`MODELS`.
+    engine : str or None
+        One of :data:`ENGINES`, or None: ``"ensemble"`` for ``"zoh"``,
+        ``"simulate"`` for ``"continuous"``.
+
+    Returns
+    -------
+    str
+        The engine.
+
+    Raises
+    ------
+    ValueError
+        For an unknown model or engine, or the ensemble engine with the
+        continuous model (it runs sampled-data systems only).
+
+    Examples
+    --------
+    >>> resolve_engine("zoh", None), resolve_engine("continuous", None)
+    ('ensemble', 'simulate')
+    """
     if model not in MODELS:
         raise ValueError(f"model must be one of {MODELS}, got {model!r}")
     engine = engine or ("ensemble" if model == "zoh" else "simulate")
@@ -68,6 +100,52 @@ def _check(model: str, engine: str | None) -> str:
     return engine
 
 
+def sample_count(t_final: float, period: float) -> int:
+    """Controller periods in a horizon: ``round(t_final / period)``, at least 1.
+
+    Every engine records the ``sample_count + 1`` sample instants
+    ``0, T, ..., n T`` of Eq. 3-2.1's clock, so their metrics are computed on
+    the same grid (a horizon that is not a whole number of periods is rounded
+    to the nearest one).
+
+    Parameters
+    ----------
+    t_final : float
+        Horizon [s], > 0.
+    period : float
+        Controller period ``T`` [s], > 0.
+
+    Returns
+    -------
+    int
+        ``n >= 1``.
+
+    Examples
+    --------
+    >>> sample_count(20.0, 0.025)
+    800
+    >>> sample_count(0.01, 0.025)
+    1
+    """
+    if not (t_final > 0 and math.isfinite(t_final)):
+        raise ValueError(f"t_final must be a finite number > 0 s, got {t_final!r}")
+    if not (period > 0 and math.isfinite(period)):
+        raise ValueError(f"period must be a finite number > 0 s, got {period!r}")
+    return max(1, round(t_final / period))
+
+
+def _at_samples(arc, n_samples: int, period: float):
+    """The arc's states at the sample instants ``0, T, ..., n T`` (n + 1 of them).
+
+    The solver takes the sample jumps at ``0 .. (n-1) T`` and stops at the
+    horizon ``n T`` before the last one; that end point is sample ``n``. The
+    plant (pose) does not jump, so a pre-jump state is the sample's pose.
+    """
+    before = arc.jump_indices[arc.t[arc.jump_indices] < (n_samples - 0.5) * period]
+    indices = np.append(before, len(arc.t) - 1)
+    return arc.t[indices], arc.x[indices]
+
+
 def run_preset(
     preset: Preset,
     *,
@@ -76,6 +154,7 @@ def run_preset(
     period: float | None = None,
     max_step: float = math.inf,
     rtol: float = 1e-8,
+    progress: Progress | None = None,
 ) -> SeekingRuns:
     """Simulate every run of ``preset``.
 
@@ -96,11 +175,31 @@ def run_preset(
         The extremum-seeking loop amplifies integration error: at the solver's
         default 1e-6, two exact renderings of the same loop differ by 0.09 m
         after 30 s; at 1e-9 by 3e-6 m.
+    progress
+        Called with the simulated time [s] just completed, summed over the
+        runs (the total is ``n_runs * t_final``): after each run of the
+        ``"simulate"`` engine, at each sample of the ensemble; default None.
+
+    Returns
+    -------
+    SeekingRuns
+        Every run's trajectory. The ZOH model's runs, in either engine, are
+        sampled at the ``n + 1`` instants ``k T`` of :func:`sample_count`.
+
+    Examples
+    --------
+    >>> import dataclasses
+    >>> from models.presets import get_preset
+    >>> preset = dataclasses.replace(get_preset("fig3-8"), n_runs=2, t_final=0.5)
+    >>> runs = run_preset(preset)
+    >>> [len(t) for t, _ in runs.runs]
+    [21, 21]
     """
-    engine = _check(model, engine)
+    engine = resolve_engine(model, engine)
     params = preset.params if period is None else dataclasses.replace(preset.params, T=period)
     poses = preset.initial_poses()
-    n_samples = round(preset.t_final / params.T)
+    n_samples = sample_count(preset.t_final, params.T)
+    report = progress or (lambda seconds: None)
     if model == "continuous":
         # all runs as one ODE: the batched flow map costs per call, not per run
         n = len(poses)
@@ -110,10 +209,20 @@ def run_preset(
             system, z0, (0.0, preset.t_final), 0, max_step=max_step, rtol=rtol, atol=rtol / 100
         )
         runs = [(run.t, run.x[:, :3]) for run in split_replicas(arc, n)]
+        report(n * preset.t_final)
     elif engine == "ensemble":
+
+        def observe(k, t, xp, xc, members):
+            if k:  # sample k closes period k
+                report(len(members) * params.T)
+
         loop = zoh_seeker(params, rng=preset.noise_rng() if params.noise_std else None)
         result = simulate_ensemble(
-            loop, poses, zoh_controller_state(poses, params), n_samples=n_samples
+            loop,
+            poses,
+            zoh_controller_state(poses, params),
+            n_samples=n_samples,
+            observe=observe if progress else None,
         )
         runs = [result.member_history(i) for i in range(len(poses))]
     else:
@@ -121,10 +230,8 @@ def run_preset(
         for pose in poses:
             loop = zoh_seeker(params, rng=preset.noise_rng() if params.noise_std else None)
             z0 = loop.hybrid_initial_state(pose, zoh_controller_state(pose, params))
-            # the samples themselves; the horizon stops just short of the last one
-            arc = simulate(
-                loop.hybrid_system(), z0, (0.0, n_samples * params.T - 1e-9), 10 * n_samples
-            )
-            at_samples = arc.x[arc.jump_indices]
-            runs.append((arc.t[arc.jump_indices], loop.split(at_samples)[0]))
+            arc = simulate(loop.hybrid_system(), z0, (0.0, n_samples * params.T), 10 * n_samples)
+            t, at_samples = _at_samples(arc, n_samples, params.T)
+            runs.append((t, loop.split(at_samples)[0]))
+            report(n_samples * params.T)
     return SeekingRuns(preset, model, engine, tuple(runs))

@@ -7,9 +7,12 @@ from typing import Any
 import numpy as np
 
 from analysis.metrics import RADIUS
-from analysis.seeking_runs import SeekingRuns
+from analysis.seeking._runs import SeekingRuns
 
-__all__ = ["plot_distances", "plot_mean_trajectory", "plot_trajectories"]
+__all__ = ["MAX_LEGEND_RUNS", "plot_distances", "plot_mean_trajectory", "plot_trajectories"]
+
+#: Up to this many runs the trajectory legend names each; beyond, one "N runs" entry.
+MAX_LEGEND_RUNS = 10
 
 
 def _axes(ax: Any) -> Any:
@@ -33,10 +36,13 @@ def _source(ax: Any, source: tuple[float, float]) -> None:
 def plot_trajectories(runs: SeekingRuns, *, ax: Any = None) -> Any:
     """(a) All trajectories of the geometric centre in the plane.
 
+    Each run has its own colour; the legend names every run up to
+    :data:`MAX_LEGEND_RUNS` of them, and says "N runs" beyond.
+
     Parameters
     ----------
     runs : SeekingRuns
-        The runs of a preset (:func:`analysis.seeking_runs.run_preset`).
+        The runs of a preset (:func:`analysis.seeking.run_preset`).
     ax : matplotlib.axes.Axes, optional
         Axes to draw on; default None, a new figure's axes.
 
@@ -46,14 +52,28 @@ def plot_trajectories(runs: SeekingRuns, *, ax: Any = None) -> Any:
         The axes drawn on.
     """
     ax = _axes(ax)
+    n = len(runs.runs)
+    colors = _run_colors(n)
     for i, (_, poses) in enumerate(runs.runs):
-        ax.plot(poses[:, 0], poses[:, 1], linewidth=0.8, label=f"run {i + 1}" if i < 1 else None)
+        label = f"run {i + 1}" if n <= MAX_LEGEND_RUNS else None
+        ax.plot(poses[:, 0], poses[:, 1], linewidth=0.8, color=colors[i], label=label)
+    if n > MAX_LEGEND_RUNS:
+        ax.plot([], [], color=colors[n // 2], linewidth=0.8, label=f"{n} runs")
     start = runs.runs[0][1][0]
     ax.plot(start[0], start[1], "ko", label="start")
     _source(ax, runs.source)
     ax.set_title("All trajectories")
-    ax.legend(loc="best", fontsize="small")
+    ax.legend(loc="best", fontsize="small", ncols=2 if n > 5 and n <= MAX_LEGEND_RUNS else 1)
     return ax
+
+
+def _run_colors(n: int) -> list:
+    """One distinct colour per run: the tab10 cycle up to 10 runs, viridis beyond."""
+    import matplotlib as mpl
+
+    if n <= 10:
+        return [mpl.colormaps["tab10"](i) for i in range(n)]
+    return [mpl.colormaps["viridis"](i / (n - 1)) for i in range(n)]
 
 
 def plot_distances(runs: SeekingRuns, *, ax: Any = None) -> Any:
@@ -62,7 +82,7 @@ def plot_distances(runs: SeekingRuns, *, ax: Any = None) -> Any:
     Parameters
     ----------
     runs : SeekingRuns
-        The runs of a preset (:func:`analysis.seeking_runs.run_preset`).
+        The runs of a preset (:func:`analysis.seeking.run_preset`).
     ax : matplotlib.axes.Axes, optional
         Axes to draw on; default None, a new figure's axes.
 
@@ -73,8 +93,8 @@ def plot_distances(runs: SeekingRuns, *, ax: Any = None) -> Any:
     """
     ax = _axes(ax)
     sx, sy = runs.source
-    for t, poses in runs.runs:
-        ax.plot(t, np.hypot(poses[:, 0] - sx, poses[:, 1] - sy), linewidth=0.8)
+    for (t, poses), color in zip(runs.runs, _run_colors(len(runs.runs))):
+        ax.plot(t, np.hypot(poses[:, 0] - sx, poses[:, 1] - sy), linewidth=0.8, color=color)
     ax.axhline(RADIUS, color="red", linestyle=":", label=f"{RADIUS} m")
     ax.set_xlabel("t [s]")
     ax.set_ylabel("distance to source [m]")
@@ -92,7 +112,7 @@ def plot_mean_trajectory(runs: SeekingRuns, *, ax: Any = None, n_samples: int = 
     Parameters
     ----------
     runs : SeekingRuns
-        The runs of a preset (:func:`analysis.seeking_runs.run_preset`).
+        The runs of a preset (:func:`analysis.seeking.run_preset`).
     ax : matplotlib.axes.Axes, optional
         Axes to draw on; default None, a new figure's axes.
     n_samples : int

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 
+from analysis.cli._arguments import add_command
 from analysis.gains import (
     READINGS,
     GainReport,
@@ -15,12 +16,19 @@ from analysis.gains import (
     max_leader_speed,
 )
 
-__all__ = ["format_report", "register"]
+__all__ = ["format_report", "handle", "register"]
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    """Add the ``gains`` subcommand."""
-    parser = subparsers.add_parser(
+    """Add the ``gains`` subcommand.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        The ``hybridkit`` parser's subcommands.
+    """
+    parser = add_command(
+        subparsers,
         "gains",
         help="check gains against the conditions of Appendix C",
         description=(
@@ -28,7 +36,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
             f"({', '.join(list_presets())}) or a TOML parameter file: both sides, margin, "
             "verdict, fixes for failing ones, and the admissible gain ranges."
         ),
-        epilog="Exit status: 0 if every applicable condition holds, 1 otherwise, 2 on bad input.",
+        epilog="Exit status 1 here means that an applicable condition fails.",
     )
     parser.add_argument("source", metavar="PRESET|FILE", help="preset name or TOML file")
     parser.add_argument(
@@ -48,7 +56,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--json", action="store_true", help="print a JSON object keyed by condition id"
     )
-    parser.set_defaults(handler=_run)
+    parser.set_defaults(handler=handle)
 
 
 def _number(value: float | None) -> str:
@@ -56,7 +64,19 @@ def _number(value: float | None) -> str:
 
 
 def format_report(report: GainReport) -> str:
-    """The readable table printed by ``hybridkit gains``."""
+    """The readable table printed by ``hybridkit gains``.
+
+    Parameters
+    ----------
+    report : GainReport
+        The result of :func:`analysis.gains.check`.
+
+    Returns
+    -------
+    str
+        Every condition's two sides, margin, verdict and fixes, the derived
+        quantities and the admissible ranges.
+    """
     p = report.parameters
     lines = [
         f"{p.name or 'parameters'}  (reading: {report.reading})",
@@ -82,7 +102,24 @@ def format_report(report: GainReport) -> str:
     return "\n".join(lines)
 
 
-def _run(args: argparse.Namespace) -> int:
+def handle(args: argparse.Namespace) -> int:
+    """Check the parameter set; print the report; return 0 if every condition holds, else 1.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed by the ``gains`` parser.
+
+    Returns
+    -------
+    int
+        0 if every applicable condition holds, 1 otherwise.
+
+    Raises
+    ------
+    ValueError
+        For an unknown preset, an unreadable file or a bad ``--set`` value.
+    """
     params = load_parameters(args.source).with_overrides(args.overrides)
     report = check(params, reading=args.reading)
     if args.json:

@@ -10,14 +10,15 @@ how the Section 3-3 metrics change.
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Sequence
+import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from analysis.metrics import EnsembleMetrics, ensemble_metrics
-from analysis.seeking_runs import SeekingRuns, run_preset
+from analysis.seeking._runs import SeekingRuns, run_preset
 from models.presets import Preset
 
 __all__ = ["DiscretisationComparison", "compare_discretisation"]
@@ -99,7 +100,11 @@ def _positions_on(grid: np.ndarray, t: np.ndarray, poses: np.ndarray) -> np.ndar
 
 
 def compare_discretisation(
-    preset: Preset, periods: Sequence[float] = DEFAULT_PERIODS, *, n_grid: int = 601
+    preset: Preset,
+    periods: Sequence[float] = DEFAULT_PERIODS,
+    *,
+    n_grid: int = 601,
+    progress: Callable[[float], None] | None = None,
 ) -> DiscretisationComparison:
     """Run ``preset`` continuously and with a ZOH at each of ``periods``; compare.
 
@@ -113,6 +118,10 @@ def compare_discretisation(
     n_grid : int
         Number of points of the common time grid on ``[0, preset.t_final]``
         on which the drift is measured; default 601.
+    progress : callable, optional
+        Passed to each :func:`~analysis.seeking.run_preset`: called with the
+        simulated time just completed, summed over runs and models (the
+        total is ``(1 + len(periods)) * n_runs * t_final``); default None.
 
     Returns
     -------
@@ -123,14 +132,24 @@ def compare_discretisation(
     Raises
     ------
     ValueError
-        If a period is not positive.
+        If a period is not a finite number > 0, or there is none.
+
+    Examples
+    --------
+    >>> import dataclasses
+    >>> from models.presets import get_preset
+    >>> preset = dataclasses.replace(get_preset("figA-13"), n_runs=1, t_final=1.0)
+    >>> compare_discretisation(preset, [1 / 40]).labels
+    ('continuous', 'zoh T=0.025')
     """
+    if len(periods) == 0:
+        raise ValueError("periods must name at least one period, got none")
     for T in periods:
-        if not T > 0:
-            raise ValueError(f"periods must be > 0, got {T!r}")
-    runs = {"continuous": run_preset(preset, model="continuous")}
+        if not (T > 0 and math.isfinite(T)):
+            raise ValueError(f"periods must be finite numbers > 0 s, got {T!r}")
+    runs = {"continuous": run_preset(preset, model="continuous", progress=progress)}
     for T in periods:
-        runs[f"zoh T={T:.4g}"] = run_preset(preset, model="zoh", period=T)
+        runs[f"zoh T={T:.4g}"] = run_preset(preset, model="zoh", period=T, progress=progress)
     labels = tuple(runs)
     metrics = {label: ensemble_metrics(r.runs, r.source) for label, r in runs.items()}
     grid = np.linspace(0.0, preset.t_final, n_grid)

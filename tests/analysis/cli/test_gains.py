@@ -6,7 +6,8 @@ import math
 
 import pytest
 
-from analysis import cli_gains
+from analysis.cli import gains as cli_gains
+from analysis.cli import main
 
 
 def run(argv):
@@ -14,6 +15,11 @@ def run(argv):
     cli_gains.register(parser.add_subparsers(dest="command", required=True))
     args = parser.parse_args(argv)
     return args.handler(args)
+
+
+def test_exit_status_is_1_when_a_condition_fails_and_0_when_all_hold(capsys):
+    assert main(["gains", "tableC-1"]) == 0
+    assert main(["gains", "tableC-1", "--reading", "conservative"]) == 1
 
 
 def test_table_output(capsys):

@@ -1,0 +1,130 @@
+"""The ``hybridkit`` command line.
+
+Each subcommand lives in its own module (``run``, ``listing``,
+``discretisation``, ``gains``) and exposes ``register(subparsers)`` and
+``handle(args)``; this module only assembles them and maps outcomes to exit
+statuses, the same for every subcommand:
+
+====  ==============================================================
+0     done
+1     a check failed (a gain condition), or the results could not be
+      written (disk full, I/O error): the previous results are untouched
+2     bad input: a bad option or value, an unusable ``--out``, a folder
+      another run holds, a run too large for the memory; nothing was run
+      and nothing written
+130   interrupted (Ctrl-C); nothing written
+143   terminated (SIGTERM); nothing written
+====  ==============================================================
+
+Examples
+--------
+>>> main(["list"])  # doctest: +ELLIPSIS
+bouncing-ball    HyEQ's bouncing ball: 30 jump times
+fig3-7           ...
+0
+"""
+
+from __future__ import annotations
+
+import argparse
+import signal
+import sys
+import threading
+from collections.abc import Sequence
+
+from analysis import __version__
+from analysis.cli import discretisation, gains, listing, run
+
+__all__ = [
+    "EXIT_FAILED",
+    "EXIT_INTERRUPTED",
+    "EXIT_OK",
+    "EXIT_TERMINATED",
+    "EXIT_USAGE",
+    "build_parser",
+    "main",
+]
+
+EXIT_OK = 0
+EXIT_FAILED = 1
+EXIT_USAGE = 2
+EXIT_INTERRUPTED = 130
+EXIT_TERMINATED = 143
+
+COMMANDS = (run, listing, discretisation, gains)
+
+
+class _Terminated(BaseException):
+    """SIGTERM, raised where the program is, so that cleanups run."""
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser with every subcommand registered (no abbreviated options).
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        ``hybridkit``'s parser.
+    """
+    parser = argparse.ArgumentParser(
+        prog="hybridkit",
+        description="Hybrid dynamical systems and multi-robot source seeking.",
+        allow_abbrev=False,
+    )
+    parser.add_argument("--version", action="version", version=f"hybridkit {__version__}")
+    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    for command in COMMANDS:
+        command.register(subparsers)
+    return parser
+
+
+def _raise_terminated(signum, frame):
+    raise _Terminated
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``hybridkit`` console script; returns the exit status.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        The arguments after ``hybridkit``; default ``sys.argv[1:]``.
+
+    Returns
+    -------
+    int
+        The exit status (see the module docstring).
+    """
+    argv = list(sys.argv[1:] if argv is None else argv)
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exit_:  # --help, --version (0) and usage errors (2)
+        return int(exit_.code or 0)
+    except KeyboardInterrupt:
+        return EXIT_INTERRUPTED
+    args.command_line = ["hybridkit", *argv]
+    prefix = f"hybridkit {args.command}"
+    main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _raise_terminated) if main_thread else None
+    try:
+        return int(args.handler(args) or 0)
+    except ValueError as error:
+        print(f"{prefix}: error: {error}", file=sys.stderr)
+        return EXIT_USAGE
+    except OSError as error:
+        print(f"{prefix}: error: could not write the results: {error}", file=sys.stderr)
+        return EXIT_FAILED
+    except KeyboardInterrupt:
+        print(f"{prefix}: interrupted; nothing written", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except _Terminated:
+        print(f"{prefix}: terminated; nothing written", file=sys.stderr)
+        return EXIT_TERMINATED
+    finally:
+        if main_thread:
+            signal.signal(signal.SIGTERM, previous)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    raise SystemExit(main())

@@ -1,0 +1,77 @@
+"""The one way a command that writes results runs: check, lock, work, commit, report.
+
+Every check comes before any work (the options, the memory estimate, the
+output location), then the folder is locked, the work runs under a progress
+bar, and its files are committed together (:mod:`analysis.cli._output`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from pathlib import Path
+
+from analysis.cli._output import OutputFolder, check_location
+from analysis.cli._progress import progress_bar
+from analysis.cli._resources import check_memory
+from analysis.scenarios import Progress, Workload
+
+__all__ = ["run_job"]
+
+#: The work: given a progress callback, the text to print and the files to write.
+Work = Callable[[Progress], tuple[str, Mapping[str, bytes]]]
+
+
+def run_job(
+    work: Work,
+    *,
+    workload: Workload,
+    asked: str,
+    out: str | Path,
+    command: Sequence[str],
+    label: str,
+    quiet: bool,
+) -> int:
+    """Run ``work`` into the output folder ``out``, all checks first; return exit status 0.
+
+    Parameters
+    ----------
+    work : callable
+        ``work(progress) -> (text, files)``.
+    workload : Workload
+        The work's estimate (progress total and memory).
+    asked : str
+        The options that set its size, for the memory message.
+    out : str or pathlib.Path
+        The ``--out`` folder (the user's text).
+    command : sequence of str
+        The command line, recorded with the files.
+    label : str
+        Progress bar label.
+    quiet : bool
+        ``--quiet``: no progress bar.
+
+    Returns
+    -------
+    int
+        0.
+
+    Raises
+    ------
+    ValueError
+        Memory, output location, busy folder (before any work).
+    OSError
+        If the files could not be written (previous results untouched).
+    """
+    check_memory(workload, asked)
+    folder = check_location(out)
+    with OutputFolder(folder, command) as output:
+        with progress_bar(workload, label=label, quiet=quiet) as progress:
+            text, files = work(progress)
+        written = output.commit(files)
+    print(text)
+    print()
+    for path in written:
+        print(f"wrote {path}")
+    for note in output.notes:
+        print(f"note: {note}")
+    return 0

@@ -1,0 +1,342 @@
+"""Output folders whose files appear together or not at all.
+
+A command's results (``metrics.json``, its figures, ``manifest.json``) are one
+folder, ``--out DIR``, and that folder is replaced as a whole:
+
+1. **Checked before any work** (:func:`check_location`): ``DIR`` is not a
+   file, not under a file, its nearest existing ancestor is writable, and if
+   ``DIR`` exists it holds only files that hybridkit wrote there (those its
+   ``manifest.json`` lists), so that replacing it deletes nothing else.
+2. **Locked** (:class:`OutputFolder`): the lock is ``PARENT/.DIR.lock``, held
+   with `filelock <https://py-filelock.readthedocs.io>`_ for the whole run;
+   ``PARENT/.DIR.owner`` names the holder's PID and command. A second run
+   into the same folder is refused at once, naming the folder and that PID.
+3. **Staged**: every file is written into a fresh sibling folder
+   ``PARENT/.DIR.partial-XXXX`` (each file to a temporary file in that folder,
+   flushed to disk, then renamed into its name); ``manifest.json``, with the
+   size and SHA-256 of every other file, is written last.
+4. **Committed** by two renames in ``PARENT``: the old ``DIR`` (if any) to
+   ``PARENT/.DIR.previous-XXXX``, the staged folder to ``DIR``. A reader sees
+   the complete old set, the complete new set, or (between the two renames)
+   no folder: ``metrics.json`` never names a figure other than the one beside
+   it. Then the previous folder's files, those its manifest lists, are
+   deleted; anything else found there is left, and said.
+5. **Recovered** on the next run into ``DIR`` (under the lock): a crash
+   between the two renames leaves ``DIR`` missing and a ``.previous``
+   folder, which is renamed back; staged folders of killed runs are removed.
+
+A failure anywhere before the commit (disk full, Ctrl-C, SIGTERM) removes
+the staged folder and leaves the previous results as they were.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import shutil
+import tempfile
+import time
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from filelock import FileLock, Timeout
+
+__all__ = [
+    "MANIFEST",
+    "FolderBusyError",
+    "OutputFolder",
+    "OutputLocationError",
+    "check_location",
+    "write_atomic",
+]
+
+#: Name of the file that lists what a folder's run wrote (written last).
+MANIFEST = "manifest.json"
+MANIFEST_VERSION = 1
+
+
+class OutputLocationError(ValueError):
+    """``--out`` names a place results cannot be written (bad input, exit status 2)."""
+
+
+class FolderBusyError(ValueError):
+    """Another live run holds the output folder (exit status 2)."""
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def write_atomic(path: Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` through a temporary file in the same folder.
+
+    The bytes go to a temporary file beside ``path``, are flushed to disk
+    (``fsync``), and the file is renamed onto ``path`` (``os.replace``): a
+    reader sees the old file or the new one, never a part. On any failure
+    the temporary file is removed and ``path`` is untouched.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        Destination; its folder must exist.
+    data : bytes
+        The complete content.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> target = Path(tempfile.mkdtemp()) / "a.txt"
+    >>> write_atomic(target, b"one"); write_atomic(target, b"two")
+    >>> target.read_bytes(), sorted(p.name for p in target.parent.iterdir())
+    (b'two', ['a.txt'])
+    """
+    fd, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        os.fchmod(fd, 0o666 & ~_umask())
+        view = memoryview(data)
+        while view:
+            view = view[os.write(fd, view) :]
+        os.fsync(fd)
+    except BaseException:
+        os.close(fd)
+        os.unlink(temporary)
+        raise
+    os.close(fd)
+    os.replace(temporary, path)
+
+
+def _fsync_folder(path: Path) -> None:
+    fd = os.open(path, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+def _written_by_hybridkit(folder: Path) -> tuple[set[str], list[str]]:
+    """Names a folder's manifest lists (with the manifest), and entries it does not."""
+    entries = sorted(p.name for p in folder.iterdir())
+    listed: set[str] = set()
+    try:
+        manifest = json.loads((folder / MANIFEST).read_text(encoding="utf-8"))
+        listed = {*manifest["files"], MANIFEST}
+    except (OSError, ValueError, KeyError, TypeError):
+        pass
+    return listed, [name for name in entries if name not in listed]
+
+
+def check_location(path: str | Path, flag: str = "--out") -> Path:
+    """Refuse an output folder that cannot be written, before any work.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The requested folder (``Path("")`` is ``"."``: pass the user's text).
+    flag : str
+        Option named in messages; default ``"--out"``.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path`` made absolute.
+
+    Raises
+    ------
+    OutputLocationError
+        If ``path`` is empty, the filesystem root, a file, under a file,
+        not writable, or an existing folder holding files hybridkit did not
+        write (which replacing it would delete).
+
+    Examples
+    --------
+    >>> check_location("")
+    Traceback (most recent call last):
+    ...
+    analysis.cli._output.OutputLocationError: --out must name a folder, got ''
+    """
+    if not str(path).strip():
+        raise OutputLocationError(f"{flag} must name a folder, got {str(path)!r}")
+    target = Path(os.path.abspath(path))
+    if target.parent == target:
+        raise OutputLocationError(f"{flag} {path} is the filesystem root; name a folder in it")
+    if target.exists() and not target.is_dir():
+        raise OutputLocationError(f"{flag} {path} is a file, not a folder")
+    ancestor = target.parent
+    while not ancestor.exists():
+        ancestor = ancestor.parent
+    if not ancestor.is_dir():
+        raise OutputLocationError(f"{flag} {path} is under {ancestor}, which is a file")
+    if not os.access(ancestor, os.W_OK | os.X_OK):
+        raise OutputLocationError(f"{flag} {path}: the folder {ancestor} is not writable")
+    if target.exists():
+        _, foreign = _written_by_hybridkit(target)
+        if foreign:
+            shown = ", ".join(foreign[:5]) + (", ..." if len(foreign) > 5 else "")
+            raise OutputLocationError(
+                f"{flag} {path} holds files hybridkit did not write there ({shown}); "
+                "replacing the folder would delete them: give a new or empty folder"
+            )
+    return target
+
+
+@dataclass
+class OutputFolder:
+    """The lock on an output folder and the atomic commit of its files.
+
+    Use as a context manager around the run; see the module docstring for
+    the protocol. Construct only after :func:`check_location`.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The output folder (absolute; the result of :func:`check_location`).
+    command : sequence of str
+        The command line, recorded in the owner file and the manifest.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> out = Path(tempfile.mkdtemp()) / "results"
+    >>> with OutputFolder(check_location(out), ["hybridkit", "run"]) as folder:
+    ...     written = folder.commit({"metrics.json": b"{}"})
+    >>> sorted(p.name for p in out.iterdir())
+    ['manifest.json', 'metrics.json']
+    """
+
+    path: Path
+    command: Sequence[str] = ()
+    _lock: FileLock | None = field(default=None, init=False, repr=False)
+    notes: list[str] = field(default_factory=list, init=False)
+
+    @property
+    def _lock_path(self) -> Path:
+        return self.path.parent / f".{self.path.name}.lock"
+
+    @property
+    def _owner_path(self) -> Path:
+        return self.path.parent / f".{self.path.name}.owner"
+
+    def _siblings(self, kind: str) -> list[Path]:
+        return sorted(self.path.parent.glob(f".{self.path.name}.{kind}-*"))
+
+    def __enter__(self) -> OutputFolder:
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        lock = FileLock(self._lock_path)
+        try:
+            lock.acquire(timeout=0)
+        except Timeout:
+            raise FolderBusyError(
+                f"--out {self.path} is being written by another hybridkit run "
+                f"({self._owner()}); wait for it to finish or choose another --out"
+            ) from None
+        self._lock = lock
+        try:
+            owner = {"pid": os.getpid(), "command": list(self.command), "since": _now()}
+            write_atomic(self._owner_path, json.dumps(owner).encode())
+            self._recover()
+            check_location(self.path)  # again, under the lock
+        except BaseException:
+            self._release()
+            raise
+        return self
+
+    def __exit__(self, *exc_info: Any) -> None:
+        for partial in self._siblings("partial"):
+            if partial.name.endswith(f"-{os.getpid()}"):
+                shutil.rmtree(partial, ignore_errors=True)
+        self._release()
+
+    def _owner(self) -> str:
+        try:
+            owner = json.loads(self._owner_path.read_text(encoding="utf-8"))
+            return f"PID {owner['pid']}, since {owner['since']}: {' '.join(owner['command'])}"
+        except (OSError, ValueError, KeyError, TypeError):
+            return f"PID unknown: its lock is {self._lock_path}"
+
+    def _release(self) -> None:
+        if self._lock is not None:
+            self._owner_path.unlink(missing_ok=True)
+            self._lock.release()
+            self._lock = None
+
+    def _recover(self) -> None:
+        previous = self._siblings("previous")
+        if not self.path.exists() and previous:
+            os.rename(previous[-1], self.path)
+            self.notes.append(f"restored {self.path} from an interrupted commit")
+        for partial in self._siblings("partial"):
+            shutil.rmtree(partial, ignore_errors=True)
+
+    def commit(self, files: Mapping[str, bytes]) -> list[Path]:
+        """Write ``files`` as the folder's new content, all at once.
+
+        Parameters
+        ----------
+        files : Mapping[str, bytes]
+            File name (no folders) to content; :data:`MANIFEST` is added.
+
+        Returns
+        -------
+        list of pathlib.Path
+            The paths written, in the order of ``files``, then the manifest.
+
+        Raises
+        ------
+        OSError
+            If writing fails (e.g. the disk is full); the previous content
+            of the folder is then as it was.
+        """
+        if self._lock is None:
+            raise RuntimeError("OutputFolder.commit needs the folder's lock: use it in `with`")
+        staging = Path(
+            tempfile.mkdtemp(
+                prefix=f".{self.path.name}.partial-{time.time_ns():x}-",
+                suffix=f"-{os.getpid()}",
+                dir=self.path.parent,
+            )
+        )
+        os.chmod(staging, 0o777 & ~_umask())
+        listing = {}
+        for name, data in files.items():
+            if Path(name).name != name or name == MANIFEST:
+                raise ValueError(f"output file names must be plain and not {MANIFEST}: {name!r}")
+            write_atomic(staging / name, data)
+            listing[name] = {"bytes": len(data), "sha256": hashlib.sha256(data).hexdigest()}
+        manifest = {
+            "manifest_version": MANIFEST_VERSION,
+            "command": list(self.command),
+            "written": _now(),
+            "files": listing,
+        }
+        write_atomic(staging / MANIFEST, (json.dumps(manifest, indent=2) + "\n").encode())
+        _fsync_folder(staging)
+        previous = None
+        if self.path.exists():
+            previous = self.path.parent / f".{self.path.name}.previous-{time.time_ns():x}"
+            os.rename(self.path, previous)
+        os.rename(staging, self.path)
+        _fsync_folder(self.path.parent)
+        if previous is not None:
+            self._discard(previous)
+        return [self.path / name for name in (*files, MANIFEST)]
+
+    def _discard(self, previous: Path) -> None:
+        """Delete what the previous run wrote; leave anything else, and say so."""
+        listed, foreign = _written_by_hybridkit(previous)
+        for name in listed:
+            (previous / name).unlink(missing_ok=True)
+        if foreign:
+            self.notes.append(
+                f"kept {previous}: it holds files hybridkit did not write ({', '.join(foreign)})"
+            )
+        else:
+            previous.rmdir()
+
+
+def _now() -> str:
+    return time.strftime("%Y-%m-%dT%H:%M:%S%z")

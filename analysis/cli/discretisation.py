@@ -1,0 +1,140 @@
+"""``hybridkit compare-discretisation PRESET``: continuous vs ZOH at several periods."""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+from pathlib import Path
+
+from analysis.cli._arguments import add_command, count, folder, seed
+from analysis.cli._arguments import finite_positive as period
+from analysis.cli._job import run_job
+from analysis.cli._results import SCHEMA_VERSION, encode_json, png, provenance
+from analysis.scenarios import RunOptions
+from analysis.scenarios.source_seeking import preset_for, workload
+from analysis.seeking import DEFAULT_PERIODS, SUMMARY_KEYS, compare_discretisation
+from models.presets import list_presets
+
+__all__ = ["handle", "register"]
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``compare-discretisation`` subcommand.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        The ``hybridkit`` parser's subcommands.
+    """
+    parser = add_command(
+        subparsers,
+        "compare-discretisation",
+        help="continuous model vs 40 Hz ZOH vs faster sampling",
+        description="Run a Chapter 3 preset in the continuous model and the ZOH model at "
+        "several periods; print metrics and drift, write DIR/discretisation.json, "
+        "DIR/discretisation.png and DIR/manifest.json, all at once.",
+    )
+    parser.add_argument("preset", help="a Chapter 3 preset, e.g. fig3-8")
+    parser.add_argument(
+        "--periods",
+        type=period,
+        nargs="+",
+        default=list(DEFAULT_PERIODS),
+        help="ZOH periods in seconds, each finite, > 0 and at most the horizon "
+        "(default 1/40 1/100 1/400)",
+    )
+    parser.add_argument(
+        "--runs", type=count, default=None, help="number of runs (default: the preset's)"
+    )
+    parser.add_argument(
+        "--seed",
+        type=seed,
+        default=None,
+        help="seed of the run-to-run variation, >= 0 (default: the preset's)",
+    )
+    parser.add_argument(
+        "--out",
+        type=folder,
+        default=None,
+        help="output folder (default hybridkit-out/PRESET-disc), replaced as a whole",
+    )
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.set_defaults(handler=handle)
+
+
+def handle(args: argparse.Namespace) -> int:
+    """Compare the discretisations of ``args.preset``; return the exit status.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed by the ``compare-discretisation`` parser; ``command_line`` is
+        the full command.
+
+    Returns
+    -------
+    int
+        0 when the results are written.
+
+    Raises
+    ------
+    ValueError
+        For an unknown preset or a period longer than the horizon (before any work).
+    """
+    if args.preset not in list_presets():
+        raise ValueError(
+            f"unknown preset {args.preset!r}; "
+            f"choose a Chapter 3 preset: {', '.join(list_presets())}"
+        )
+    preset = preset_for(args.preset, RunOptions(runs=args.runs, seed=args.seed))
+    for T in args.periods:
+        if preset.t_final < T:
+            raise ValueError(
+                f"--periods {T:g} is longer than the horizon of {args.preset} "
+                f"({preset.t_final:g} s)"
+            )
+    command = args.command_line
+    periods = tuple(args.periods)
+    zoh = workload(preset, "zoh", periods)
+    cost = dataclasses.replace(zoh, total=zoh.total + preset.n_runs * preset.t_final)
+
+    def work(progress):
+        comparison = compare_discretisation(preset, periods, progress=progress)
+        from matplotlib.figure import Figure
+
+        figure = Figure(figsize=(7, 4.5), dpi=130, layout="constrained")
+        comparison.plot(figure.add_subplot())
+        keys = (*SUMMARY_KEYS, "final_distance", "n_reached")
+        record = {
+            "schema_version": SCHEMA_VERSION,
+            "preset": preset.name,
+            "parameters": {
+                "periods": list(periods),
+                "n_runs": preset.n_runs,
+                "t_final": preset.t_final,
+                "seed": preset.seed,
+            },
+            "models": {
+                label: {
+                    **{k: getattr(comparison.metrics[label], k) for k in keys},
+                    "max_drift": (
+                        float(comparison.drift[label].max()) if label in comparison.drift else None
+                    ),
+                }
+                for label in comparison.labels
+            },
+            "figures": ["discretisation.png"],
+            "provenance": provenance(command),
+        }
+        files = {"discretisation.json": encode_json(record), "discretisation.png": png(figure)}
+        return comparison.table(), files
+
+    return run_job(
+        work,
+        workload=cost,
+        asked=f"--runs {preset.n_runs}" if args.runs is not None else "",
+        out=args.out if args.out is not None else Path("hybridkit-out") / f"{args.preset}-disc",
+        command=command,
+        label=args.preset,
+        quiet=args.quiet,
+    )

@@ -1,0 +1,129 @@
+"""``hybridkit run [SCENARIO]``: run a scenario, print its table, write metrics.json and figures."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from analysis.cli._arguments import add_command, count, finite_positive, folder, seed
+from analysis.cli._job import run_job
+from analysis.cli._results import result_files
+from analysis.scenarios import SCENARIOS, RunOptions
+from analysis.seeking import ENGINES, MODELS
+
+__all__ = ["DEFAULT_SCENARIO", "handle", "register"]
+
+#: What ``hybridkit run`` runs without a scenario: the thesis's best Chapter 3 configuration.
+DEFAULT_SCENARIO = "fig3-8"
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``run`` subcommand.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        The ``hybridkit`` parser's subcommands.
+    """
+    parser = add_command(
+        subparsers,
+        "run",
+        help="run a scenario",
+        description="Run a scenario; print its metrics, write DIR/metrics.json, its figures "
+        "and DIR/manifest.json, all at once (see docs: results on disk).",
+    )
+    parser.add_argument(
+        "scenario",
+        nargs="?",
+        default=DEFAULT_SCENARIO,
+        help=f"scenario name (default {DEFAULT_SCENARIO}); see `hybridkit list`",
+    )
+    parser.add_argument("--runs", type=count, default=None, help="number of runs, >= 1")
+    parser.add_argument(
+        "--seed",
+        type=seed,
+        default=None,
+        help="seed of the run-to-run variation, >= 0 (default: the scenario's)",
+    )
+    parser.add_argument(
+        "--out",
+        type=folder,
+        default=None,
+        help="output folder (default hybridkit-out/SCENARIO), replaced as a whole",
+    )
+    parser.add_argument(
+        "--t-final",
+        type=finite_positive,
+        default=None,
+        dest="t_final",
+        help="horizon of each run in seconds, at least one controller period "
+        "(default: the scenario's)",
+    )
+    parser.add_argument(
+        "--model",
+        choices=MODELS,
+        default=None,
+        help="continuous loop of Fig. 3-2 or the 40 Hz ZOH loop of Section 3-2 (default zoh)",
+    )
+    parser.add_argument(
+        "--engine",
+        choices=ENGINES,
+        default=None,
+        help="ZOH model only: lock-step batch (default) or the event-driven solver, run by run",
+    )
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.set_defaults(handler=handle)
+
+
+def handle(args: argparse.Namespace) -> int:
+    """Run ``args.scenario`` with the options given; return the exit status.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed by the ``run`` parser; ``command_line`` is the full command.
+
+    Returns
+    -------
+    int
+        0 when the results are written.
+
+    Raises
+    ------
+    ValueError
+        For an unknown scenario or an option it cannot take (before any work).
+    """
+    if args.scenario not in SCENARIOS:
+        raise ValueError(f"unknown scenario {args.scenario!r}; choose from {', '.join(SCENARIOS)}")
+    scenario = SCENARIOS[args.scenario]
+    options = RunOptions(
+        runs=args.runs,
+        seed=args.seed,
+        model=args.model,
+        engine=args.engine,
+        t_final=args.t_final,
+    )
+    workload = scenario.check(options)
+    command = args.command_line
+
+    def work(progress):
+        result = scenario.run(options, progress)
+        return result.table, result_files(result, command)
+
+    return run_job(
+        work,
+        workload=workload,
+        asked=_size_flags(options),
+        out=args.out if args.out is not None else Path("hybridkit-out") / args.scenario,
+        command=command,
+        label=args.scenario,
+        quiet=args.quiet,
+    )
+
+
+def _size_flags(options: RunOptions) -> str:
+    """The flags that set a run's size, as typed: ``"--runs 1000000000 --t-final 1"``."""
+    given = options.given()
+    flags = [f"--runs {given['runs']}"] if "runs" in given else []
+    flags += [f"--t-final {given['t_final']:g}"] if "t_final" in given else []
+    return " ".join(flags)

@@ -1,0 +1,140 @@
+"""Bad command lines, every subcommand: refused before any work, named, nothing written.
+
+Each case runs ``hybridkit`` in-process from an empty working folder (so the
+default output folders would land in it) and asserts the exit status, that
+standard error names the offending flag or value, and that no file or folder
+was created or changed anywhere under the working folder.
+"""
+
+import os
+
+import pytest
+
+from analysis.cli import main
+
+FILE = "a-file"
+FOREIGN = "notes"
+PREVIOUS = "previous"
+
+# (argv, exit status, strings standard error must contain)
+CASES = [
+    # hybridkit
+    ([], 2, ["COMMAND"]),
+    (["frobnicate"], 2, ["'frobnicate'"]),
+    (["--vers", "list"], 2, ["--vers"]),
+    # run
+    (["run", "figZ-1"], 2, ["'figZ-1'", "fig3-7"]),
+    (["run", "fig3-7", "--runs", "0"], 2, ["--runs", "'0'"]),
+    (["run", "fig3-7", "--runs", "-3"], 2, ["--runs", "'-3'"]),
+    (["run", "fig3-7", "--runs", "2.5"], 2, ["--runs", "'2.5'"]),
+    (["run", "fig3-7", "--runs", "ten"], 2, ["--runs", "'ten'"]),
+    (["run", "fig3-7", "--run", "2"], 2, ["--run"]),
+    (["run", "fig3-7", "--seed", "-1"], 2, ["--seed", "'-1'"]),
+    (["run", "fig3-7", "--seed", "1.5"], 2, ["--seed", "'1.5'"]),
+    (["run", "fig3-7", "--seed", str(2**63)], 2, ["--seed", str(2**63)]),
+    (["run", "fig3-7", "--t-final", "0"], 2, ["--t-final", "'0'"]),
+    (["run", "fig3-7", "--t-final", "-1"], 2, ["--t-final", "'-1'"]),
+    (["run", "fig3-7", "--t-final", "inf"], 2, ["--t-final", "'inf'"]),
+    (["run", "fig3-7", "--t-final", "nan"], 2, ["--t-final", "'nan'"]),
+    (["run", "fig3-7", "--t-final", "1e-9"], 2, ["--t-final", "1e-09", "0.025"]),
+    (["run", "fig3-7", "--t-final", "abc"], 2, ["--t-final", "'abc'"]),
+    (["run", "fig3-7", "--t", "5"], 2, ["--t"]),
+    (["run", "fig3-7", "--model", "discrete"], 2, ["--model", "'discrete'"]),
+    (["run", "fig3-7", "--engine", "gpu"], 2, ["--engine", "'gpu'"]),
+    (
+        ["run", "fig3-7", "--model", "continuous", "--engine", "ensemble"],
+        2,
+        ["--engine ensemble", "--model continuous"],
+    ),
+    (["run", "fig3-7", "--out", ""], 2, ["--out", "''"]),
+    (["run", "fig3-7", "--out", FILE], 2, ["--out", FILE, "is a file"]),
+    (["run", "fig3-7", "--out", f"{FILE}/sub"], 2, ["--out", FILE, "which is a file"]),
+    (["run", "fig3-7", "--out", "/proc/1/out"], 2, ["--out", "/proc/1", "not writable"]),
+    (["run", "fig3-7", "--out", FOREIGN], 2, ["--out", FOREIGN, "did not write", "mine.txt"]),
+    (["run", "fig3-7", "--out"], 2, ["--out", "expected one argument"]),
+    (
+        ["run", "fig3-7", "--runs", "1000000000", "--t-final", "1"],
+        2,
+        ["--runs 1000000000 --t-final 1", "memory", "TiB", "samples"],
+    ),
+    (["run", "fig3-7", "--quiet=yes"], 2, ["--quiet", "'yes'"]),
+    (["run", "fig3-7", "surplus"], 2, ["surplus"]),
+    (["run", "bouncing-ball", "--runs", "3"], 2, ["--runs"]),
+    (["run", "bouncing-ball", "--seed", "1"], 2, ["--seed"]),
+    (["run", "bouncing-ball", "--t-final", "5"], 2, ["--t-final"]),
+    (["run", "bouncing-ball", "--engine", "simulate"], 2, ["--engine"]),
+    # list
+    (["list", "--all"], 2, ["--all"]),
+    (["list", "surplus"], 2, ["surplus"]),
+    # compare-discretisation
+    (["compare-discretisation"], 2, ["preset"]),
+    (["compare-discretisation", "bouncing-ball"], 2, ["'bouncing-ball'", "fig3-8"]),
+    (["compare-discretisation", "fig3-8", "--periods", "inf"], 2, ["--periods", "'inf'"]),
+    (["compare-discretisation", "fig3-8", "--periods", "0"], 2, ["--periods", "'0'"]),
+    (["compare-discretisation", "fig3-8", "--periods", "-0.01"], 2, ["--periods", "'-0.01'"]),
+    (["compare-discretisation", "fig3-8", "--periods"], 2, ["--periods", "at least one"]),
+    (["compare-discretisation", "fig3-8", "--periods", "1000"], 2, ["--periods 1000", "300"]),
+    (["compare-discretisation", "fig3-8", "--period", "0.01"], 2, ["--period"]),
+    (["compare-discretisation", "fig3-8", "--runs", "0"], 2, ["--runs", "'0'"]),
+    (["compare-discretisation", "fig3-8", "--seed", "-5"], 2, ["--seed", "'-5'"]),
+    (["compare-discretisation", "fig3-8", "--out", ""], 2, ["--out", "''"]),
+    (["compare-discretisation", "fig3-8", "--out", FILE], 2, ["--out", FILE]),
+    (
+        ["compare-discretisation", "fig3-8", "--runs", "1000000000"],
+        2,
+        ["--runs 1000000000", "memory"],
+    ),
+    # gains
+    (["gains"], 2, ["PRESET|FILE"]),
+    (["gains", "tableZ-9"], 2, ["'tableZ-9'"]),
+    (["gains", "missing.toml"], 2, ["'missing.toml'"]),
+    (["gains", "tableC-1", "--set", "psi_range=1/0pi"], 2, ["psi_range", "'1/0pi'"]),
+    (["gains", "tableC-1", "--set", "k_z=-1"], 2, ["k_z", "-1"]),
+    (["gains", "tableC-1", "--set", "k_z=abc"], 2, ["k_z", "'abc'"]),
+    (["gains", "tableC-1", "--set", "k_z=inf"], 2, ["k_z", "inf"]),
+    (["gains", "tableC-1", "--set", "nokey"], 2, ["--set", "'nokey'"]),
+    (["gains", "tableC-1", "--set", "foo=1"], 2, ["'foo'"]),
+    (["gains", "tableC-1", "--reading", "sideways"], 2, ["--reading", "'sideways'"]),
+    (["gains", "tableC-1", "--js"], 2, ["--js"]),
+]
+
+
+def _snapshot(root):
+    return {
+        str(p.relative_to(root)): (
+            p.is_dir(),
+            p.stat().st_mtime_ns,
+            p.read_bytes() if p.is_file() else b"",
+        )
+        for p in sorted(root.rglob("*"))
+    }
+
+
+@pytest.fixture
+def workdir(tmp_path, monkeypatch):
+    (tmp_path / FILE).write_text("not a folder\n")
+    (tmp_path / FOREIGN).mkdir()
+    (tmp_path / FOREIGN / "mine.txt").write_text("the user's own notes\n")
+    monkeypatch.chdir(tmp_path)
+    return tmp_path
+
+
+def test_there_are_at_least_40_cases_covering_every_subcommand():
+    assert len(CASES) >= 40
+    commands = {argv[0] for argv, _, _ in CASES if argv and not argv[0].startswith("-")}
+    assert {"run", "list", "compare-discretisation", "gains"} <= commands
+
+
+@pytest.mark.parametrize(
+    ("argv", "status", "needles"), CASES, ids=[" ".join(c[0]) or "(none)" for c in CASES]
+)
+def test_bad_command_line_is_refused_before_any_work(workdir, capsys, argv, status, needles):
+    before = _snapshot(workdir)
+    assert main(argv) == status
+    err = capsys.readouterr().err
+    for needle in needles:
+        assert needle in err, f"{needle!r} not in {err!r}"
+    assert "Traceback" not in err
+    assert err.strip().splitlines()[-1].startswith("hybridkit"), err  # one error line last
+    assert _snapshot(workdir) == before
+    assert not os.path.exists(workdir / "hybridkit-out")
