@@ -251,12 +251,15 @@ class OutputFolder:
                 shutil.rmtree(partial, ignore_errors=True)
         self._release()
 
-    def _owner(self) -> str:
-        try:
-            owner = json.loads(self._owner_path.read_text(encoding="utf-8"))
-            return f"PID {owner['pid']}, since {owner['since']}: {' '.join(owner['command'])}"
-        except (OSError, ValueError, KeyError, TypeError):
-            return f"PID unknown: its lock is {self._lock_path}"
+    def _owner(self, attempts: int = 40) -> str:
+        # the holder writes its record just after taking the lock: allow it a moment
+        for _ in range(attempts):
+            try:
+                owner = json.loads(self._owner_path.read_text(encoding="utf-8"))
+                return f"PID {owner['pid']}, since {owner['since']}: {' '.join(owner['command'])}"
+            except (OSError, ValueError, KeyError, TypeError):
+                time.sleep(0.025)
+        return f"PID unknown: its lock is {self._lock_path}"
 
     def _release(self) -> None:
         if self._lock is not None:

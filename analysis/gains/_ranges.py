@@ -213,8 +213,25 @@ class FeasibleRegion:
     point: tuple[float, float]
 
     def plot(self, ax=None):
-        """Draw the feasible region, each condition's boundary and the point; return the Axes."""
+        """Draw the feasible region, each condition's boundary and the point; return the Axes.
+
+        Each boundary (margin = 0) has its own colour and line style, drawn
+        widest first, so boundaries that coincide stay visible one on top of
+        the other, and the legend says which coincide. An axis spanning more
+        than a factor 20 is logarithmic, with labels at the decades only.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Axes to draw on; default None, a new 6 x 4.5 in figure.
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+            The axes drawn on.
+        """
         import matplotlib.pyplot as plt
+        from matplotlib.ticker import LogFormatterSciNotation, NullFormatter
 
         if ax is None:
             _, ax = plt.subplots(figsize=(6, 4.5))
@@ -226,25 +243,60 @@ class FeasibleRegion:
             colors=["#f2d7d5", "#d5f5e3"],
         )
         colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+        styles = ("-", "--", ":", "-.")
+        drawn = [
+            k
+            for k in range(len(self.condition_ids))
+            if not (
+                np.all(np.isnan(self.margin[:, :, k]))
+                or np.nanmin(self.margin[:, :, k]) > 0
+                or np.nanmax(self.margin[:, :, k]) < 0
+            )
+        ]
+        signs = {k: np.sign(np.nan_to_num(self.margin[:, :, k], nan=-1.0)) for k in drawn}
         handles = []
-        for k, cid in enumerate(self.condition_ids):
-            m = self.margin[:, :, k]
-            if np.all(np.isnan(m)) or np.nanmin(m) > 0 or np.nanmax(m) < 0:
-                continue
-            color = colors[k % len(colors)]
-            ax.contour(self.x, self.y, m, levels=[0.0], colors=[color], linewidths=1.5)
-            handles.append(plt.Line2D([], [], color=color, label=f"{cid} boundary"))
+        for rank, k in enumerate(drawn):
+            cid = self.condition_ids[k]
+            style = {
+                "color": colors[k % len(colors)],
+                "linestyle": styles[rank % len(styles)],
+                "linewidth": max(3.0 - 0.8 * rank, 1.0),
+            }
+            ax.contour(
+                self.x,
+                self.y,
+                self.margin[:, :, k],
+                levels=[0.0],
+                colors=[style["color"]],
+                linestyles=[style["linestyle"]],
+                linewidths=[style["linewidth"]],
+            )
+            same = [
+                self.condition_ids[o] for o in drawn if o != k and _coincide(signs[k], signs[o])
+            ]
+            label = f"{cid} boundary" + (f" (= {', '.join(same)})" if same else "")
+            handles.append(plt.Line2D([], [], label=label, **style))
         handles.append(
             ax.plot(*self.point, marker="*", color="k", markersize=12, ls="", label="given")[0]
         )
-        for values, setter in ((self.x, ax.set_xscale), (self.y, ax.set_yscale)):
+        for values, axis, setter in (
+            (self.x, ax.xaxis, ax.set_xscale),
+            (self.y, ax.yaxis, ax.set_yscale),
+        ):
             if values.min() > 0 and values.max() / values.min() > 20:
                 setter("log")
+                axis.set_major_formatter(LogFormatterSciNotation())
+                axis.set_minor_formatter(NullFormatter())
         ax.set_xlabel(self.x_name)
         ax.set_ylabel(self.y_name)
         ax.set_title("feasible (green) / infeasible (red)")
         ax.legend(handles=handles, loc="best", fontsize="small")
         return ax
+
+
+def _coincide(a: NDArray, b: NDArray) -> bool:
+    """Two conditions' boundaries coincide on the grid: their margins change sign alike."""
+    return bool(np.array_equal(a == 1, b == 1) or np.array_equal(a == 1, b != 1))
 
 
 def feasible_region(

@@ -87,7 +87,8 @@ class DiscretisationComparison:
 
             ax = plt.figure().add_subplot()
         for label, d in self.drift.items():
-            ax.semilogy(self.grid, np.maximum(d.max(axis=0), 1e-16), label=label)
+            # from the first grid time after the start, where all models share the state
+            ax.semilogy(self.grid[1:], np.maximum(d.max(axis=0)[1:], 1e-16), label=label)
         ax.set_xlabel("t [s]")
         ax.set_ylabel("max over runs of |r_zoh - r_cont| [m]")
         ax.set_title(f"{self.preset.name}: drift of the ZOH model from the continuous one")

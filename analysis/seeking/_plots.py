@@ -13,6 +13,7 @@ __all__ = ["MAX_LEGEND_RUNS", "plot_distances", "plot_mean_trajectory", "plot_tr
 
 #: Up to this many runs the trajectory legend names each; beyond, one "N runs" entry.
 MAX_LEGEND_RUNS = 10
+_MANY_RUNS = "viridis"  # colour map of more runs than the legend names
 
 
 def _axes(ax: Any) -> Any:
@@ -37,7 +38,7 @@ def plot_trajectories(runs: SeekingRuns, *, ax: Any = None) -> Any:
     """(a) All trajectories of the geometric centre in the plane.
 
     Each run has its own colour; the legend names every run up to
-    :data:`MAX_LEGEND_RUNS` of them, and says "N runs" beyond.
+    :data:`MAX_LEGEND_RUNS` of them, and a colour bar numbers them beyond.
 
     Parameters
     ----------
@@ -58,7 +59,10 @@ def plot_trajectories(runs: SeekingRuns, *, ax: Any = None) -> Any:
         label = f"run {i + 1}" if n <= MAX_LEGEND_RUNS else None
         ax.plot(poses[:, 0], poses[:, 1], linewidth=0.8, color=colors[i], label=label)
     if n > MAX_LEGEND_RUNS:
-        ax.plot([], [], color=colors[n // 2], linewidth=0.8, label=f"{n} runs")
+        import matplotlib as mpl
+
+        scale = mpl.cm.ScalarMappable(mpl.colors.Normalize(1, n), mpl.colormaps[_MANY_RUNS])
+        ax.figure.colorbar(scale, ax=ax, label=f"run (of {n})", fraction=0.05, pad=0.02)
     start = runs.runs[0][1][0]
     ax.plot(start[0], start[1], "ko", label="start")
     _source(ax, runs.source)
@@ -68,12 +72,12 @@ def plot_trajectories(runs: SeekingRuns, *, ax: Any = None) -> Any:
 
 
 def _run_colors(n: int) -> list:
-    """One distinct colour per run: the tab10 cycle up to 10 runs, viridis beyond."""
+    """One distinct colour per run: the tab10 cycle up to 10 runs, a colour map beyond."""
     import matplotlib as mpl
 
     if n <= 10:
         return [mpl.colormaps["tab10"](i) for i in range(n)]
-    return [mpl.colormaps["viridis"](i / (n - 1)) for i in range(n)]
+    return [mpl.colormaps[_MANY_RUNS](i / (n - 1)) for i in range(n)]
 
 
 def plot_distances(runs: SeekingRuns, *, ax: Any = None) -> Any:

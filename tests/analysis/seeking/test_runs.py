@@ -101,10 +101,14 @@ def test_zoh_drift_from_the_continuous_model_shrinks_with_the_period():
 
 @pytest.mark.slow
 def test_zoh_drift_shrinks_with_the_period_at_the_defaults_of_the_command_line():
-    # compare-discretisation fig3-8 as the command line runs it: 10 runs of 300 s
+    # compare-discretisation figA-13 as the command line runs it: 10 runs of 300 s at
+    # 1/40, 1/100 and 1/400 s. Until the runs reach the source (~170 s) the drift is
+    # ordered by the period; after, every model circles the source and it is not.
     comparison = compare_discretisation(get_preset("figA-13"))
-    drifts = [comparison.drift[label].max() for label in comparison.labels[1:]]
+    before = comparison.grid <= 150.0
+    drifts = [comparison.drift[label][:, before].max() for label in comparison.labels[1:]]
     assert drifts == sorted(drifts, reverse=True)
+    assert drifts[-1] < drifts[0] / 4
 
 
 @pytest.mark.parametrize("periods", [(), (0.0,), (float("inf"),), (float("nan"),)])

@@ -1,0 +1,125 @@
+"""`hybridkit run`, `list`, `--version`: the metrics.json contract and schema, order, Ctrl-C."""
+
+import json
+import re
+from importlib.metadata import PackageNotFoundError, version
+
+import jsonschema
+import pytest
+
+import analysis
+from analysis.cli import main
+from analysis.cli._results import SCHEMA_PATH
+from analysis.scenarios import SCENARIOS, natural_key
+
+SCHEMA = json.loads(SCHEMA_PATH.read_text())
+
+
+def _run(out, *args):
+    assert main(["run", *args, "--out", str(out)]) == 0
+    return json.loads((out / "metrics.json").read_text())
+
+
+def test_metrics_json_contract(tmp_path, capsys):
+    out = tmp_path / "out"
+    metrics = _run(out, "fig3-7", "--runs", "2", "--t-final", "20")
+    assert {"preset", "parameters", "runs", "summary", "thesis"} <= set(metrics)
+    assert metrics["schema_version"] == 1
+    assert metrics["preset"] == "fig3-7"
+    assert metrics["parameters"]["omega"] == 0.5 and metrics["parameters"]["n_runs"] == 2
+    assert len(metrics["runs"]) == 2
+    for record in metrics["runs"]:
+        assert {"seed", "outcome", "time_to_source", "path_length", "convergence"} <= set(record)
+        assert record["outcome"] in {"reached", "crashed", "stuck", "timeout"}
+    assert metrics["thesis"]["time_to_source"] == 176.8
+    assert metrics["figures"] == ["fig3-7.png"]
+    import numpy
+    import scipy
+
+    assert metrics["provenance"]["hybridkit"] == analysis.__version__
+    assert metrics["provenance"]["numpy"] == numpy.__version__
+    assert metrics["provenance"]["scipy"] == scipy.__version__
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert set(manifest["files"]) == {"metrics.json", "fig3-7.png"}
+    assert sorted(p.name for p in out.iterdir()) == ["fig3-7.png", "manifest.json", "metrics.json"]
+    printed = capsys.readouterr().out
+    assert "thesis" in printed and "176.800" in printed
+
+
+@pytest.mark.parametrize("name", list(SCENARIOS))
+def test_every_scenario_writes_metrics_valid_against_the_schema(tmp_path, name):
+    args = [] if name == "bouncing-ball" else ["--runs", "2", "--t-final", "1"]
+    metrics = _run(tmp_path / name, name, *args)
+    jsonschema.validate(
+        metrics, SCHEMA, format_checker=jsonschema.Draft202012Validator.FORMAT_CHECKER
+    )
+    for figure in metrics["figures"]:
+        assert (tmp_path / name / figure).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_the_schema_is_a_valid_draft_2020_12_schema_that_rejects_a_broken_file():
+    jsonschema.Draft202012Validator.check_schema(SCHEMA)
+    broken = {"preset": "fig3-7", "runs": []}
+    assert not jsonschema.Draft202012Validator(SCHEMA).is_valid(broken)
+
+
+def test_same_seed_same_numbers_and_another_seed_other_numbers(tmp_path):
+    args = ("figA-13", "--runs", "3", "--t-final", "10")
+    a = _run(tmp_path / "a", *args, "--seed", "7")
+    b = _run(tmp_path / "b", *args, "--seed", "7")
+    c = _run(tmp_path / "c", *args, "--seed", "8")
+    assert a["runs"] == b["runs"]
+    assert a["runs"][0]["initial_pose"] != c["runs"][0]["initial_pose"]
+
+
+def test_list_keeps_the_thesis_order(capsys):
+    assert main(["list"]) == 0
+    names = [line.split()[0] for line in capsys.readouterr().out.splitlines()]
+    assert names == sorted(SCENARIOS, key=natural_key)
+    assert names.index("figA-2") < names.index("figA-10") < names.index("figA-11")
+    assert names.index("fig3-8") < names.index("figA-1")
+    assert len(names) == len(SCENARIOS) == 18
+
+
+def test_version_is_the_installed_metadata_or_the_checkouts(capsys):
+    assert main(["--version"]) == 0
+    printed = capsys.readouterr().out.strip()
+    try:
+        expected = version("hybridkit")
+    except PackageNotFoundError:
+        pyproject = (SCHEMA_PATH.parents[2] / "pyproject.toml").read_text()
+        expected = re.search(r'^version = "(.+)"', pyproject, re.MULTILINE)[1] + "+checkout"
+    assert printed == f"hybridkit {expected}" == f"hybridkit {analysis.__version__}"
+
+
+def test_version_falls_back_to_unknown_without_metadata_or_checkout(tmp_path):
+    from hybrid._version import distribution_version
+
+    assert distribution_version("no-such-distribution", tmp_path / "pyproject.toml") == "0+unknown"
+    (tmp_path / "pyproject.toml").write_text('[project]\nname = "x"\nversion = "2.3"\n')
+    assert (
+        distribution_version("no-such-distribution", tmp_path / "pyproject.toml") == "2.3+checkout"
+    )
+
+
+def test_ctrl_c_prints_one_line_exits_130_and_writes_nothing(tmp_path, capsys, monkeypatch):
+    from analysis.scenarios import source_seeking
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(source_seeking, "run_preset", interrupted)
+    out = tmp_path / "out"
+    assert main(["run", "fig3-7", "--runs", "2", "--t-final", "1", "--out", str(out)]) == 130
+    err = capsys.readouterr().err
+    assert err == "hybridkit run: interrupted; nothing written\n"
+    assert not out.exists()
+    assert [p.name for p in tmp_path.iterdir()] == [".out.lock"]
+
+
+def test_the_default_job_runs_from_a_fresh_folder(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert main(["run", "--runs", "2", "--t-final", "5", "--quiet"]) == 0
+    assert (tmp_path / "hybridkit-out" / "fig3-8" / "fig3-8.png").is_file()
+    out = capsys.readouterr().out
+    assert "the thesis prints no table for Figure 3-8" in out
