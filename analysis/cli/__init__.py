@@ -12,8 +12,9 @@ statuses, the same for every subcommand:
 2     bad input: a bad option or value, an unusable ``--out``, a folder
       another run holds, a run too large for the memory; nothing was run
       and nothing written
-130   interrupted (Ctrl-C); nothing written
-143   terminated (SIGTERM); nothing written
+130   interrupted (Ctrl-C): the output folder holds its previous results
+      (or the new ones, if they were complete before the signal)
+143   terminated (SIGTERM): likewise
 ====  ==============================================================
 
 Examples
@@ -116,10 +117,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"{prefix}: error: could not write the results: {error}", file=sys.stderr)
         return EXIT_FAILED
     except KeyboardInterrupt:
-        print(f"{prefix}: interrupted; nothing written", file=sys.stderr)
+        print(f"{prefix}: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
     except _Terminated:
-        print(f"{prefix}: terminated; nothing written", file=sys.stderr)
+        print(f"{prefix}: terminated", file=sys.stderr)
         return EXIT_TERMINATED
     finally:
         if main_thread:

@@ -25,7 +25,8 @@ __all__ = [
 EXIT_STATUSES = (
     "exit status: 0 done; 1 a check failed (a gain condition) or the results could not be "
     "written (previous results untouched); 2 bad input (nothing run, nothing written); "
-    "130 interrupted (Ctrl-C), 143 terminated (SIGTERM): nothing written"
+    "130 interrupted (Ctrl-C), 143 terminated (SIGTERM): the output folder keeps its previous "
+    "results, or the new ones if they were complete"
 )
 
 

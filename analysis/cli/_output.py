@@ -16,7 +16,8 @@ folder, ``--out DIR``, and that folder is replaced as a whole:
    flushed to disk, then renamed into its name); ``manifest.json``, with the
    size and SHA-256 of every other file, is written last.
 4. **Committed** by two renames in ``PARENT``: the old ``DIR`` (if any) to
-   ``PARENT/.DIR.previous-XXXX``, the staged folder to ``DIR``. A reader sees
+   ``PARENT/.DIR.previous-XXXX``, the staged folder to ``DIR`` (Ctrl-C and
+   SIGTERM are held back until both are done). A reader sees
    the complete old set, the complete new set, or (between the two renames)
    no folder: ``metrics.json`` never names a figure other than the one beside
    it. Then the previous folder's files, those its manifest lists, are
@@ -35,9 +36,11 @@ import hashlib
 import json
 import os
 import shutil
+import signal
 import tempfile
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -319,10 +322,11 @@ class OutputFolder:
         write_atomic(staging / MANIFEST, (json.dumps(manifest, indent=2) + "\n").encode())
         _fsync_folder(staging)
         previous = None
-        if self.path.exists():
-            previous = self.path.parent / f".{self.path.name}.previous-{time.time_ns():x}"
-            os.rename(self.path, previous)
-        os.rename(staging, self.path)
+        with _signals_deferred():  # Ctrl-C or SIGTERM between the renames waits for both
+            if self.path.exists():
+                previous = self.path.parent / f".{self.path.name}.previous-{time.time_ns():x}"
+                os.rename(self.path, previous)
+            os.rename(staging, self.path)
         _fsync_folder(self.path.parent)
         if previous is not None:
             self._discard(previous)
@@ -339,6 +343,20 @@ class OutputFolder:
             )
         else:
             previous.rmdir()
+
+
+@contextmanager
+def _signals_deferred() -> Iterator[None]:
+    """Hold SIGINT and SIGTERM back for the duration (where the platform can)."""
+    if not hasattr(signal, "pthread_sigmask"):  # pragma: no cover - Windows
+        yield
+        return
+    held = {signal.SIGINT, signal.SIGTERM}
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, held)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
 
 
 def _now() -> str:

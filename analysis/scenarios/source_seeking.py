@@ -36,7 +36,9 @@ __all__ = ["BYTES_PER_SAMPLE", "check", "preset_for", "run", "scenarios", "workl
 
 #: Memory one run's sample costs, all copies included: the engine's history
 #: (pose and time), the per-run trajectory and the metrics' temporaries,
-#: 16 float64 values in all. Measured peak: 10 runs x 12001 samples.
+#: 16 float64 values in all. Measured: 200 runs x 12001 samples of fig3-8
+#: (ensemble engine, metrics and figure) raise the peak by 267 MiB; this
+#: estimates 293 MiB.
 BYTES_PER_SAMPLE = 16 * 8
 
 

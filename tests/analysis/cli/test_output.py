@@ -138,15 +138,19 @@ def _start_slow_writer(tmp_path, out, *args):
 
 
 @needs_proc
-def test_sigterm_while_writing_leaves_the_previous_results_and_exits_143(tmp_path):
+@pytest.mark.parametrize(
+    ("signum", "status", "word"),
+    [(signal.SIGTERM, 143, "terminated"), (signal.SIGINT, 130, "interrupted")],
+)
+def test_a_signal_while_writing_leaves_the_previous_results(tmp_path, signum, status, word):
     out = tmp_path / "out"
     assert main([*ARGS, "--seed", "1", "--out", str(out)]) == 0
     before = _folder_state(out)
     process = _start_slow_writer(tmp_path, out, "--seed", "2")
-    process.send_signal(signal.SIGTERM)
+    process.send_signal(signum)
     _, err = process.communicate(timeout=60)
-    assert process.returncode == 143, err
-    assert err.strip().splitlines() == ["hybridkit run: terminated; nothing written"]
+    assert process.returncode == status, err
+    assert err.strip().splitlines() == [f"hybridkit run: {word}"]
     assert _folder_state(out) == before
     assert _assert_consistent(out)["runs"][0]["seed"] == 1
     assert _siblings(out) == [".out.lock"]

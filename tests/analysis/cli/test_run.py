@@ -112,7 +112,7 @@ def test_ctrl_c_prints_one_line_exits_130_and_writes_nothing(tmp_path, capsys, m
     out = tmp_path / "out"
     assert main(["run", "fig3-7", "--runs", "2", "--t-final", "1", "--out", str(out)]) == 130
     err = capsys.readouterr().err
-    assert err == "hybridkit run: interrupted; nothing written\n"
+    assert err == "hybridkit run: interrupted\n"
     assert not out.exists()
     assert [p.name for p in tmp_path.iterdir()] == [".out.lock"]
 
