@@ -24,7 +24,9 @@ folder, ``--out DIR``, and that folder is replaced as a whole:
    deleted; anything else found there is left, and said.
 5. **Recovered** on the next run into ``DIR`` (under the lock): a crash
    between the two renames leaves ``DIR`` missing and a ``.previous``
-   folder, which is renamed back; staged folders of killed runs are removed.
+   folder, which is renamed back; a ``.previous`` folder beside ``DIR`` (a
+   crash while deleting it) is deleted as in step 4; staged folders of
+   killed runs are removed.
 
 A failure anywhere before the commit (disk full, Ctrl-C, SIGTERM) removes
 the staged folder and leaves the previous results as they were.
@@ -32,6 +34,7 @@ the staged folder and leaves the previous results as they were.
 
 from __future__ import annotations
 
+import glob
 import hashlib
 import json
 import os
@@ -225,7 +228,7 @@ class OutputFolder:
         return self.path.parent / f".{self.path.name}.owner"
 
     def _siblings(self, kind: str) -> list[Path]:
-        return sorted(self.path.parent.glob(f".{self.path.name}.{kind}-*"))
+        return sorted(self.path.parent.glob(f".{glob.escape(self.path.name)}.{kind}-*"))
 
     def __enter__(self) -> OutputFolder:
         self.path.parent.mkdir(parents=True, exist_ok=True)
@@ -271,10 +274,12 @@ class OutputFolder:
             self._lock = None
 
     def _recover(self) -> None:
-        previous = self._siblings("previous")
-        if not self.path.exists() and previous:
-            os.rename(previous[-1], self.path)
+        previous = self._siblings("previous")  # oldest first: the names hold the time
+        if previous and not self.path.exists():
+            os.rename(previous.pop(), self.path)
             self.notes.append(f"restored {self.path} from an interrupted commit")
+        for old in previous:  # superseded sets whose deletion was interrupted
+            self._discard(old)
         for partial in self._siblings("partial"):
             shutil.rmtree(partial, ignore_errors=True)
 

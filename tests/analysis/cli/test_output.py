@@ -230,3 +230,30 @@ def _umask():
     mask = os.umask(0)
     os.umask(mask)
     return mask
+
+
+def test_an_empty_folder_or_a_new_nested_one_is_taken(tmp_path):
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    assert main([*ARGS, "--out", str(empty)]) == 0
+    _assert_consistent(empty)
+    nested = tmp_path / "a" / "b" / "c"
+    assert main([*ARGS, "--out", str(nested)]) == 0
+    _assert_consistent(nested)
+
+
+def test_a_superseded_set_left_by_a_crash_is_deleted_but_not_the_users_files(tmp_path):
+    out = tmp_path / "out"
+    assert main([*ARGS, "--seed", "1", "--out", str(out)]) == 0
+    stale = tmp_path / ".out.previous-0001"
+    stale.mkdir()
+    (stale / "manifest.json").write_text('{"files": {"metrics.json": {}}}')
+    (stale / "metrics.json").write_text("{}")
+    assert main([*ARGS, "--seed", "2", "--out", str(out)]) == 0
+    assert not stale.exists()
+    kept = tmp_path / ".out.previous-0002"
+    kept.mkdir()
+    (kept / "mine.txt").write_text("the user's\n")
+    assert main([*ARGS, "--seed", "3", "--out", str(out)]) == 0
+    assert (kept / "mine.txt").read_text() == "the user's\n"
+    assert _assert_consistent(out)["runs"][0]["seed"] == 3
