@@ -17,8 +17,8 @@ from analysis.scenarios import Progress, Workload
 
 __all__ = ["run_job"]
 
-#: The work: given a progress callback, the text to print and the files to write.
-Work = Callable[[Progress], tuple[str, Mapping[str, bytes]]]
+#: The work: given a progress callback (None: report none), the text to print and the files.
+Work = Callable[[Progress | None], tuple[str, Mapping[str, bytes]]]
 
 
 def run_job(

@@ -12,7 +12,9 @@ __all__ = ["progress_bar"]
 
 
 @contextmanager
-def progress_bar(workload: Workload, *, label: str, quiet: bool = False) -> Iterator[Progress]:
+def progress_bar(
+    workload: Workload, *, label: str, quiet: bool = False
+) -> Iterator[Progress | None]:
     """A ``tqdm`` bar over ``workload.total`` if standard error is a terminal and not ``quiet``.
 
     Parameters
@@ -26,12 +28,13 @@ def progress_bar(workload: Workload, *, label: str, quiet: bool = False) -> Iter
 
     Yields
     ------
-    callable
-        ``update(amount)``, to pass to the scenario as its progress; a no-op
-        when no bar is shown (output redirected to a file or a pipe, or ``--quiet``).
+    callable or None
+        ``update(amount)``, to pass to the scenario as its progress; None when
+        no bar is shown (output redirected to a file or a pipe, or
+        ``--quiet``), so that the scenario shows no bar of its own either.
     """
     if quiet or not sys.stderr.isatty():
-        yield lambda amount: None
+        yield None
         return
     from tqdm import tqdm
 

@@ -161,11 +161,11 @@ class Scenario:
     check : Callable[[RunOptions], Workload]
         Refuses options the scenario cannot take (``ValueError`` naming the
         flag) and states the cost of the run; does no simulation.
-    run : Callable[[RunOptions, Progress], ScenarioResult]
-        Runs the scenario with the user's options, reporting progress.
+    run : Callable[[RunOptions, Progress or None], ScenarioResult]
+        Runs the scenario with the user's options, reporting progress (None: none).
     """
 
     name: str
     description: str
     check: Callable[[RunOptions], Workload]
-    run: Callable[[RunOptions, Progress], ScenarioResult]
+    run: Callable[[RunOptions, Progress | None], ScenarioResult]

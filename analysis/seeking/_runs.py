@@ -178,7 +178,10 @@ def run_preset(
     progress
         Called with the simulated time [s] just completed, summed over the
         runs (the total is ``n_runs * t_final``): after each run of the
-        ``"simulate"`` engine, at each sample of the ensemble; default None.
+        ``"simulate"`` engine, at each sample of the ensemble, at the end of
+        the continuous model's one ODE (which meanwhile shows the solver's
+        own bar over ``t``, :func:`hybrid.simulate`'s ``progress``); default
+        None: no progress reported and no bar.
 
     Returns
     -------
@@ -206,7 +209,14 @@ def run_preset(
         z0 = np.concatenate([np.r_[pose, initial_filter_state(pose, params)] for pose in poses])
         system = replicate(continuous_seeker(params), n)
         arc = simulate(
-            system, z0, (0.0, preset.t_final), 0, max_step=max_step, rtol=rtol, atol=rtol / 100
+            system,
+            z0,
+            (0.0, preset.t_final),
+            0,
+            max_step=max_step,
+            rtol=rtol,
+            atol=rtol / 100,
+            progress=progress is not None,
         )
         runs = [(run.t, run.x[:, :3]) for run in split_replicas(arc, n)]
         report(n * preset.t_final)
