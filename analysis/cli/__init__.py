@@ -7,8 +7,9 @@ statuses, the same for every subcommand:
 
 ====  ==============================================================
 0     done
-1     a check failed (a gain condition), or the results could not be
-      written (disk full, I/O error): the previous results are untouched
+1     a check failed (a gain condition), the results could not be
+      written (disk full, I/O error), or a simulation failed (its
+      traceback is printed): the previous results are untouched
 2     bad input: a bad option or value, an unusable ``--out``, a folder
       another run holds, a run too large for the memory; nothing was run
       and nothing written

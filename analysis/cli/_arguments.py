@@ -23,8 +23,9 @@ __all__ = [
 
 #: The exit statuses of every subcommand, printed in each one's help.
 EXIT_STATUSES = (
-    "exit status: 0 done; 1 a check failed (a gain condition) or the results could not be "
-    "written (previous results untouched); 2 bad input (nothing run, nothing written); "
+    "exit status: 0 done; 1 a check failed (a gain condition), the results could not be "
+    "written, or a simulation failed (previous results untouched); 2 bad input (nothing run, "
+    "nothing written); "
     "130 interrupted (Ctrl-C), 143 terminated (SIGTERM): the output folder keeps its previous "
     "results, or the new ones if they were complete"
 )
