@@ -30,7 +30,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "run",
         help="run a scenario",
         description="Run a scenario; print its metrics, write DIR/metrics.json, its figures "
-        "and DIR/manifest.json, all at once (see docs: results on disk).",
+        "and DIR/manifest.json. DIR is replaced as a whole once every file is written, so its "
+        "files always come from one run; files hybridkit did not write there are never deleted.",
     )
     parser.add_argument(
         "scenario",
