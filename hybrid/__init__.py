@@ -45,6 +45,7 @@ from hybrid._streams import MemberStreams as MemberStreams
 from hybrid._subsystem import HybridSubsystem as HybridSubsystem
 from hybrid._system import HybridSystem as HybridSystem
 from hybrid._termination import TerminationCause as TerminationCause
+from hybrid._version import __version__ as __version__
 
 __all__ = [
     "Complement",
