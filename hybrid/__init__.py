@@ -11,7 +11,6 @@ from hybrid._arc import HybridArc as HybridArc
 from hybrid._automaton import Edge as Edge
 from hybrid._automaton import HybridAutomaton as HybridAutomaton
 from hybrid._automaton import Mode as Mode
-from hybrid._automaton import plot_modes as plot_modes
 from hybrid._components import gain as gain
 from hybrid._components import moving_average as moving_average
 from hybrid._components import periodic_sampler as periodic_sampler
@@ -25,6 +24,7 @@ from hybrid._lti import lti as lti
 from hybrid._plot import plot_flows as plot_flows
 from hybrid._plot import plot_hybrid_time_domain as plot_hybrid_time_domain
 from hybrid._plot import plot_jumps as plot_jumps
+from hybrid._plot import plot_modes as plot_modes
 from hybrid._plot import plot_phase as plot_phase
 from hybrid._replicate import replicate as replicate
 from hybrid._replicate import split_replicas as split_replicas

@@ -40,7 +40,7 @@ from hybrid._sets import Everywhere, HybridSet, as_set
 from hybrid._signature import as_ode_rhs, as_xtj
 from hybrid._system import HybridSystem
 
-__all__ = ["Edge", "HybridAutomaton", "Mode", "plot_modes"]
+__all__ = ["Edge", "HybridAutomaton", "Mode"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -334,7 +334,14 @@ class HybridAutomaton:
             )
         return np.concatenate((x, [float(q)]))
 
-    def _q(self, arc: HybridArc) -> np.ndarray:
+    def mode_indices(self, arc: HybridArc) -> np.ndarray:
+        """The mode index ``q`` of each sample of ``arc`` (its last component).
+
+        Parameters
+        ----------
+        arc
+            A solution of this automaton.
+        """
         q = np.rint(arc.x[:, -1]).astype(int)
         if len(q) and (q.min() < 0 or q.max() >= len(self.modes)):
             raise ValueError("the arc's last component is not a mode index of this automaton")
@@ -342,53 +349,13 @@ class HybridAutomaton:
 
     def modes_of(self, arc: HybridArc) -> np.ndarray:
         """The mode name at every sample of ``arc``, shape ``(n_points,)``."""
-        return np.array(self.mode_names, dtype=object)[self._q(arc)]
+        return np.array(self.mode_names, dtype=object)[self.mode_indices(arc)]
 
     def mode_sequence(self, arc: HybridArc) -> tuple[str, ...]:
         """The mode of each flow interval ``j = j[0], ..., j[-1]`` of ``arc``, in order.
 
         A self-loop edge (``source == target``) repeats the mode's name.
         """
-        q = self._q(arc)
+        q = self.mode_indices(arc)
         starts = np.concatenate(([0], arc.jump_indices + 1)) if len(arc) else np.array([], int)
         return tuple(self.mode_names[q[i]] for i in starts)
-
-
-def plot_modes(arc: HybridArc, automaton: HybridAutomaton, *, ax: Any = None, **kw: Any) -> Any:
-    """The mode ``q`` versus ``t``, jumps dashed, the modes' names as y tick labels.
-
-    Parameters
-    ----------
-    arc
-        A solution of ``automaton``.
-    automaton
-        The automaton, for its modes' names.
-    ax
-        Axes to draw on (default: a new figure's).
-    **kw
-        Passed to matplotlib's ``plot`` for the flows.
-
-    Examples
-    --------
-    >>> import matplotlib
-    >>> matplotlib.use("Agg")
-    >>> import numpy as np
-    >>> from hybrid import Edge, HybridAutomaton, Inequalities, Mode, plot_modes, simulate
-    >>> blink = HybridAutomaton(
-    ...     [Mode("on", lambda x: np.ones(1)), Mode("off", lambda x: np.ones(1))],
-    ...     [Edge("on", "off", Inequalities(lambda x: x[0] - 1.0), lambda x: np.zeros(1)),
-    ...      Edge("off", "on", Inequalities(lambda x: x[0] - 1.0), lambda x: np.zeros(1))])
-    >>> arc = simulate(blink, blink.initial_state("on", [0.0]), (0, 3.5), 10)
-    >>> [t.get_text() for t in plot_modes(arc, blink).get_yticklabels()]
-    ['on', 'off']
-    """
-    from hybrid._plot import _axes, _draw
-
-    ax = _axes(ax)
-    q = automaton._q(arc).astype(float)
-    _draw(ax, arc, arc.t, q, "mode", **kw)
-    ax.set_yticks(range(len(automaton.modes)))
-    ax.set_yticklabels(automaton.mode_names)
-    ax.set_xlabel("t")
-    ax.set_ylabel("mode")
-    return ax

@@ -12,13 +12,16 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from hybrid._arc import HybridArc
 
-__all__ = ["plot_flows", "plot_hybrid_time_domain", "plot_jumps", "plot_phase"]
+if TYPE_CHECKING:  # pragma: no cover
+    from hybrid._automaton import HybridAutomaton
+
+__all__ = ["plot_flows", "plot_hybrid_time_domain", "plot_jumps", "plot_modes", "plot_phase"]
 
 _JUMP_STYLE = {"linestyle": "--", "linewidth": 0.8}
 
@@ -169,4 +172,42 @@ def plot_phase(
     _draw(ax, arc, arc.x[:, i], arc.x[:, k], f"{arc.state_names[i]}-{arc.state_names[k]}", **kw)
     ax.set_xlabel(arc.state_names[i])
     ax.set_ylabel(arc.state_names[k])
+    return ax
+
+
+def plot_modes(arc: HybridArc, automaton: HybridAutomaton, *, ax: Any = None, **kw: Any) -> Any:
+    """The mode ``q`` versus ``t``, jumps dashed, the modes' names as y tick labels.
+
+    Parameters
+    ----------
+    arc
+        A solution of ``automaton``.
+    automaton
+        The automaton, for its modes' names.
+    ax
+        Axes to draw on (default: a new figure's).
+    **kw
+        Passed to matplotlib's ``plot`` for the flows.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import numpy as np
+    >>> from hybrid import Edge, HybridAutomaton, Inequalities, Mode, plot_modes, simulate
+    >>> blink = HybridAutomaton(
+    ...     [Mode("on", lambda x: np.ones(1)), Mode("off", lambda x: np.ones(1))],
+    ...     [Edge("on", "off", Inequalities(lambda x: x[0] - 1.0), lambda x: np.zeros(1)),
+    ...      Edge("off", "on", Inequalities(lambda x: x[0] - 1.0), lambda x: np.zeros(1))])
+    >>> arc = simulate(blink, blink.initial_state("on", [0.0]), (0, 3.5), 10)
+    >>> [t.get_text() for t in plot_modes(arc, blink).get_yticklabels()]
+    ['on', 'off']
+    """
+    ax = _axes(ax)
+    q = automaton.mode_indices(arc).astype(float)
+    _draw(ax, arc, arc.t, q, "mode", **kw)
+    ax.set_yticks(range(len(automaton.modes)))
+    ax.set_yticklabels(automaton.mode_names)
+    ax.set_xlabel("t")
+    ax.set_ylabel("mode")
     return ax

@@ -1,5 +1,10 @@
 """Event-driven simulation of hybrid systems with the HyEQ Toolbox's semantics.
 
+(Longer than the framework's other modules on purpose: a third of it is the
+restart protocol below and the documentation of :func:`simulate`'s options,
+kept beside the loop that implements them. The steppers, the stop search,
+the options and the failure causes live in modules of their own.)
+
 The restart protocol
 --------------------
 This is the one place it is written down; ``tests/hybrid/test_restart.py``
@@ -58,13 +63,14 @@ import numpy as np
 from scipy.integrate import OdeSolver
 
 from hybrid._arc import FlowPiece, HybridArc
+from hybrid._causes import diagnose_failure, non_finite_cause
 from hybrid._layout import as_index
 from hybrid._locate import Stop, Watch, first_stop
 from hybrid._options import Settings, ZenoGuard, check_options, check_spans
 from hybrid._sets import Inequalities, SetValueError
-from hybrid._signature import as_ode_rhs, as_xtj
+from hybrid._signature import as_ode_rhs
 from hybrid._simulable import Simulable, as_hybrid_system
-from hybrid._steppers import ClosedFormStepper, Held, ODEStepper
+from hybrid._steppers import ClosedFormStepper, Held, ODEStepper, jacobian
 from hybrid._system import HybridSystem
 from hybrid._termination import TerminationCause
 
@@ -93,16 +99,6 @@ def _checked(value: Any, n: int, name: str) -> np.ndarray:
     return out
 
 
-def _non_finite_cause(x: np.ndarray) -> TerminationCause | None:
-    # x.x is finite iff every entry is (or it overflowed: then look at each); one
-    # dot product is the cheapest test per step for the small states of one arc
-    if math.isfinite(x @ x) or np.all(np.isfinite(x)):
-        return None
-    if np.any(np.isnan(x)):
-        return TerminationCause.STATE_IS_NAN
-    return TerminationCause.STATE_IS_INFINITE
-
-
 # why a flow ended, besides a TerminationCause
 _LEFT_C, _ENTERED_D, _T_END = "left C", "entered D", "t_end"
 
@@ -128,37 +124,13 @@ class _Run:
         discrete = _discrete_indices(system, n)
         # the components the ODE solver integrates (None: all of them)
         self.continuous = as_index([i for i in range(n) if i not in discrete]) if discrete else None
-        self.jac = self._jacobian(settings.jac, n)
+        self.jac = jacobian(settings.jac, n, self.continuous)
         self.ts: list[float] = []
         self.js: list[int] = []
         self.xs: list[np.ndarray] = []
         self.pieces: list[FlowPiece] = []
         self.first_step: float | None = None
         self.message = ""
-
-    # -- set-up ----------------------------------------------------------------
-    def _jacobian(self, jac, n):
-        """``jac`` as a maker of the solver's ``jac`` at jump count ``j`` (or ``None``),
-        restricted to the continuous components."""
-        if jac is None:
-            return None
-        index = self.continuous
-        if not callable(jac):
-            if jac.shape != (n, n):
-                raise ValueError(f"`jac` must have shape ({n}, {n}), got {jac.shape}")
-            rows = _as_array(index, n) if index is not None else None
-            constant = jac if rows is None else jac[np.ix_(rows, rows)]
-            return lambda x, j: lambda t, y: constant  # a callable for every method
-        fn = as_xtj(jac, "jac")
-        if index is None:
-            return lambda x, j: lambda t, y: fn(y, t, j)
-        rows = _as_array(index, n)
-
-        def restricted(x, j):
-            held = Held(index, x.copy())
-            return lambda t, y: np.asarray(fn(held.state(y), t, j), dtype=float)[np.ix_(rows, rows)]
-
-        return restricted
 
     def record(self, t: float, j: int, x: np.ndarray) -> None:
         self.ts.append(t)
@@ -257,7 +229,7 @@ class _Run:
             return ClosedFormStepper(system.flow_solution, t, x, j, t_end, max_step)
         if self.continuous is not None and x[self.continuous].size == 0:
             return ClosedFormStepper(_at_rest, t, x, j, t_end, max_step)
-        held = None if self.continuous is None else Held(self.continuous, x.copy())
+        held = self.held(x)
         options = dict(opts.solver_options)
         if self.jac is not None:
             options["jac"] = self.jac(x, j)
@@ -290,7 +262,7 @@ class _Run:
             if failure is not None:
                 return self.failed(failure, stepper, t_prev, x_prev, j)
             t_new, x_new = stepper.t, stepper.x
-            cause = _non_finite_cause(x_new)
+            cause = non_finite_cause(x_new)
             if cause is not None:
                 return _FlowEnd(cause, t_new, x_new)
             if stepper.step_size:
@@ -316,24 +288,18 @@ class _Run:
 
     def failed(self, failure, stepper, t_prev, x_prev, j) -> _FlowEnd:
         """The cause of a failed solver step (rule R8)."""
-        self.message = failure
         if isinstance(stepper, ClosedFormStepper):
-            return _FlowEnd(TerminationCause.SOLVER_FAILED, t_prev, None)
-        bad = _watched_failure(self, t_prev, x_prev, j)
-        if bad is not None:
-            t_bad, x_bad, rate = bad
-            self.message = f"the flow map returned {rate} at t={t_bad} (x={x_bad.tolist()})"
-            cause = _non_finite_cause(rate) or TerminationCause.STATE_IS_INFINITE
-            return _FlowEnd(cause, t_prev, None)
-        rate = np.asarray(self.system.f(x_prev, t_prev, j), dtype=float)
-        scale = float(np.max(np.abs(x_prev)) / max(np.max(np.abs(rate)), 1e-300))
-        if scale <= 1e3 * np.spacing(max(1.0, abs(t_prev))):
-            self.message = (
-                f"finite escape time: |x| = {np.max(np.abs(x_prev)):.3g} at t={t_prev} grows "
-                f"by itself within {scale:.3g}, below the float resolution of t ({failure})"
+            cause, self.message = TerminationCause.SOLVER_FAILED, failure
+        else:
+            rate = lambda x: self.continuous_rate(x, j, self.held(x))  # noqa: E731
+            cause, self.message = diagnose_failure(
+                failure, rate, self.system.f, t_prev, x_prev, j, self.continuous, self.opts
             )
-            return _FlowEnd(TerminationCause.STATE_IS_INFINITE, t_prev, None)
-        return _FlowEnd(TerminationCause.SOLVER_FAILED, t_prev, None)
+        return _FlowEnd(cause, t_prev, None)
+
+    def held(self, x: np.ndarray) -> Held | None:
+        """The held discrete components of a flow from ``x`` (``None``: there are none)."""
+        return None if self.continuous is None else Held(self.continuous, x.copy())
 
     # -- the solution ------------------------------------------------------------
     def run(self, x0, t0, t_end, j0, j_end) -> HybridArc:
@@ -366,7 +332,7 @@ class _Run:
                     j += 1
                     self.record(t, j, x)
                     last_flow = 0.0
-                    cause = _non_finite_cause(x)
+                    cause = non_finite_cause(x)
                     if cause is not None:
                         return self.arc(cause)
                     in_c, in_d = self.starts_in_c(x, t, j), D.contains(x, t, j)
@@ -428,38 +394,9 @@ class _Run:
         )
 
 
-def _as_array(index: slice | np.ndarray, n: int) -> np.ndarray:
-    return np.arange(n)[index]
-
-
 def _absolute(interpolant, t0: float):
     """An interpolant of the offset from ``t0`` as a function of the absolute time."""
     return lambda t: interpolant(t - t0)
-
-
-def _watched_failure(run: _Run, t: float, x: np.ndarray, j: int, max_steps: int = 100):
-    """Run the flow from ``(t, x)`` again with its rate watched; return the first
-    non-finite rate as ``(t, x, rate)``, or ``None`` when every rate was finite."""
-    seen: list[tuple[float, np.ndarray, np.ndarray]] = []
-    held = None if run.continuous is None else Held(run.continuous, x.copy())
-    rate = run.continuous_rate(x, j, held)
-
-    def watched(s, y):
-        out = np.asarray(rate(s, y), dtype=float)
-        if not seen and not np.all(np.isfinite(out)):
-            seen.append((float(s), np.array(y, dtype=float), out))
-        return out
-
-    y0 = x if held is None else x[held.index]
-    with np.errstate(all="ignore"):
-        try:
-            solver = run.opts.method(watched, t, y0, math.inf, **run.opts.solver_options)
-            for _ in range(max_steps):
-                if seen or solver.step() is not None or solver.status == "failed":
-                    break
-        except (ValueError, ArithmeticError):  # the solver's own set-up choked on it
-            pass
-    return seen[0] if seen else None
 
 
 def _progress_bar(t0: float, t_end: float):

@@ -20,7 +20,9 @@ from collections.abc import Callable
 import numpy as np
 from scipy.integrate import BDF, DOP853, LSODA, RK23, RK45, OdeSolver, Radau
 
-__all__ = ["METHODS", "ClosedFormStepper", "Held", "ODEStepper"]
+from hybrid._signature import as_xtj
+
+__all__ = ["METHODS", "ClosedFormStepper", "Held", "ODEStepper", "jacobian"]
 
 #: scipy's public solver classes by the names ``solve_ivp`` accepts.
 METHODS: dict[str, type[OdeSolver]] = {
@@ -160,3 +162,26 @@ class ClosedFormStepper:
     def interpolant(self) -> tuple[Interpolant, float]:
         phi, x0, t0, j = self.phi, self.x_old, self.t_step, self.j
         return (lambda s: np.asarray(phi(x0, t0, j, s), dtype=float)), self.step_size
+
+
+def jacobian(jac, n: int, continuous):
+    """``jac`` (``None``, an ``(n, n)`` matrix or a function of ``x``, ``(x, t)`` or
+    ``(x, t, j)``) as a maker of the solver's ``jac(t, y)`` for a flow from ``x`` at
+    jump count ``j``, restricted to the ``continuous`` components (``None``: all)."""
+    if jac is None:
+        return None
+    rows = None if continuous is None else np.arange(n)[continuous]
+    if not callable(jac):
+        if jac.shape != (n, n):
+            raise ValueError(f"`jac` must have shape ({n}, {n}), got {jac.shape}")
+        constant = jac if rows is None else jac[np.ix_(rows, rows)]
+        return lambda x, j: lambda t, y: constant  # a callable for every method
+    fn = as_xtj(jac, "jac")
+    if rows is None:
+        return lambda x, j: lambda t, y: fn(y, t, j)
+
+    def restricted(x, j):
+        held = Held(continuous, x.copy())
+        return lambda t, y: np.asarray(fn(held.state(y), t, j), dtype=float)[np.ix_(rows, rows)]
+
+    return restricted
