@@ -1,0 +1,437 @@
+"""Geometry of the avoidance laws (thesis Section 4-2-2, Fig. 4-3, 4-7, 4-8, 4-11), batched.
+
+Every function broadcasts over leading batch axes: points and centres are
+arrays whose *last* axis is ``(x, y)``, radii and angles are arrays of the
+batch shape. A detected obstacle is its world-frame centre ``(cx, cy)`` and
+radius ``r`` (Eq. 4-2.3).
+
+The HAF's figure is rigid and is placed by one *axis* angle: the direction
+from the obstacle's centre towards the side the robot comes from (the
+estimate of line M, beyond the obstacle as seen from the source):
+
+* the **virtual box** is the square of half-side ``r + h`` centred on the
+  circle, turned so that one corner ``K = c + sqrt(2) (r + h) u`` lies on the
+  axis ``u``: the corner closest to the robot when the axis points at it;
+* the two **partition lines** leave ``K`` at ``+pi/4`` and ``-pi/4`` to the
+  axis (to the line from ``K`` to the robot) and end on the detection
+  perimeter, the circle of radius ``kappa`` about ``c``; each is the
+  extension of a box edge through ``K`` (Fig. 4-3: "the edges of the box are
+  extended to intersect the detection perimeter");
+* the set excluded in mode ``q`` is ``R^2 \\ O_q = box  U  (W_q  n  disc)``,
+  where ``W_1`` is the quarter-plane at ``K`` between the ``+pi/4`` line and
+  the box edge on the ``+`` side (the side of ``rot(u, +pi/2)``) and ``W_2``
+  its mirror image: each cut joins the obstacle to the perimeter on one side
+  of line M, so ``O_1 n O_2`` holds line M and both sides' approaches.
+
+``d_q`` of Eq. 4-2.1 is the squared distance to ``R^2 \\ O_q``
+(:func:`cut_clearance`).
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+__all__ = [
+    "Clearance",
+    "box_clearance",
+    "circle_clearance",
+    "cut_clearance",
+    "heading_offset",
+    "partition_axis",
+    "partition_lines",
+    "virtual_box",
+]
+
+_SQRT2 = float(np.sqrt(2.0))
+_QUARTER = np.pi / 4.0
+
+
+class Clearance(NamedTuple):
+    """Distance from points to a closed set, with its sign and the nearest point.
+
+    Attributes
+    ----------
+    z : ndarray
+        Squared Euclidean distance to the set (0 inside it): the ``d_q`` of Eq. 4-2.1.
+    signed : ndarray
+        Signed distance: the distance outside, minus the depth inside (the depth
+        below the nearest face; exact outside, a lower bound of the depth
+        inside). ``signed > 0`` exactly when the point is outside the set.
+    nearest : ndarray, shape (..., 2)
+        The point of the set nearest to the point (the point itself inside),
+        so that ``grad z = 2 (p - nearest)``.
+    """
+
+    z: np.ndarray
+    signed: np.ndarray
+    nearest: np.ndarray
+
+
+def _xy(a):
+    a = np.asarray(a, dtype=float)
+    return a[..., 0], a[..., 1]
+
+
+def _dot(ax, ay, bx, by):
+    return ax * bx + ay * by
+
+
+def _ratio(a, b):
+    """``a / b`` where ``b > 0``, else 0 (broadcast)."""
+    a, b = np.broadcast_arrays(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
+    return np.divide(a, b, out=np.zeros(a.shape), where=b > 0)
+
+
+def _stack(x, y):
+    return np.stack(np.broadcast_arrays(x, y), axis=-1)
+
+
+def _pick(mask, a: Clearance, b: Clearance) -> Clearance:
+    """Elementwise ``a`` where ``mask`` else ``b``."""
+    return Clearance(
+        np.where(mask, a.z, b.z),
+        np.where(mask, a.signed, b.signed),
+        np.where(mask[..., None], a.nearest, b.nearest),
+    )
+
+
+def _union(a: Clearance, b: Clearance) -> Clearance:
+    """Clearance to the union of two sets: the nearer one (signed: the minimum)."""
+    return _pick(a.z <= b.z, a, b)._replace(signed=np.minimum(a.signed, b.signed))
+
+
+def circle_clearance(p, center, radius) -> Clearance:
+    """Clearance to the closed disc of ``radius`` about ``center`` (the APF's safety
+    region of Fig. 4-11 when ``radius = r + h_apf``).
+
+    Parameters
+    ----------
+    p, center : array_like, shape (..., 2)
+        Points and disc centres.
+    radius : array_like, shape (...)
+        Disc radii, >= 0.
+
+    Returns
+    -------
+    Clearance
+
+    Examples
+    --------
+    >>> c = circle_clearance([3.0, 0.0], [0.0, 0.0], 1.0)
+    >>> float(c.z), float(c.signed), c.nearest.tolist()
+    (4.0, 2.0, [1.0, 0.0])
+    """
+    px, py = _xy(p)
+    cx, cy = _xy(center)
+    dx, dy = px - cx, py - cy
+    rho = np.hypot(dx, dy)
+    signed = rho - radius
+    scale = _ratio(radius, rho)
+    outside = signed > 0
+    nearest = np.where(outside[..., None], _stack(cx + scale * dx, cy + scale * dy), _stack(px, py))
+    distance = np.maximum(signed, 0.0)
+    return Clearance(distance * distance, signed, nearest)
+
+
+def _frame(axis):
+    """Unit axis ``u`` and its left normal ``n = rot(u, pi/2)``."""
+    axis = np.asarray(axis, dtype=float)
+    ux, uy = np.cos(axis), np.sin(axis)
+    return ux, uy, -uy, ux
+
+
+def virtual_box(center, radius, h, axis):
+    """Corners of the virtual box around a detected circle (Section 4-2-2, Fig. 4-7).
+
+    The square of half-side ``radius + h``, a corner on the axis: the corners
+    are ``c + a u``, ``c + a n``, ``c - a u``, ``c - a n`` with
+    ``a = sqrt(2) (radius + h)``, ``u = (cos axis, sin axis)`` and ``n`` its left
+    normal; the first is the corner ``K`` the partition lines start from.
+
+    Parameters
+    ----------
+    center : array_like, shape (..., 2)
+        Detected centre ``(cx, cy)``.
+    radius : array_like, shape (...)
+        Detected radius ``r``.
+    h : float
+        Clearance between the circle and each face of the box [m], >= 0.
+    axis : array_like, shape (...)
+        Direction [rad] from the centre towards the near corner.
+
+    Returns
+    -------
+    ndarray, shape (..., 4, 2)
+        The corners, counter-clockwise from ``K``.
+
+    Examples
+    --------
+    >>> np.round(virtual_box([0.0, 0.0], 0.5, 0.5, 0.0), 12).tolist()
+    [[1.414213562373, 0.0], [0.0, 1.414213562373], [-1.414213562373, 0.0], [0.0, -1.414213562373]]
+    """
+    cx, cy = _xy(center)
+    ux, uy, nx, ny = _frame(axis)
+    a = _SQRT2 * (np.asarray(radius, dtype=float) + h)
+    walk = ((1.0, ux, uy), (1.0, nx, ny), (-1.0, ux, uy), (-1.0, nx, ny))
+    corners = [_stack(cx + s * a * ex, cy + s * a * ey) for s, ex, ey in walk]
+    return np.stack(corners, axis=-2)
+
+
+def _ray_to_circle(kx, ky, dx, dy, cx, cy, kappa):
+    """Length ``t >= 0`` along the unit ray ``K + t d`` to the circle ``|. - c| = kappa``
+    (``K`` inside the disc; 0 where ``K`` is outside it)."""
+    ox, oy = kx - cx, ky - cy
+    along = _dot(ox, oy, dx, dy)
+    discriminant = along * along - _dot(ox, oy, ox, oy) + kappa * kappa
+    return np.maximum(-along + np.sqrt(np.maximum(discriminant, 0.0)), 0.0)
+
+
+def partition_lines(center, radius, h, axis, kappa):
+    """The partition lines of Section 4-2-2: from the near box corner ``K`` at
+    ``+pi/4`` and ``-pi/4`` to the axis, to the detection perimeter ``kappa``.
+
+    Parameters
+    ----------
+    center : array_like, shape (..., 2)
+        Detected centre.
+    radius : array_like, shape (...)
+        Detected radius.
+    h : float
+        Box clearance [m] (see :func:`virtual_box`).
+    axis : array_like, shape (...)
+        Axis direction [rad] (see :func:`partition_axis`).
+    kappa : float
+        Radius of the detection perimeter about the centre [m].
+
+    Returns
+    -------
+    corner, end_plus, end_minus : ndarray, shape (..., 2)
+        ``K`` and the lines' ends on the perimeter (``+pi/4`` line first). Where
+        ``K`` lies outside the perimeter (``kappa < sqrt(2) (radius + h)``) both
+        ends are ``K``: there are no lines.
+
+    Examples
+    --------
+    Axis along x, box corner at ``(sqrt 2, 0)``, perimeter 3: the lines are
+    mirror images in the axis.
+
+    >>> K, e1, e2 = partition_lines([0.0, 0.0], 0.5, 0.5, 0.0, 3.0)
+    >>> bool(np.isclose(np.hypot(*e1), 3.0)), bool(np.allclose(e1 * [1, -1], e2))
+    (True, True)
+    """
+    cx, cy = _xy(center)
+    ux, uy, nx, ny = _frame(axis)
+    a = _SQRT2 * (np.asarray(radius, dtype=float) + h)
+    kx, ky = cx + a * ux, cy + a * uy
+    ends = []
+    for side in (1.0, -1.0):
+        dx, dy = (ux + side * nx) / _SQRT2, (uy + side * ny) / _SQRT2
+        t = _ray_to_circle(kx, ky, dx, dy, cx, cy, kappa)
+        ends.append(_stack(kx + t * dx, ky + t * dy))
+    return _stack(kx, ky), ends[0], ends[1]
+
+
+def box_clearance(p, center, radius, h, axis) -> Clearance:
+    """Clearance to the virtual box of :func:`virtual_box` (also the diamond safety
+    region of the APF variant, Fig. B-4).
+
+    Parameters
+    ----------
+    p, center : array_like, shape (..., 2)
+    radius : array_like, shape (...)
+    h : float
+        Box clearance [m].
+    axis : array_like, shape (...)
+        Direction of the corner ``K`` [rad].
+
+    Returns
+    -------
+    Clearance
+
+    Examples
+    --------
+    >>> c = box_clearance([3.0, 0.0], [0.0, 0.0], 0.5, 0.5, 0.0)   # the corner at sqrt(2)
+    >>> round(float(np.sqrt(c.z)), 12)
+    1.585786437627
+    """
+    px, py = _xy(p)
+    cx, cy = _xy(center)
+    ux, uy, nx, ny = _frame(axis)
+    # the box's own axes are the axis turned by +pi/4 and +3pi/4
+    e1x, e1y = (ux + nx) / _SQRT2, (uy + ny) / _SQRT2
+    e2x, e2y = (nx - ux) / _SQRT2, (ny - uy) / _SQRT2
+    half = np.asarray(radius, dtype=float) + h
+    ox, oy = px - cx, py - cy
+    l1, l2 = _dot(ox, oy, e1x, e1y), _dot(ox, oy, e2x, e2y)
+    o1, o2 = np.abs(l1) - half, np.abs(l2) - half
+    g1, g2 = np.maximum(o1, 0.0), np.maximum(o2, 0.0)
+    z = g1 * g1 + g2 * g2
+    signed = np.where((o1 > 0) | (o2 > 0), np.sqrt(z), np.maximum(o1, o2))
+    c1, c2 = np.clip(l1, -half, half), np.clip(l2, -half, half)
+    nearest = _stack(cx + c1 * e1x + c2 * e2x, cy + c1 * e1y + c2 * e2y)
+    return Clearance(z, signed, nearest)
+
+
+def _segment(px, py, ax, ay, bx, by) -> Clearance:
+    """Clearance to the segment ``[a, b]`` (signed = unsigned distance)."""
+    dx, dy = bx - ax, by - ay
+    length2 = _dot(dx, dy, dx, dy)
+    s = np.clip(_ratio(_dot(px - ax, py - ay, dx, dy), length2), 0.0, 1.0)
+    nx, ny = ax + s * dx, ay + s * dy
+    z = (px - nx) ** 2 + (py - ny) ** 2
+    return Clearance(z, np.sqrt(z), _stack(nx, ny))
+
+
+def _wedge_clearance(px, py, cx, cy, ux, uy, nx, ny, a, kappa, side) -> Clearance:
+    """Clearance to ``W_q n disc(c, kappa)``, ``W_q`` the quarter-plane at ``K = c + a u``
+    between the directions ``rot(u, side pi/4)`` and ``rot(u, side 3pi/4)``."""
+    kx, ky = cx + a * ux, cy + a * uy
+    # inward unit normals of the two edges: W = {g_f >= 0, g_b >= 0}
+    fx, fy = (ux + side * nx) / _SQRT2, (uy + side * ny) / _SQRT2  # the partition line
+    bx, by = (side * nx - ux) / _SQRT2, (side * ny - uy) / _SQRT2  # the box edge, extended
+
+    def inside_wedge(qx, qy):
+        rx, ry = qx - kx, qy - ky
+        return _dot(rx, ry, bx, by), _dot(rx, ry, fx, fy)  # g_f (normal b), g_b (normal f)
+
+    g_f, g_b = inside_wedge(px, py)
+    rho = np.hypot(px - cx, py - cy)
+    g_disc = kappa - rho
+    exists = kappa >= a  # K inside the disc; else the cut is the box alone
+    inside = (g_f >= 0) & (g_b >= 0) & (g_disc >= 0) & exists
+    t_f = _ray_to_circle(kx, ky, fx, fy, cx, cy, kappa)
+    t_b = _ray_to_circle(kx, ky, bx, by, cx, cy, kappa)
+    nearest = _union(
+        _segment(px, py, kx, ky, kx + t_f * fx, ky + t_f * fy),
+        _segment(px, py, kx, ky, kx + t_b * bx, ky + t_b * by),
+    )
+    # the arc: the radial projection of p onto the perimeter, if it lies in W
+    scale = _ratio(kappa, rho)
+    rx, ry = cx + scale * (px - cx), cy + scale * (py - cy)
+    arc_f, arc_b = inside_wedge(rx, ry)
+    on_arc = (arc_f >= 0) & (arc_b >= 0)
+    arc_distance = np.where(on_arc, np.abs(g_disc), np.inf)
+    arc = Clearance(arc_distance * arc_distance, arc_distance, _stack(rx, ry))
+    outside = _union(nearest, arc)
+    depth = np.minimum(np.minimum(g_f, g_b), g_disc)
+    result = _pick(inside, Clearance(np.zeros(np.shape(depth)), -depth, _stack(px, py)), outside)
+    missing = Clearance(
+        np.full(np.shape(depth), np.inf), np.full(np.shape(depth), np.inf), result.nearest
+    )
+    return _pick(exists, result, missing)
+
+
+def cut_clearance(p, center, radius, h, axis, kappa, q) -> Clearance:
+    """Clearance to ``R^2 \\ O_q``, the set mode ``q`` keeps out of (Eq. 4-2.1, Fig. 4-3).
+
+    ``R^2 \\ O_q`` is the virtual box united with the quarter-plane ``W_q`` between
+    partition line ``q`` and the box edge it extends, inside the detection
+    perimeter (module docstring). ``Clearance.z`` is the thesis's
+    ``d_q(x, y) = |[x, y]|^2_{R^2 \\ O_q}``; ``Clearance.signed > 0`` exactly on ``O_q``.
+
+    Parameters
+    ----------
+    p, center : array_like, shape (..., 2)
+        Evaluation points and detected centres.
+    radius : array_like, shape (...)
+        Detected radii.
+    h : float
+        Box clearance [m].
+    axis : array_like, shape (...)
+        Axis direction [rad].
+    kappa : float
+        Detection perimeter [m].
+    q : {1, 2}
+        The mode: 1 excludes the quarter-plane on the ``+`` (left) side of the
+        axis, 2 the one on the ``-`` side.
+
+    Returns
+    -------
+    Clearance
+
+    Examples
+    --------
+    On the axis the two modes' clearances are equal; off it, the mode whose cut
+    is on the other side is the clearer one.
+
+    >>> args = ([0.0, 0.0], 0.5, 0.5, 0.0, 3.0)
+    >>> z1, z2 = (float(cut_clearance([2.5, 0.0], *args, q).z) for q in (1, 2))
+    >>> bool(np.isclose(z1, z2))
+    True
+    >>> z1, z2 = (float(cut_clearance([2.5, -0.3], *args, q).z) for q in (1, 2))
+    >>> z1 > z2
+    True
+    """
+    if q not in (1, 2):
+        raise ValueError(f"q must be 1 or 2, got {q!r}")
+    px, py = _xy(p)
+    cx, cy = _xy(center)
+    ux, uy, nx, ny = _frame(axis)
+    a = _SQRT2 * (np.asarray(radius, dtype=float) + h)
+    side = 1.0 if q == 1 else -1.0
+    wedge = _wedge_clearance(px, py, cx, cy, ux, uy, nx, ny, a, kappa, side)
+    return _union(box_clearance(p, center, radius, h, axis), wedge)
+
+
+def heading_offset(pose, center):
+    """``phi``: the bearing of the obstacle's centre from the robot's heading (Section 4-2-2).
+
+    ``phi = atan2(cy - y, cx - x) - theta``, wrapped to ``(-pi, pi]``; 0 when
+    the robot heads straight at the obstacle.
+
+    Parameters
+    ----------
+    pose : array_like, shape (..., 3)
+        ``(x, y, theta)``.
+    center : array_like, shape (..., 2)
+        Detected centre.
+
+    Returns
+    -------
+    ndarray, shape (...)
+
+    Examples
+    --------
+    >>> round(float(heading_offset([0.0, 0.0, 0.0], [1.0, 1.0])), 12)
+    0.785398163397
+    """
+    pose = np.asarray(pose, dtype=float)
+    cx, cy = _xy(center)
+    bearing = np.arctan2(cy - pose[..., 1], cx - pose[..., 0])
+    return np.angle(np.exp(1j * (bearing - pose[..., 2])))
+
+
+def partition_axis(position, center, phi_filtered):
+    """Axis of the partition figure from the robot's position and the filtered ``phi``.
+
+    The figure is drawn as for a robot heading at the obstacle (Fig. 4-7) and
+    turned by the low-passed heading offset ``phi`` (Fig. 4-8): the axis is the
+    direction from the centre to the robot minus ``phi_filtered``. With no
+    filtering (``phi_filtered = phi``) it is ``theta + pi``, the direction
+    opposite the heading: the robot's estimate of line M, on the assumption
+    that it heads at the source.
+
+    Parameters
+    ----------
+    position : array_like, shape (..., 2)
+        Robot centre ``(x, y)`` (a pose's first two components).
+    center : array_like, shape (..., 2)
+        Detected centre.
+    phi_filtered : array_like, shape (...)
+        Low-passed :func:`heading_offset` [rad].
+
+    Returns
+    -------
+    ndarray, shape (...)
+        The axis [rad].
+
+    Examples
+    --------
+    >>> round(float(partition_axis([2.0, 0.0], [0.0, 0.0], 0.0)), 12)
+    0.0
+    """
+    px, py = _xy(position)
+    cx, cy = _xy(center)
+    return np.arctan2(py - cy, px - cx) - phi_filtered
