@@ -41,7 +41,7 @@ def check_choice(name: str, value, allowed: tuple[str, ...]) -> str:
 
 @dataclass(frozen=True, kw_only=True)
 class ApfParameters:
-    """Parameters of the APF of Fig. 4-11 (table of Fig. 4-12c: ``rho_apf = 0.75``, ``h_apf = 0.5``).
+    """Parameters of the APF of Fig. 4-11 (Fig. 4-12c: ``rho_apf = 0.75``, ``h_apf = 0.5``).
 
     Parameters
     ----------

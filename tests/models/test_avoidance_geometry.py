@@ -1,5 +1,7 @@
 """HAF and APF geometry (Section 4-2-2): box, partition lines, sets O_q and d_q."""
 
+import itertools
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -115,7 +117,7 @@ def _boundary_samples(q, radius=0.5, kappa=KAPPA, n=40001):
     half = radius + H
     corners = np.sqrt(2.0) * half * np.array([[1, 0], [0, 1], [-1, 0], [0, -1], [1, 0]])
     t = np.linspace(0.0, 1.0, n)[:, None]
-    pieces = [a + t * (b - a) for a, b in zip(corners[:-1], corners[1:])]
+    pieces = [a + t * (b - a) for a, b in itertools.pairwise(corners)]
     k = corners[0]
     sign = 1 if q == 1 else -1
     for direction in ([1, sign], [-1, sign]):

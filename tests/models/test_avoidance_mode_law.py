@@ -1,0 +1,196 @@
+"""Algorithm 1: every branch, the automaton's jumps against the law, switches on the guards."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from hybrid import simulate
+from models.avoidance import (
+    MODE_NAMES,
+    HafParameters,
+    ModeInputs,
+    haf_automaton,
+    mode_update,
+    ratio_costs,
+    ratio_margin,
+)
+
+PARAMS = HafParameters(kappa=3.0, mu=2.5, lam=0.5)  # mu - lambda = 2
+IN, OUT = 4.0, 16.0  # z: within kappa = 3 (sqrt 4 = 2) and beyond it (sqrt 16 = 4)
+
+
+def _inputs(z=IN, in1=True, in2=True, c1=1.0, c2=1.0, z1=1.0, z2=1.0):
+    """The law's inputs; membership of O_q by the signed distance, d_q = 0 outside O_q."""
+    return ModeInputs(
+        z=z,
+        z1=z1 if in1 else 0.0,
+        z2=z2 if in2 else 0.0,
+        signed1=0.5 if in1 else -0.5,
+        signed2=0.5 if in2 else -0.5,
+        c1=c1 if in1 else np.inf,
+        c2=c2 if in2 else np.inf,
+    )
+
+
+# (branch of Algorithm 1, q, inputs, q+)
+TABLE = [
+    ("beyond kappa", 0, _inputs(z=OUT), 0),
+    ("beyond kappa", 1, _inputs(z=OUT), 0),
+    ("beyond kappa", 2, _inputs(z=OUT, in1=False), 0),
+    ("r not in O1", 0, _inputs(in1=False), 2),
+    ("r not in O1", 1, _inputs(in1=False), 2),
+    ("r not in O1", 2, _inputs(in1=False), 2),
+    ("r not in O1 nor O2 (box)", 1, _inputs(in1=False, in2=False), 2),
+    ("r not in O2", 0, _inputs(in2=False), 1),
+    ("r not in O2", 1, _inputs(in2=False), 1),
+    ("r not in O2", 2, _inputs(in2=False), 1),
+    ("q=1, J1 >= (mu-lambda) J2", 1, _inputs(c1=2.0, c2=1.0), 2),
+    ("q=1, J1 < (mu-lambda) J2", 1, _inputs(c1=1.99, c2=1.0), 1),
+    ("q=2, J2 >= (mu-lambda) J1", 2, _inputs(c1=1.0, c2=2.0), 1),
+    ("q=2, J2 < (mu-lambda) J1", 2, _inputs(c1=1.0, c2=1.99), 2),
+    ("q=2, J1 large does not matter", 2, _inputs(c1=50.0, c2=1.0), 2),
+    ("q=0, z1 > z2", 0, _inputs(z1=1.5, z2=1.0), 1),
+    ("q=0, z1 < z2", 0, _inputs(z1=1.0, z2=1.5), 2),
+    ("q=0, z1 = z2", 0, _inputs(z1=1.0, z2=1.0), 2),
+    ("on kappa counts as within", 0, _inputs(z=9.0, z1=1.5), 1),
+]
+
+
+@pytest.mark.parametrize(
+    ("q", "inputs", "expected"), [row[1:] for row in TABLE], ids=[row[0] for row in TABLE]
+)
+def test_every_branch_of_algorithm_1(q, inputs, expected):
+    assert int(mode_update(q, inputs, PARAMS)) == expected
+
+
+def test_the_law_is_batched():
+    qs = np.array([row[1] for row in TABLE])
+    batch = ModeInputs(*(np.array([row[2][k] for row in TABLE]) for k in range(7)))
+    np.testing.assert_array_equal(mode_update(qs, batch, PARAMS), [row[3] for row in TABLE])
+
+
+def _law_in_state():
+    """An automaton whose state *is* the law's inputs (they do not flow)."""
+    still = [lambda x, t: np.zeros(7)] * 3
+    return haf_automaton(still, lambda x, t: ModeInputs(*x), PARAMS)
+
+
+@pytest.mark.parametrize(
+    ("q", "inputs", "expected"), [row[1:] for row in TABLE], ids=[row[0] for row in TABLE]
+)
+def test_the_automaton_jumps_exactly_where_the_law_changes_q(q, inputs, expected):
+    system = _law_in_state().system
+    x = np.array([*inputs, q], dtype=float)
+    assert system.D.contains(x) == (expected != q)
+    if expected != q:
+        assert system.g(x, 0.0, 0)[-1] == expected
+
+
+finite = st.floats(0.0, 3.0)
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    st.integers(0, 2),
+    st.floats(0.0, 20.0),
+    st.booleans(),
+    st.booleans(),
+    finite,
+    finite,
+    st.floats(1.0, 10.0),
+    st.floats(1.0, 10.0),
+)
+def test_automaton_and_law_agree_on_random_inputs(q, z, in1, in2, z1, z2, c1, c2):
+    inputs = _inputs(z=z, in1=in1, in2=in2, c1=c1, c2=c2, z1=z1 + 0.01, z2=z2 + 0.01)
+    expected = int(mode_update(q, inputs, PARAMS))
+    system = _law_in_state().system
+    x = np.array([*inputs, q], dtype=float)
+    ratio = c1 / c2 if q == 1 else c2 / c1
+    if abs(np.sqrt(z) - 3.0) < 1e-9 or abs(ratio - 2.0) < 1e-9 or abs(z1 - z2) < 1e-9:
+        return  # on a guard's boundary the closed guard and the strict test may differ
+    assert system.D.contains(x) == (expected != q)
+    if expected != q:
+        assert system.g(x, 0.0, 0)[-1] == expected
+
+
+def _line_automaton(params, inputs):
+    """x = (s,): s' = +1 in modes 0 and 1, -1 in mode 2."""
+    flows = [lambda x, t: np.ones(1), lambda x, t: np.ones(1), lambda x, t: -np.ones(1)]
+    return haf_automaton(flows, inputs, params, state_names=("s",))
+
+
+def test_switches_at_the_perimeter_from_both_sides():
+    # a point at speed 1 along a chord at height 1: enters sqrt(z) = 3 at s = -sqrt 8 ...
+    law = lambda x, t: _inputs(z=x[0] ** 2 + 1.0, z1=1.5)  # noqa: E731 - the test's layout
+    haf = _line_automaton(PARAMS, law)
+    arc = simulate(haf.system, haf.initial_state("0", [-4.0]), (0.0, 8.0), 10, max_step=0.05)
+    assert haf.mode_sequence(arc) == ("0", "1", "0")
+    # ... and leaves it at s = +sqrt 8
+    np.testing.assert_allclose(arc.jump_times, 4.0 + np.array([-1, 1]) * np.sqrt(8), atol=1e-9)
+    before, after = arc.x[arc.jump_indices, 0], arc.x[arc.jump_indices + 1, 0]
+    assert before[0] ** 2 + 1 <= 9.0 and before[1] ** 2 + 1 > 9.0  # on the guard's side
+    np.testing.assert_array_equal(before, after)  # the switch resets nothing
+
+
+def test_switches_at_the_ratio_boundary_both_ways():
+    # c1 = e^s, c2 = e^-s: mode 1 (s rising) leaves at 2 s = log 2, mode 2 (s falling)
+    # at -2 s = log 2; so s bounces between +-log(2)/2, crossing in log 2 between switches
+    law = lambda x, t: _inputs(c1=np.exp(x[0]), c2=np.exp(-x[0]))  # noqa: E731
+    haf = _line_automaton(PARAMS, law)
+    arc = simulate(haf.system, haf.initial_state("1", [0.0]), (0.0, 3.0), 10)
+    half = np.log(2.0) / 2
+    assert haf.mode_sequence(arc)[:4] == ("1", "2", "1", "2")
+    np.testing.assert_allclose(
+        arc.jump_times, half + np.log(2.0) * np.arange(len(arc.jump_times)), atol=1e-9
+    )
+    np.testing.assert_allclose(np.abs(arc.x[arc.jump_indices, 0]), half, atol=1e-9)
+
+
+def test_positive_costs_keep_the_ratio_test_meaningful_where_the_printed_costs_are_negative():
+    # near the source J > 0 and the printed costs -J + B are negative where B < J: there
+    # both "c1 >= 2 c2" and "c2 >= 2 c1" hold (for c1 = c2 = -0.9, -0.9 >= -1.8), so the
+    # hysteresis turns into chattering between modes 1 and 2
+    positive = HafParameters(kappa=3.0, mu=2.5, lam=0.5)
+    printed = HafParameters(kappa=3.0, mu=2.5, lam=0.5, ratio_costs="printed")
+    J, clear = 0.9, 0.8  # both modes beyond the barrier's range rho = 0.75
+    c1, c2 = ratio_costs(J, clear, clear, printed)
+    assert c1 < 0 and ratio_margin(c1, c2, printed) >= 0 and ratio_margin(c2, c1, printed) >= 0
+    inputs = _inputs(c1=c1, c2=c2)
+    assert int(mode_update(1, inputs, printed)) == 2 and int(mode_update(2, inputs, printed)) == 1
+    # the positive costs |J| + 1 + B >= 1: at most one of the two tests can hold (mu - lambda > 1)
+    c1, c2 = ratio_costs(J, clear, clear, positive)
+    assert c1 >= 1 and ratio_margin(c1, c2, positive) < 0 and ratio_margin(c2, c1, positive) < 0
+    inputs = _inputs(c1=c1, c2=c2)
+    assert int(mode_update(1, inputs, positive)) == 1 and int(mode_update(2, inputs, positive)) == 2
+    # where J <= 0 (all of the thesis's perimeter) the positive costs are -J + B + 1
+    for J in (-17.0, -0.5, 0.0):
+        got = np.array(ratio_costs(J, 0.3, 0.5, positive))
+        want = np.array(ratio_costs(J, 0.3, 0.5, printed)) + 1.0
+        np.testing.assert_allclose(got, want, rtol=1e-15)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"mu": 1.0, "lam": 0.1}, "mu must be > 1, got 1.0"),
+        ({"mu": -3.0, "lam": 0.1}, "mu must be > 0, got -3.0"),
+        ({"mu": 2.0, "lam": 0.0}, r"lam must be in \(0, mu - 1\) = \(0, 1.0\), got 0.0"),
+        ({"mu": 2.0, "lam": 1.0}, r"lam must be in \(0, mu - 1\) = \(0, 1.0\), got 1.0"),
+        ({"mu": 2.0, "lam": 0.5, "kappa": 0.0}, "kappa must be > 0, got 0.0"),
+        ({"mu": 2.0, "lam": 0.5, "rho": -1.0}, "rho must be > 0, got -1.0"),
+        ({"mu": 2.0, "lam": 0.5, "h": -0.1}, "h must be >= 0, got -0.1"),
+        ({"mu": 2.0, "lam": 0.5, "phi_samples": 0}, "phi_samples must be an integer >= 1"),
+        ({"mu": 2.0, "lam": 0.5, "ratio_costs": "raw"}, "ratio_costs must be one of"),
+        ({"mu": 2.0, "lam": 0.5, "evaluate_at": "lidar"}, "evaluate_at must be one of"),
+    ],
+)
+def test_bad_parameters_raise_clear_errors(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        HafParameters(**{"kappa": 3.0, **kwargs})
+
+
+def test_automaton_needs_three_flows():
+    with pytest.raises(ValueError, match="flows must give modes 0, 1 and 2, got 2"):
+        haf_automaton([lambda x, t: x] * 2, lambda x, t: _inputs(), PARAMS)
+    assert MODE_NAMES == ("0", "1", "2")
