@@ -17,6 +17,8 @@ obstacle is consumed as its world-frame centre ``(cx, cy)`` and radius ``r``
   :func:`haf_automaton` (Algorithm 1 as a hybrid automaton).
 * Point mass (Poveda et al. 2018): :func:`pointmass_apf`, :func:`pointmass_haf`,
   :func:`pointmass_line_m`.
+* The continuous HAF leader (unicycle + extremum seeking + Algorithm 1):
+  :func:`haf_leader`, :func:`haf_leader_initial_state`.
 """
 
 from ._apf import ApfParameters as ApfParameters
@@ -44,6 +46,9 @@ from ._haf import haf_cost as haf_cost
 from ._haf import haf_signal as haf_signal
 from ._haf import mode_update as mode_update
 from ._haf import ratio_costs as ratio_costs
+from ._leader import Z_FLOOR as Z_FLOOR
+from ._leader import haf_leader as haf_leader
+from ._leader import haf_leader_initial_state as haf_leader_initial_state
 from ._pointmass import PointMassScenario as PointMassScenario
 from ._pointmass import line_m_axis as line_m_axis
 from ._pointmass import pointmass_apf as pointmass_apf
@@ -52,6 +57,7 @@ from ._pointmass import pointmass_line_m as pointmass_line_m
 
 __all__ = [
     "MODE_NAMES",
+    "Z_FLOOR",
     "ApfParameters",
     "Clearance",
     "HafParameters",
@@ -65,6 +71,8 @@ __all__ = [
     "cut_clearance",
     "haf_automaton",
     "haf_cost",
+    "haf_leader",
+    "haf_leader_initial_state",
     "haf_signal",
     "heading_offset",
     "line_m_axis",

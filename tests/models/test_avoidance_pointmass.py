@@ -24,8 +24,9 @@ def _run(automaton, x0):
     return simulate(automaton.system, x0, HORIZON, 50, max_step=0.05)
 
 
-def _saddle_on_m(params=ApfParameters(), radius=0.5):
+def _saddle_on_m(params=None, radius=0.5):
     """The APF's critical point on M, from the 1-D cost along M (an independent formula)."""
+    params = ApfParameters() if params is None else params
     offset = np.hypot(3.0, 3.0)  # source to centre
     safety = radius + params.h
 
@@ -94,9 +95,9 @@ def test_the_haf_switch_into_the_perimeter_is_on_it():
 
 def test_bad_point_mass_arguments_raise_clear_errors():
     field = QuadraticField()
-    with pytest.raises(ValueError, match="radius must be > 0, got 0.0"):
+    with pytest.raises(ValueError, match=r"radius must be > 0, got 0\.0"):
         pointmass_apf(field, (3.0, 3.0), 0.0, ApfParameters())
-    with pytest.raises(ValueError, match="gain must be > 0, got -1.0"):
+    with pytest.raises(ValueError, match=r"gain must be > 0, got -1\.0"):
         pointmass_apf(field, (3.0, 3.0), 0.5, ApfParameters(), gain=-1.0)
     with pytest.raises(ValueError, match="needs shape='circle', got 'diamond'"):
         pointmass_apf(field, (3.0, 3.0), 0.5, ApfParameters(shape="diamond"))

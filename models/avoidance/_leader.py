@@ -1,0 +1,152 @@
+"""The HAF leader in continuous time: unicycle + extremum seeking of Chapter 3 + Algorithm 1.
+
+Mode ``q`` flows the continuous closed loop of Fig. 3-2 (``models.source_seeking``)
+with the measurement replaced by the mode-dependent signal of Eq. 4-2.1 with
+the maximiser's sign, ``J(r_s) - B(d_q(p), J(r_s))`` (``J(r_s)`` in mode 0),
+which enters the high-pass filter; ``p`` is the sensor ``r_s`` or the centre
+(``HafParameters.evaluate_at``). Algorithm 1 reads the robot's centre ``r_i``
+(the LiDAR's position): ``z``, membership of ``O_q`` and ``d_q`` there, and the
+measured ``J`` in its costs. Sensing is perfect: the true obstacle circle.
+
+State ``(x, y, theta, eta, phi_f, q)``. ``phi_f`` is the low-passed heading
+offset ``phi`` that turns the partition figure (Section 4-2-2). The thesis's
+moving average of ``N`` samples needs ``N`` states; in continuous time it is
+replaced by the first-order low-pass with the same delay at low frequency,
+``phi_f' = wrap(phi - phi_f) / tau`` with ``tau = N / (2 phi_rate)`` (12.5 s for
+the thesis's 2500 samples at 100 Hz).
+
+Inside the excluded set the barrier is infinite; the flow uses
+``max(d_q, Z_FLOOR)`` so that an ODE stage that overshoots the boundary stays
+finite (the switch of Algorithm 1 is located on the boundary itself).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from hybrid import HybridAutomaton
+
+from .._validation import check_point, check_positive
+from ..source_seeking import SourceSeekingParameters, es_inputs, measure, sensor_position
+from ..unicycle import saturate, unicycle_rates
+from ._automaton import haf_automaton
+from ._geometry import cut_clearance, heading_offset, partition_axis
+from ._haf import HafParameters, ModeInputs, haf_signal, ratio_costs
+
+__all__ = ["Z_FLOOR", "haf_leader", "haf_leader_initial_state"]
+
+#: Smallest ``d_q`` [m^2] the flow's barrier is evaluated at.
+Z_FLOOR = 1e-12
+STATE_NAMES = ("x", "y", "theta", "eta", "phi_f")
+
+
+def _check(seeking, center, radius):
+    if not isinstance(seeking, SourceSeekingParameters):
+        raise TypeError(f"seeking must be a SourceSeekingParameters, got {type(seeking).__name__}")
+    if seeking.noise_std > 0:
+        raise ValueError(
+            "the continuous leader is deterministic; noise_std must be 0, "
+            f"got {seeking.noise_std!r}"
+        )
+    if seeking.actuator_lag is not None:
+        raise ValueError("the HAF leader has no actuator lag; use actuator_lag=None")
+    return np.array(check_point("center", center)), check_positive("radius", radius)
+
+
+def haf_leader(
+    seeking: SourceSeekingParameters, haf: HafParameters, center, radius: float
+) -> HybridAutomaton:
+    """The HAF leader (Section 4-2, Fig. 4-9) as a hybrid automaton for :func:`hybrid.simulate`.
+
+    Parameters
+    ----------
+    seeking : SourceSeekingParameters
+        The extremum seeker (either sensor), field and limits; ``noise_std = 0``.
+    haf : HafParameters
+        ``kappa``, ``mu``, ``lam``, ``rho``, ``h``, ``evaluate_at``, ``ratio_costs``
+        and the ``phi`` filter (module docstring).
+    center : (float, float)
+        The obstacle's centre (perfect sensing).
+    radius : float
+        Its radius [m], > 0.
+
+    Returns
+    -------
+    HybridAutomaton
+        Modes ``"0"``, ``"1"``, ``"2"``; state ``(x, y, theta, eta, phi_f, q)``.
+        Start it with :func:`haf_leader_initial_state`. The jump set is bounded
+        (the perimeter): give :func:`hybrid.simulate` a ``max_step``.
+
+    Examples
+    --------
+    >>> from hybrid import simulate
+    >>> seeking = SourceSeekingParameters(sensor="oscillating", omega=20, h=1, c=80,
+    ...                                   alpha=1.8, R=0.1, b=0.0, V_c=0.1)
+    >>> haf = HafParameters(kappa=3.0, mu=1e4 + 0.5, lam=0.5)
+    >>> leader = haf_leader(seeking, haf, (3.0, 3.0), 0.5)
+    >>> x0 = haf_leader_initial_state(leader, seeking, [4.4, 4.4, -3 * np.pi / 4], (3.0, 3.0))
+    >>> arc = simulate(leader.system, x0, (0.0, 0.5), 100, max_step=0.05)
+    >>> leader.mode_sequence(arc)[:2]
+    ('0', '2')
+    """
+    c, radius = _check(seeking, center, radius)
+    tau = haf.phi_window / 2.0
+
+    def clearances(point, x):
+        axis = partition_axis(x[:2], c, x[4])
+        return [cut_clearance(point, c, radius, haf.h, axis, haf.kappa, q) for q in (1, 2)]
+
+    def flow_in(q):
+        def flow(x, t):
+            pose = x[:3]
+            J = measure(pose, t, seeking)
+            signal = J
+            if q:
+                point = sensor_position(pose, t, seeking) if haf.evaluate_at == "sensor" else x[:2]
+                z_q = max(float(clearances(point, x)[q - 1].z), Z_FLOOR)
+                signal = float(haf_signal(J, z_q, q, haf.rho))
+            xi = signal - x[3]
+            v, omega = saturate(*es_inputs(xi, t, seeking), seeking.limits)
+            rates = np.empty(5)
+            rates[:3] = unicycle_rates(pose, v, omega)
+            rates[3] = seeking.h * xi
+            rates[4] = np.angle(np.exp(1j * (heading_offset(pose, c) - x[4]))) / tau
+            return rates
+
+        return flow
+
+    def inputs(x, t):
+        one, two = clearances(x[:2], x)
+        c1, c2 = ratio_costs(measure(x[:3], t, seeking), one.z, two.z, haf)
+        offset = x[:2] - c
+        return ModeInputs(float(offset @ offset), one.z, two.z, one.signed, two.signed, c1, c2)
+
+    return haf_automaton([flow_in(q) for q in range(3)], inputs, haf, state_names=STATE_NAMES)
+
+
+def haf_leader_initial_state(
+    leader: HybridAutomaton, seeking: SourceSeekingParameters, pose, center
+) -> np.ndarray:
+    """Start of :func:`haf_leader` in mode 0: the filter at rest (``eta = J(r_s(0))``,
+    so ``xi(0) = 0``, as :func:`models.source_seeking.initial_filter_state`) and
+    ``phi_f = phi(0)``.
+
+    Parameters
+    ----------
+    leader : HybridAutomaton
+        From :func:`haf_leader`.
+    seeking : SourceSeekingParameters
+        The parameters given to it.
+    pose : array_like, shape (3,)
+        Initial ``(x, y, theta)``.
+    center : (float, float)
+        The obstacle's centre.
+
+    Returns
+    -------
+    ndarray, shape (6,)
+    """
+    pose = np.asarray(pose, dtype=float)
+    eta = measure(pose, 0.0, seeking)
+    phi = heading_offset(pose, np.asarray(center, dtype=float))
+    return leader.initial_state("0", [*pose, float(eta), float(phi)])
