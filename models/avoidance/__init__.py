@@ -18,7 +18,8 @@ obstacle is consumed as its world-frame centre ``(cx, cy)`` and radius ``r``
 * Point mass (Poveda et al. 2018): :func:`pointmass_apf`, :func:`pointmass_haf`,
   :func:`pointmass_line_m`.
 * The continuous HAF leader (unicycle + extremum seeking + Algorithm 1):
-  :func:`haf_leader`, :func:`haf_leader_initial_state`.
+  :func:`haf_leader`, :func:`haf_leader_initial_state`; at 40 Hz, with the
+  moving average of ``phi``, :func:`haf_zoh_leader`, :func:`haf_zoh_controller_state`.
 """
 
 from ._apf import ApfParameters as ApfParameters
@@ -54,6 +55,9 @@ from ._pointmass import line_m_axis as line_m_axis
 from ._pointmass import pointmass_apf as pointmass_apf
 from ._pointmass import pointmass_haf as pointmass_haf
 from ._pointmass import pointmass_line_m as pointmass_line_m
+from ._zoh_leader import haf_zoh_controller_state as haf_zoh_controller_state
+from ._zoh_leader import haf_zoh_leader as haf_zoh_leader
+from ._zoh_leader import phi_window_samples as phi_window_samples
 
 __all__ = [
     "MODE_NAMES",
@@ -74,6 +78,8 @@ __all__ = [
     "haf_leader",
     "haf_leader_initial_state",
     "haf_signal",
+    "haf_zoh_controller_state",
+    "haf_zoh_leader",
     "heading_offset",
     "line_m_axis",
     "log_barrier",
@@ -81,6 +87,7 @@ __all__ = [
     "mode_update",
     "partition_axis",
     "partition_lines",
+    "phi_window_samples",
     "pointmass_apf",
     "pointmass_haf",
     "pointmass_line_m",

@@ -1,18 +1,21 @@
-"""The continuous HAF leader: plain seeking outside kappa, the mode signal inside, the switches."""
+"""The HAF leader, continuous and at 40 Hz: plain seeking beyond kappa, the mode signal within."""
 
 import numpy as np
 import pytest
 
-from hybrid import simulate
+from hybrid import simulate, simulate_ensemble
 from models.avoidance import (
     HafParameters,
     cut_clearance,
     haf_leader,
     haf_leader_initial_state,
+    haf_zoh_controller_state,
+    haf_zoh_leader,
     log_barrier,
     partition_axis,
+    phi_window_samples,
 )
-from models.seeker import continuous_seeker
+from models.seeker import continuous_seeker, zoh_controller_state, zoh_seeker
 from models.source_seeking import (
     SourceSeekingParameters,
     initial_filter_state,
@@ -110,3 +113,67 @@ def test_the_leader_from_the_thesis_start_passes_the_obstacle():
     # past the obstacle: on the far side of the line through it normal to M
     assert (arc.x[-1, 0] + arc.x[-1, 1]) / np.sqrt(2) < 3 * np.sqrt(2)
     assert np.any(np.abs(arc.x[:, 0] - arc.x[:, 1]) > 1.0)  # off M
+
+
+# -- the 40 Hz leader --------------------------------------------------------------------
+def _zoh_run(poses, n_samples, haf=HAF, **kwargs):
+    leader = haf_zoh_leader(SEEKING, haf, CENTER, 0.5)
+    xc0 = haf_zoh_controller_state(poses, SEEKING, haf, CENTER)
+    modes = []
+    run = simulate_ensemble(
+        leader,
+        poses,
+        xc0,
+        n_samples=n_samples,
+        observe=lambda k, t, xp, xc, members: modes.append(xc[:, 2].copy()),
+        **kwargs,
+    )
+    return leader, run, np.array(modes)
+
+
+def test_zoh_leader_is_the_zoh_seeker_until_it_enters_the_perimeter():
+    poses = np.array([START, [7.0, 4.0, 2.8]])
+    n = 400  # 10 s: both still beyond kappa
+    _, run, modes = _zoh_run(poses, n)
+    assert np.all(modes == 0)
+    plain = simulate_ensemble(
+        zoh_seeker(SEEKING), poses, zoh_controller_state(poses, SEEKING), n_samples=n
+    )
+    np.testing.assert_array_equal(run.plant, plain.plant)  # same operations, same bits
+
+
+def test_zoh_leader_switches_at_the_first_sample_within_kappa():
+    _, run, modes = _zoh_run(START[None, :], 640)  # 16 s
+    first = np.flatnonzero(modes[:, 0] != 0)[0]  # the sample that switched (state after it)
+    # observe sees the controller state *before* sample k: the switch happened at k - 1
+    distance = np.hypot(run.plant[:, 0, 0] - 3.0, run.plant[:, 0, 1] - 3.0)
+    assert distance[first - 1] <= 3.0 < distance[first - 2]
+    assert modes[first, 0] in (1, 2)
+
+
+def test_zoh_leader_in_the_ensemble_equals_its_hybrid_form_under_simulate():
+    leader = haf_zoh_leader(SEEKING, HAF, CENTER, 0.5)
+    pose = np.array([4.4, 4.1, -2.4])  # within kappa from the start
+    xc0 = haf_zoh_controller_state(pose[None, :], SEEKING, HAF, CENTER)
+    n = 80
+    run = simulate_ensemble(leader, pose[None, :], xc0, n_samples=n)
+    z0 = leader.hybrid_initial_state(pose, xc0[0])
+    arc = simulate(leader.hybrid_system(), z0, (0.0, n * SEEKING.T - 1e-9), 10**6)
+    samples = leader.split(arc.x[arc.jump_indices])
+    # the sample instants are located to ~1e-13 s by the event solver
+    np.testing.assert_allclose(samples[0], run.plant[: len(samples[0]), 0], atol=1e-8)
+    np.testing.assert_array_equal(samples[1][-1, 2], run.controller_final[0, 2])
+
+
+def test_the_phi_window_keeps_its_length_in_seconds():
+    assert phi_window_samples(HAF, 1 / 40) == 1000
+    assert phi_window_samples(HAF, 1 / 100) == 2500  # the thesis's N at its 100 Hz
+
+
+@pytest.mark.slow
+def test_zoh_leader_from_the_thesis_start_avoids_the_obstacle_and_reaches_the_source():
+    _, run, modes = _zoh_run(START[None, :], 40 * 150, record_every=4)
+    clearance = np.hypot(run.plant[:, 0, 0] - 3.0, run.plant[:, 0, 1] - 3.0)
+    assert clearance.min() > 0.5 + 0.235 / 2
+    assert np.hypot(*run.plant_final[0, :2]) < 0.2
+    assert set(np.unique(modes)) >= {0.0} and np.any(modes > 0)

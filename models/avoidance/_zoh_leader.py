@@ -1,0 +1,194 @@
+"""The HAF leader at 40 Hz (Sections 3-2, 4-2-2): Algorithm 1 applied at the samples, batched.
+
+At each sample ``t_k = kT`` the controller measures ``J(k)`` at the sensor,
+appends the heading offset ``phi(k)`` to the moving average of
+``N_T = round(N T_phi / T)`` samples (the window of ``N`` samples at
+``phi_rate``, kept in seconds: 1000 samples at 40 Hz for the thesis's 2500 at
+100 Hz), updates ``q`` with :func:`~models.avoidance.mode_update` on the same
+:class:`~models.avoidance.ModeInputs` as the continuous automaton, feeds the
+mode signal ``J - B(d_q, J)`` to the discrete high-pass filter of Eq. 3-2.1
+and holds the saturated ``(v, Omega)`` of Eq. 3-1.4/3-1.8 until the next
+sample; the unicycle moves along its exact arc.
+
+Controller state ``(y_prev, s_prev, q, phi_1, ..., phi_N)``: the filter's last
+output and input (the mode signal), the mode and the window of unwrapped
+``phi`` (oldest first; each sample is unwrapped against the newest).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from hybrid import SampledDataSystem, stack_states
+
+from ..source_seeking import (
+    SourceSeekingParameters,
+    discrete_hpf_step,
+    es_inputs,
+    measure,
+    sensor_position,
+)
+from ..unicycle import saturate, unicycle_arc, unicycle_rates
+from ._geometry import cut_clearance, heading_offset, partition_axis
+from ._haf import HafParameters, ModeInputs, haf_signal, mode_update, ratio_costs
+from ._leader import Z_FLOOR, _check
+
+__all__ = ["haf_zoh_controller_state", "haf_zoh_leader", "phi_window_samples"]
+
+
+def phi_window_samples(haf: HafParameters, period: float) -> int:
+    """Samples of the ``phi`` moving average at the controller's ``period``:
+    ``round(phi_window / period)``, at least 1.
+
+    Parameters
+    ----------
+    haf : HafParameters
+        ``phi_samples`` at ``phi_rate``.
+    period : float
+        Controller period [s].
+
+    Returns
+    -------
+    int
+
+    Examples
+    --------
+    >>> phi_window_samples(HafParameters(kappa=3.0, mu=2.0, lam=0.5), 1 / 40)
+    1000
+    """
+    return max(1, round(haf.phi_window / period))
+
+
+def _wrap(angle):
+    return np.angle(np.exp(1j * angle))
+
+
+def _mode_quantities(pose, t, J, phi_f, c, radius, haf, point):
+    """``ModeInputs`` at the centre and ``(z_1, z_2)`` at the barrier's point, batched."""
+    axis = partition_axis(pose[..., :2], c, phi_f)
+    at_centre = [cut_clearance(pose[..., :2], c, radius, haf.h, axis, haf.kappa, q) for q in (1, 2)]
+    c1, c2 = ratio_costs(J, at_centre[0].z, at_centre[1].z, haf)
+    offset = pose[..., :2] - c
+    z = np.sum(offset * offset, axis=-1)
+    inputs = ModeInputs(
+        z, at_centre[0].z, at_centre[1].z, at_centre[0].signed, at_centre[1].signed, c1, c2
+    )
+    if point is None:
+        return inputs, (inputs.z1, inputs.z2)
+    at_point = [cut_clearance(point, c, radius, haf.h, axis, haf.kappa, q).z for q in (1, 2)]
+    return inputs, tuple(at_point)
+
+
+def haf_zoh_leader(
+    seeking: SourceSeekingParameters,
+    haf: HafParameters,
+    center,
+    radius: float,
+    *,
+    rng: np.random.Generator | None = None,
+) -> SampledDataSystem:
+    """The 40 Hz HAF leader as a :class:`~hybrid.SampledDataSystem` (module docstring).
+
+    Runs batched in :func:`hybrid.simulate_ensemble` and, one vehicle, in
+    :func:`hybrid.simulate` through ``hybrid_system()`` (its state then carries
+    the window of ``phi``: ``phi_window_samples`` components).
+
+    Parameters
+    ----------
+    seeking : SourceSeekingParameters
+        The extremum seeker, its period ``T``, field, limits and measurement
+        noise (the noise needs ``rng``).
+    haf : HafParameters
+        The HAF's parameters.
+    center : (float, float)
+        The obstacle's centre (perfect sensing).
+    radius : float
+        Its radius [m], > 0.
+    rng : numpy.random.Generator, optional
+        Source of the measurement noise.
+
+    Returns
+    -------
+    SampledDataSystem
+        Plant ``(x, y, theta)``, controller ``(y_prev, s_prev, q, phi_1..phi_N)``,
+        input ``(v, Omega)``. Start the controller with :func:`haf_zoh_controller_state`.
+
+    Examples
+    --------
+    >>> from hybrid import simulate_ensemble
+    >>> seeking = SourceSeekingParameters(sensor="oscillating", omega=20, h=1, c=80,
+    ...                                   alpha=1.8, R=0.1, b=0.0, V_c=0.1)
+    >>> haf = HafParameters(kappa=3.0, mu=1e4 + 0.5, lam=0.5)
+    >>> leader = haf_zoh_leader(seeking, haf, (3.0, 3.0), 0.5)
+    >>> poses = np.array([[6.0, 6.0, -3 * np.pi / 4], [4.4, 4.0, -2.4]])
+    >>> xc0 = haf_zoh_controller_state(poses, seeking, haf, (3.0, 3.0))
+    >>> run = simulate_ensemble(leader, poses, xc0, n_samples=40)
+    >>> run.controller_final[:, 2].tolist()   # q: far, and within kappa
+    [0.0, 1.0]
+    """
+    c, radius = _check(seeking, center, radius)
+    if seeking.noise_std > 0 and rng is None:
+        raise ValueError(
+            f"noise_std is {seeking.noise_std} > 0: pass rng=numpy.random.default_rng(seed)"
+        )
+    n_phi = phi_window_samples(haf, seeking.T)
+    names = ("y_prev", "s_prev", "q", *(f"phi_{i}" for i in range(1, n_phi + 1)))
+
+    def controller(xc, pose, t, k):
+        J = measure(pose, t, seeking, rng)
+        window = np.asarray(xc[..., 3:], dtype=float)
+        newest = window[..., -1]
+        phi = newest + _wrap(heading_offset(pose, c) - newest)
+        window = np.concatenate([window[..., 1:], phi[..., None]], axis=-1)
+        point = sensor_position(pose, t, seeking) if haf.evaluate_at == "sensor" else None
+        inputs, (z1, z2) = _mode_quantities(pose, t, J, window.mean(axis=-1), c, radius, haf, point)
+        q = mode_update(np.rint(xc[..., 2]).astype(int), inputs, haf)
+        z_q = np.maximum(np.where(q == 1, z1, z2), Z_FLOOR)
+        signal = haf_signal(J, z_q, q, haf.rho)
+        y = 0.0 * signal if k == 0 else discrete_hpf_step(xc[..., 0], signal, xc[..., 1], seeking)
+        v, omega = saturate(*es_inputs(y, t, seeking), seeking.limits)
+        memory = np.concatenate([stack_states((y, signal, q.astype(float))), window], axis=-1)
+        return memory, stack_states((v, omega))
+
+    return SampledDataSystem(
+        plant_flow=lambda pose, u, t: unicycle_rates(pose, u[..., 0], u[..., 1]),
+        plant_solution=lambda pose, u, t, dt: unicycle_arc(pose, u[..., 0], u[..., 1], dt),
+        controller=controller,
+        period=seeking.T,
+        n_plant=3,
+        n_controller=len(names),
+        n_input=2,
+        plant_names=("x", "y", "theta"),
+        controller_names=names,
+        input_names=("v", "Omega"),
+    )
+
+
+def haf_zoh_controller_state(poses, seeking: SourceSeekingParameters, haf: HafParameters, center):
+    """Initial controller state of :func:`haf_zoh_leader`: filter at rest, ``q = 0``, the
+    window of ``phi`` filled with ``phi(0)``.
+
+    The first sample (``k = 0``) sets ``y(0) = 0`` and ``s_prev`` to the first
+    mode signal, so ``y_prev`` and ``s_prev`` given here are placeholders.
+
+    Parameters
+    ----------
+    poses : array_like, shape (..., 3)
+        Initial ``(x, y, theta)`` of each vehicle.
+    seeking : SourceSeekingParameters
+        The parameters given to :func:`haf_zoh_leader`.
+    haf : HafParameters
+        Likewise.
+    center : (float, float)
+        The obstacle's centre.
+
+    Returns
+    -------
+    ndarray, shape (..., 3 + phi_window_samples(haf, seeking.T))
+    """
+    poses = np.asarray(poses, dtype=float)
+    phi = heading_offset(poses, np.asarray(center, dtype=float))
+    n_phi = phi_window_samples(haf, seeking.T)
+    zero = np.zeros(np.shape(phi))
+    window = np.repeat(np.asarray(phi)[..., None], n_phi, axis=-1)
+    return np.concatenate([stack_states((zero, zero, zero)), window], axis=-1)
