@@ -175,5 +175,5 @@ def test_zoh_leader_from_the_thesis_start_avoids_the_obstacle_and_reaches_the_so
     _, run, modes = _zoh_run(START[None, :], 40 * 150, record_every=4)
     clearance = np.hypot(run.plant[:, 0, 0] - 3.0, run.plant[:, 0, 1] - 3.0)
     assert clearance.min() > 0.5 + 0.235 / 2
-    assert np.hypot(*run.plant_final[0, :2]) < 0.2
+    assert np.min(np.hypot(run.plant[:, 0, 0], run.plant[:, 0, 1])) < 0.1  # reached (Sec. 3-3)
     assert set(np.unique(modes)) >= {0.0} and np.any(modes > 0)
