@@ -11,7 +11,8 @@ obstacle is consumed as its world-frame centre ``(cx, cy)`` and radius ``r``
   :func:`partition_axis`.
 * Potentials: :func:`log_barrier` (Eq. 4-2.2), :func:`printed_potential`
   (Eq. 4-1.1a as printed).
-* APF (Section 4-1, Fig. 4-11, Fig. B-4): :class:`ApfParameters`, :func:`apf_signal`.
+* APF (Section 4-1, Fig. 4-11, Fig. B-4): :class:`ApfParameters`, :func:`apf_signal`;
+  the APF leader :func:`apf_leader` (continuous) and :func:`apf_zoh_leader` (40 Hz).
 * HAF (Section 4-2): :class:`HafParameters`, :func:`haf_cost` (Eq. 4-2.1),
   :func:`haf_signal`, :func:`ratio_costs`, :func:`mode_update` (Algorithm 1),
   :func:`haf_automaton` (Algorithm 1 as a hybrid automaton).
@@ -26,6 +27,8 @@ from ._apf import ApfParameters as ApfParameters
 from ._apf import apf_clearance as apf_clearance
 from ._apf import apf_signal as apf_signal
 from ._apf import apf_signal_gradient as apf_signal_gradient
+from ._apf_leader import apf_leader as apf_leader
+from ._apf_leader import apf_zoh_leader as apf_zoh_leader
 from ._automaton import MODE_NAMES as MODE_NAMES
 from ._automaton import haf_automaton as haf_automaton
 from ._automaton import ratio_margin as ratio_margin
@@ -68,8 +71,10 @@ __all__ = [
     "ModeInputs",
     "PointMassScenario",
     "apf_clearance",
+    "apf_leader",
     "apf_signal",
     "apf_signal_gradient",
+    "apf_zoh_leader",
     "box_clearance",
     "circle_clearance",
     "cut_clearance",

@@ -134,6 +134,15 @@ def _potential(J, clearance: Clearance, params: ApfParameters):
     return -printed_potential(d, params.rho), slope, np.zeros(np.shape(d))
 
 
+def floored_apf_signal(J, point, center, radius, params: ApfParameters, axis, z_floor):
+    """:func:`apf_signal` with the squared distance floored at ``z_floor`` (closed loops:
+    finite where an ODE stage or a sample lands inside the safety region)."""
+    clearance = apf_clearance(point, center, radius, params, axis)
+    clearance = clearance._replace(z=np.maximum(clearance.z, z_floor))
+    cost, _, _ = _potential(J, clearance, params)
+    return J - cost
+
+
 def apf_signal(J, point, center, radius, params: ApfParameters, axis=None):
     """The signal fed to the maximising extremum seeker, Eq. 4-1.2.
 

@@ -40,16 +40,16 @@ Z_FLOOR = 1e-12
 STATE_NAMES = ("x", "y", "theta", "eta", "phi_f")
 
 
-def _check(seeking, center, radius):
+def check_leader(seeking, center, radius, *, continuous: bool):
+    """The seeker's type, no actuator lag (and no noise in continuous time); the obstacle."""
     if not isinstance(seeking, SourceSeekingParameters):
         raise TypeError(f"seeking must be a SourceSeekingParameters, got {type(seeking).__name__}")
-    if seeking.noise_std > 0:
+    if continuous and seeking.noise_std > 0:
         raise ValueError(
-            "the continuous leader is deterministic; noise_std must be 0, "
-            f"got {seeking.noise_std!r}"
+            f"a continuous leader is deterministic; noise_std must be 0, got {seeking.noise_std!r}"
         )
     if seeking.actuator_lag is not None:
-        raise ValueError("the HAF leader has no actuator lag; use actuator_lag=None")
+        raise ValueError("the avoidance leaders have no actuator lag; use actuator_lag=None")
     return np.array(check_point("center", center)), check_positive("radius", radius)
 
 
@@ -89,7 +89,7 @@ def haf_leader(
     >>> leader.mode_sequence(arc)[:2]
     ('0', '2')
     """
-    c, radius = _check(seeking, center, radius)
+    c, radius = check_leader(seeking, center, radius, continuous=True)
     tau = haf.phi_window / 2.0
 
     def clearances(point, x):

@@ -31,7 +31,7 @@ from ..source_seeking import (
 from ..unicycle import saturate, unicycle_arc, unicycle_rates
 from ._geometry import cut_clearance, heading_offset, partition_axis
 from ._haf import HafParameters, ModeInputs, haf_signal, mode_update, ratio_costs
-from ._leader import Z_FLOOR, _check
+from ._leader import Z_FLOOR, check_leader
 
 __all__ = ["haf_zoh_controller_state", "haf_zoh_leader", "phi_window_samples"]
 
@@ -126,7 +126,7 @@ def haf_zoh_leader(
     >>> run.controller_final[:, 2].tolist()   # q: far, and within kappa
     [0.0, 1.0]
     """
-    c, radius = _check(seeking, center, radius)
+    c, radius = check_leader(seeking, center, radius, continuous=False)
     if seeking.noise_std > 0 and rng is None:
         raise ValueError(
             f"noise_std is {seeking.noise_std} > 0: pass rng=numpy.random.default_rng(seed)"
