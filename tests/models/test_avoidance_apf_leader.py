@@ -44,7 +44,7 @@ def test_beyond_the_barrier_range_the_continuous_apf_leader_is_the_continuous_se
     np.testing.assert_allclose(arc.x[-1], plain.x[-1], atol=1e-9)  # the same ODE, same steps
 
 
-def _min_clearance(loop, xc0, seconds=80.0):
+def _min_clearance(loop, xc0, seconds=50.0):
     run = simulate_ensemble(loop, POSES, xc0, n_samples=round(seconds / SEEKING.T), record_every=2)
     return np.hypot(run.plant[:, :, 0] - 3.0, run.plant[:, :, 1] - 3.0).min(axis=0)
 

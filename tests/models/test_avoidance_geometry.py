@@ -67,8 +67,9 @@ def test_lines_are_symmetric_about_the_line_through_robot_obstacle_and_source(
 
 
 @settings(max_examples=60, deadline=None)
-@given(coordinate, coordinate, angle, angle, st.floats(0.0, 1.0))
+@given(coordinate, coordinate, angle, st.floats(-3.0, 3.0), st.floats(0.0, 1.0))
 def test_turning_the_robot_turns_the_lines_by_the_filtered_phi(cx, cy, bearing, turn, fraction):
+    # turns short of pi: phi = +-pi is one direction with two names
     center = np.array([cx, cy])
     robot = center + 2.5 * np.array([np.cos(bearing), np.sin(bearing)])
     facing = np.arctan2(*(center - robot)[::-1])
