@@ -131,3 +131,26 @@ def test_the_mode_signal_is_lower_near_the_cut_and_its_gradient_points_away(q, r
 
 def test_mode_zero_signal_is_the_measurement():
     assert haf_signal(-17.0, 0.0, 0, RHO) == -17.0  # no barrier, even at d = 0
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"rho": 0.0}, r"rho must be > 0, got 0\.0"),
+        ({"h": -0.5}, r"h must be >= 0, got -0\.5"),
+        ({"shape": "square"}, r"shape must be one of \('circle', 'diamond'\), got 'square'"),
+        ({"potential": "U"}, r"potential must be one of \('log-barrier', 'printed'\), got 'U'"),
+        ({"evaluate_at": "lidar"}, r"evaluate_at must be one of \('sensor', 'centre'\)"),
+    ],
+)
+def test_bad_apf_parameters_raise_clear_errors(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        ApfParameters(**kwargs)
+
+
+def test_the_diamond_is_the_virtual_box_with_its_corner_towards_the_point():
+    params = ApfParameters(shape="diamond")
+    p = np.array([5.0, 3.0])  # on the axis through the corner at 3 + sqrt 2
+    got = apf_signal(-17.0, p, CENTER, 0.5, params)
+    z = (2.0 - np.sqrt(2.0)) ** 2
+    assert float(got) == pytest.approx(-17.0 - float(log_barrier(z, -17.0, RHO)), rel=1e-12)
