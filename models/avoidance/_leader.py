@@ -92,9 +92,9 @@ def haf_leader(
     c, radius = check_leader(seeking, center, radius, continuous=True)
     tau = haf.phi_window / 2.0
 
-    def clearances(point, x):
+    def clearance(point, x, q):
         axis = partition_axis(x[:2], c, x[4])
-        return [cut_clearance(point, c, radius, haf.h, axis, haf.kappa, q) for q in (1, 2)]
+        return cut_clearance(point, c, radius, haf.h, axis, haf.kappa, q)
 
     def flow_in(q):
         def flow(x, t):
@@ -103,7 +103,7 @@ def haf_leader(
             signal = J
             if q:
                 point = sensor_position(pose, t, seeking) if haf.evaluate_at == "sensor" else x[:2]
-                z_q = max(float(clearances(point, x)[q - 1].z), Z_FLOOR)
+                z_q = max(float(clearance(point, x, q).z), Z_FLOOR)
                 signal = float(haf_signal(J, z_q, q, haf.rho))
             xi = signal - x[3]
             v, omega = saturate(*es_inputs(xi, t, seeking), seeking.limits)
@@ -116,7 +116,7 @@ def haf_leader(
         return flow
 
     def inputs(x, t):
-        one, two = clearances(x[:2], x)
+        one, two = clearance(x[:2], x, 1), clearance(x[:2], x, 2)
         c1, c2 = ratio_costs(measure(x[:3], t, seeking), one.z, two.z, haf)
         offset = x[:2] - c
         return ModeInputs(float(offset @ offset), one.z, two.z, one.signed, two.signed, c1, c2)

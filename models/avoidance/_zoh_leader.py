@@ -63,7 +63,7 @@ def _wrap(angle):
     return np.angle(np.exp(1j * angle))
 
 
-def _mode_quantities(pose, t, J, phi_f, c, radius, haf, point):
+def _mode_quantities(pose, J, phi_f, c, radius, haf, point):
     """``ModeInputs`` at the centre and ``(z_1, z_2)`` at the barrier's point, batched."""
     axis = partition_axis(pose[..., :2], c, phi_f)
     at_centre = [cut_clearance(pose[..., :2], c, radius, haf.h, axis, haf.kappa, q) for q in (1, 2)]
@@ -141,7 +141,7 @@ def haf_zoh_leader(
         phi = newest + _wrap(heading_offset(pose, c) - newest)
         window = np.concatenate([window[..., 1:], phi[..., None]], axis=-1)
         point = sensor_position(pose, t, seeking) if haf.evaluate_at == "sensor" else None
-        inputs, (z1, z2) = _mode_quantities(pose, t, J, window.mean(axis=-1), c, radius, haf, point)
+        inputs, (z1, z2) = _mode_quantities(pose, J, window.mean(axis=-1), c, radius, haf, point)
         q = mode_update(np.rint(xc[..., 2]).astype(int), inputs, haf)
         z_q = np.maximum(np.where(q == 1, z1, z2), Z_FLOOR)
         signal = haf_signal(J, z_q, q, haf.rho)
