@@ -8,7 +8,7 @@ obstacle is consumed as its world-frame centre ``(cx, cy)`` and radius ``r``
 * Geometry (Section 4-2-2): :func:`virtual_box`, :func:`partition_lines`,
   :func:`cut_clearance` (``d_q``), :func:`circle_clearance`,
   :func:`box_clearance`, :func:`heading_offset` (``phi``),
-  :func:`partition_axis`.
+  :func:`partition_axis`, :func:`robot_cut_clearance`.
 * Potentials: :func:`log_barrier` (Eq. 4-2.2), :func:`printed_potential`
   (Eq. 4-1.1a as printed).
 * APF (Section 4-1, Fig. 4-11, Fig. B-4): :class:`ApfParameters`, :func:`apf_signal`;
@@ -43,6 +43,7 @@ from ._geometry import cut_clearance as cut_clearance
 from ._geometry import heading_offset as heading_offset
 from ._geometry import partition_axis as partition_axis
 from ._geometry import partition_lines as partition_lines
+from ._geometry import robot_cut_clearance as robot_cut_clearance
 from ._geometry import virtual_box as virtual_box
 from ._haf import HafParameters as HafParameters
 from ._haf import ModeInputs as ModeInputs
@@ -100,5 +101,6 @@ __all__ = [
     "printed_potential_slope",
     "ratio_costs",
     "ratio_margin",
+    "robot_cut_clearance",
     "virtual_box",
 ]

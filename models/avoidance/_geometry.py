@@ -41,6 +41,7 @@ __all__ = [
     "heading_offset",
     "partition_axis",
     "partition_lines",
+    "robot_cut_clearance",
     "virtual_box",
 ]
 
@@ -188,7 +189,7 @@ def _ray_to_circle(kx, ky, dx, dy, cx, cy, kappa):
     return np.maximum(-along + np.sqrt(np.maximum(discriminant, 0.0)), 0.0)
 
 
-def partition_lines(center, radius, h, axis, kappa):
+def partition_lines(center, radius, h, axis, kappa, *, box_axis=None):
     """The partition lines of Section 4-2-2: from the near box corner ``K`` at
     ``+pi/4`` and ``-pi/4`` to the axis, to the detection perimeter ``kappa``.
 
@@ -204,6 +205,12 @@ def partition_lines(center, radius, h, axis, kappa):
         Axis direction [rad] (see :func:`partition_axis`).
     kappa : float
         Radius of the detection perimeter about the centre [m].
+    box_axis : array_like, shape (...), optional
+        Direction of the box's corner ``K`` [rad]; default ``axis`` (the rigid
+        figure). With the box's corner towards the robot and ``axis`` turned by
+        the filtered ``phi``, only the lines turn (about ``K``); the turn is
+        limited to ``(-pi/2, pi/2)`` from ``box_axis``, beyond which a cut would
+        not be convex.
 
     Returns
     -------
@@ -222,15 +229,35 @@ def partition_lines(center, radius, h, axis, kappa):
     (True, True)
     """
     cx, cy = _xy(center)
-    ux, uy, nx, ny = _frame(axis)
-    a = _SQRT2 * (np.asarray(radius, dtype=float) + h)
-    kx, ky = cx + a * ux, cy + a * uy
+    kx, ky, lines, _ = _construction(cx, cy, radius, h, axis, box_axis)
     ends = []
-    for side in (1.0, -1.0):
-        dx, dy = (ux + side * nx) / _SQRT2, (uy + side * ny) / _SQRT2
+    for dx, dy in lines:
         t = _ray_to_circle(kx, ky, dx, dy, cx, cy, kappa)
         ends.append(_stack(kx + t * dx, ky + t * dy))
     return _stack(kx, ky), ends[0], ends[1]
+
+
+#: Largest turn of the lines from the box's axis: a cut's aperture stays in (0, pi).
+_MAX_TURN = 0.5 * np.pi - 1e-9
+
+
+def _construction(cx, cy, radius, h, axis, box_axis):
+    """Corner ``K``, the directions of the +pi/4 and -pi/4 lines, and of the box
+    edges through ``K`` on the + and - sides."""
+    box_axis = axis if box_axis is None else box_axis
+    ux, uy, nx, ny = _frame(box_axis)
+    a = _SQRT2 * (np.asarray(radius, dtype=float) + h)
+    kx, ky = cx + a * ux, cy + a * uy
+    turn = np.clip(_wrap(np.asarray(axis, dtype=float) - box_axis), -_MAX_TURN, _MAX_TURN)
+    vx, vy, wx, wy = _frame(np.asarray(box_axis, dtype=float) + turn)
+    lines = [((vx + side * wx) / _SQRT2, (vy + side * wy) / _SQRT2) for side in (1.0, -1.0)]
+    edges = [((side * nx - ux) / _SQRT2, (side * ny - uy) / _SQRT2) for side in (1.0, -1.0)]
+    return kx, ky, lines, edges
+
+
+def _wrap(angle):
+    """``angle`` in ``(-pi, pi]``."""
+    return np.angle(np.exp(1j * angle))
 
 
 def box_clearance(p, center, radius, h, axis) -> Clearance:
@@ -284,22 +311,21 @@ def _segment(px, py, ax, ay, bx, by) -> Clearance:
     return Clearance(z, np.sqrt(z), _stack(nx, ny))
 
 
-def _wedge_clearance(px, py, cx, cy, ux, uy, nx, ny, a, kappa, side) -> Clearance:
-    """Clearance to ``W_q n disc(c, kappa)``, ``W_q`` the quarter-plane at ``K = c + a u``
-    between the directions ``rot(u, side pi/4)`` and ``rot(u, side 3pi/4)``."""
-    kx, ky = cx + a * ux, cy + a * uy
+def _wedge_clearance(px, py, cx, cy, kx, ky, line, edge, kappa, side, exists) -> Clearance:
+    """Clearance to ``W_q n disc(c, kappa)``: ``W_q`` the convex wedge at ``K`` from the
+    partition line (unit direction ``line``) to the box edge (``edge``), on ``side``."""
+    (fx, fy), (bx, by) = line, edge
     # inward unit normals of the two edges: W = {g_f >= 0, g_b >= 0}
-    fx, fy = (ux + side * nx) / _SQRT2, (uy + side * ny) / _SQRT2  # the partition line
-    bx, by = (side * nx - ux) / _SQRT2, (side * ny - uy) / _SQRT2  # the box edge, extended
+    n_fx, n_fy = -side * fy, side * fx  # the line turned by side pi/2
+    n_bx, n_by = side * by, -side * bx  # the edge turned by -side pi/2
 
     def inside_wedge(qx, qy):
         rx, ry = qx - kx, qy - ky
-        return _dot(rx, ry, bx, by), _dot(rx, ry, fx, fy)  # g_f (normal b), g_b (normal f)
+        return _dot(rx, ry, n_fx, n_fy), _dot(rx, ry, n_bx, n_by)
 
     g_f, g_b = inside_wedge(px, py)
     rho = np.hypot(px - cx, py - cy)
     g_disc = kappa - rho
-    exists = kappa >= a  # K inside the disc; else the cut is the box alone
     inside = (g_f >= 0) & (g_b >= 0) & (g_disc >= 0) & exists
     t_f = _ray_to_circle(kx, ky, fx, fy, cx, cy, kappa)
     t_b = _ray_to_circle(kx, ky, bx, by, cx, cy, kappa)
@@ -323,7 +349,7 @@ def _wedge_clearance(px, py, cx, cy, ux, uy, nx, ny, a, kappa, side) -> Clearanc
     return _pick(exists, result, missing)
 
 
-def cut_clearance(p, center, radius, h, axis, kappa, q) -> Clearance:
+def cut_clearance(p, center, radius, h, axis, kappa, q, *, box_axis=None) -> Clearance:
     """Clearance to ``R^2 \\ O_q``, the set mode ``q`` keeps out of (Eq. 4-2.1, Fig. 4-3).
 
     ``R^2 \\ O_q`` is the virtual box united with the quarter-plane ``W_q`` between
@@ -346,6 +372,10 @@ def cut_clearance(p, center, radius, h, axis, kappa, q) -> Clearance:
     q : {1, 2}
         The mode: 1 excludes the quarter-plane on the ``+`` (left) side of the
         axis, 2 the one on the ``-`` side.
+    box_axis : array_like, shape (...), optional
+        Direction of the box's corner; default ``axis`` (see :func:`partition_lines`).
+        When it differs, ``W_q`` is the wedge between the turned line and the
+        box edge, with an aperture of ``pi/2`` plus or minus the turn.
 
     Returns
     -------
@@ -368,11 +398,14 @@ def cut_clearance(p, center, radius, h, axis, kappa, q) -> Clearance:
         raise ValueError(f"q must be 1 or 2, got {q!r}")
     px, py = _xy(p)
     cx, cy = _xy(center)
-    ux, uy, nx, ny = _frame(axis)
-    a = _SQRT2 * (np.asarray(radius, dtype=float) + h)
+    kx, ky, lines, edges = _construction(cx, cy, radius, h, axis, box_axis)
+    exists = kappa >= np.hypot(kx - cx, ky - cy)  # K inside the disc; else the box alone
     side = 1.0 if q == 1 else -1.0
-    wedge = _wedge_clearance(px, py, cx, cy, ux, uy, nx, ny, a, kappa, side)
-    return _union(box_clearance(p, center, radius, h, axis), wedge)
+    wedge = _wedge_clearance(
+        px, py, cx, cy, kx, ky, lines[q - 1], edges[q - 1], kappa, side, exists
+    )
+    box = box_clearance(p, center, radius, h, axis if box_axis is None else box_axis)
+    return _union(box, wedge)
 
 
 def heading_offset(pose, center):
@@ -401,6 +434,39 @@ def heading_offset(pose, center):
     cx, cy = _xy(center)
     bearing = np.arctan2(cy - pose[..., 1], cx - pose[..., 0])
     return np.angle(np.exp(1j * (bearing - pose[..., 2])))
+
+
+def robot_cut_clearance(point, position, center, radius, h, kappa, phi_filtered, q, rotate):
+    """:func:`cut_clearance` of ``point`` for the figure a robot at ``position`` draws:
+    the lines along :func:`partition_axis`, the box's corner towards the robot
+    (``rotate="lines"``) or along the same axis (``"figure"``).
+
+    Parameters
+    ----------
+    point : array_like, shape (..., 2)
+        Where the clearance is evaluated (the sensor or the centre).
+    position : array_like, shape (..., 2)
+        The robot's centre.
+    center, radius, h, kappa, q
+        As for :func:`cut_clearance`.
+    phi_filtered : array_like, shape (...)
+        The low-passed heading offset [rad].
+    rotate : {"lines", "figure"}
+        What ``phi_filtered`` turns.
+
+    Returns
+    -------
+    Clearance
+
+    Examples
+    --------
+    >>> c = robot_cut_clearance([2.5, 0.0], [2.5, 0.0], [0.0, 0.0], 0.5, 0.5, 3.0, 0.0, 1, "lines")
+    >>> round(float(c.z), 12)   # ((2.5 - sqrt 2) / sqrt 2)^2
+    0.589466094067
+    """
+    axis = partition_axis(position, center, phi_filtered)
+    box_axis = partition_axis(position, center, 0.0) if rotate == "lines" else None
+    return cut_clearance(point, center, radius, h, axis, kappa, q, box_axis=box_axis)
 
 
 def partition_axis(position, center, phi_filtered):

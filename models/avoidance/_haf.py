@@ -34,6 +34,7 @@ __all__ = [
 ]
 
 RATIO_COSTS = ("positive", "printed")
+ROTATIONS = ("lines", "figure")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -68,6 +69,10 @@ class HafParameters:
         Rate [Hz] at which those samples are taken, > 0. Default 100 Hz, the
         rate of the ``/obstacles`` and ``/signal_strength`` topics the HAF node
         consumes (Section 4-3): a window of ``N / phi_rate = 25 s``.
+    rotate : {"lines", "figure"}
+        What the filtered ``phi`` turns (Fig. 4-8): the partition lines about the
+        box corner, the box keeping its corner towards the robot (default), or
+        the whole figure, box included, about the obstacle's centre.
 
     Examples
     --------
@@ -93,6 +98,7 @@ class HafParameters:
     ratio_costs: Literal["positive", "printed"] = "positive"
     phi_samples: int = 2500
     phi_rate: float = 100.0
+    rotate: Literal["lines", "figure"] = "lines"
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "kappa", check_positive("kappa", self.kappa))
@@ -108,6 +114,7 @@ class HafParameters:
         object.__setattr__(self, "h", check_nonnegative("h", self.h))
         check_choice("evaluate_at", self.evaluate_at, EVALUATION_POINTS)
         check_choice("ratio_costs", self.ratio_costs, RATIO_COSTS)
+        check_choice("rotate", self.rotate, ROTATIONS)
         if not (isinstance(self.phi_samples, (int, np.integer)) and self.phi_samples >= 1):
             raise ValueError(f"phi_samples must be an integer >= 1, got {self.phi_samples!r}")
         object.__setattr__(self, "phi_rate", check_positive("phi_rate", self.phi_rate))

@@ -30,7 +30,7 @@ from .._validation import check_point, check_positive
 from ..source_seeking import SourceSeekingParameters, es_inputs, measure, sensor_position
 from ..unicycle import saturate, unicycle_rates
 from ._automaton import haf_automaton
-from ._geometry import cut_clearance, heading_offset, partition_axis
+from ._geometry import heading_offset, robot_cut_clearance
 from ._haf import HafParameters, ModeInputs, haf_signal, ratio_costs
 
 __all__ = ["Z_FLOOR", "haf_leader", "haf_leader_initial_state"]
@@ -93,8 +93,7 @@ def haf_leader(
     tau = haf.phi_window / 2.0
 
     def clearance(point, x, q):
-        axis = partition_axis(x[:2], c, x[4])
-        return cut_clearance(point, c, radius, haf.h, axis, haf.kappa, q)
+        return robot_cut_clearance(point, x[:2], c, radius, haf.h, haf.kappa, x[4], q, haf.rotate)
 
     def flow_in(q):
         def flow(x, t):

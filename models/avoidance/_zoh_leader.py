@@ -29,7 +29,7 @@ from ..source_seeking import (
     sensor_position,
 )
 from ..unicycle import saturate, unicycle_arc, unicycle_rates
-from ._geometry import cut_clearance, heading_offset, partition_axis
+from ._geometry import heading_offset, robot_cut_clearance
 from ._haf import HafParameters, ModeInputs, haf_signal, mode_update, ratio_costs
 from ._leader import Z_FLOOR, check_leader
 
@@ -65,8 +65,13 @@ def _wrap(angle):
 
 def _mode_quantities(pose, J, phi_f, c, radius, haf, point):
     """``ModeInputs`` at the centre and ``(z_1, z_2)`` at the barrier's point, batched."""
-    axis = partition_axis(pose[..., :2], c, phi_f)
-    at_centre = [cut_clearance(pose[..., :2], c, radius, haf.h, axis, haf.kappa, q) for q in (1, 2)]
+
+    def clearance(at, q):
+        return robot_cut_clearance(
+            at, pose[..., :2], c, radius, haf.h, haf.kappa, phi_f, q, haf.rotate
+        )
+
+    at_centre = [clearance(pose[..., :2], q) for q in (1, 2)]
     c1, c2 = ratio_costs(J, at_centre[0].z, at_centre[1].z, haf)
     offset = pose[..., :2] - c
     z = np.sum(offset * offset, axis=-1)
@@ -75,7 +80,7 @@ def _mode_quantities(pose, J, phi_f, c, radius, haf, point):
     )
     if point is None:
         return inputs, (inputs.z1, inputs.z2)
-    at_point = [cut_clearance(point, c, radius, haf.h, axis, haf.kappa, q).z for q in (1, 2)]
+    at_point = [clearance(point, q).z for q in (1, 2)]
     return inputs, tuple(at_point)
 
 

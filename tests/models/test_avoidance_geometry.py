@@ -84,6 +84,26 @@ def test_turning_the_robot_turns_the_lines_by_the_filtered_phi(cx, cy, bearing, 
         np.testing.assert_allclose(_rotate(a, center, -phi_filtered), b, atol=1e-12)
 
 
+@settings(max_examples=60, deadline=None)
+@given(coordinate, coordinate, angle, st.floats(-1.5, 1.5))
+def test_with_the_box_facing_the_robot_only_the_lines_turn_about_its_corner(cx, cy, bearing, phi):
+    center = np.array([cx, cy])
+    robot = center + 2.5 * np.array([np.cos(bearing), np.sin(bearing)])
+    facing = partition_axis(robot, center, 0.0)
+    K0, *ideal = partition_lines(center, 0.5, H, facing, KAPPA)
+    K, *turned = partition_lines(
+        center, 0.5, H, partition_axis(robot, center, phi), KAPPA, box_axis=facing
+    )
+    np.testing.assert_allclose(K, K0, atol=1e-12)  # the box still has its corner at the robot
+    for a, b in zip(ideal, turned):
+        want = _rotate(a, K, -phi) - K
+        got = b - K
+        np.testing.assert_allclose(
+            got / np.linalg.norm(got), want / np.linalg.norm(want), atol=1e-9
+        )
+        assert np.hypot(*(b - center)) == pytest.approx(KAPPA, abs=1e-12)
+
+
 def test_a_robot_facing_away_by_phi_gets_the_axis_opposite_its_heading():
     center, robot = np.array([3.0, 3.0]), np.array([5.0, 4.0])
     pose = np.array([*robot, 0.3])
@@ -102,18 +122,23 @@ def test_kappa_inside_the_box_corner_leaves_no_lines_and_the_box_as_cut():
 
 
 # an independent description of R^2 \ O_q: membership and densely sampled boundary
-def _in_cut(p, q, radius=0.5, kappa=KAPPA):
-    """Axis along +x, centre at the origin, in plain coordinates."""
+def _in_cut(p, q, turn=0.0, radius=0.5, kappa=KAPPA):
+    """Box corner along +x, centre at the origin, lines turned by `turn` about the corner."""
     half = radius + H
     a = np.sqrt(2.0) * half
     l1, l2 = (p[..., 0] + p[..., 1]) / np.sqrt(2), (p[..., 1] - p[..., 0]) / np.sqrt(2)
     in_box = (np.abs(l1) <= half) & (np.abs(l2) <= half)
-    s, w = p[..., 0] - a, p[..., 1] * (1 if q == 1 else -1)
-    in_wedge = (w >= np.abs(s)) & (np.hypot(p[..., 0], p[..., 1]) <= kappa)
+    angle = np.arctan2(p[..., 1], p[..., 0] - a)  # seen from the corner
+    tol = 1e-12
+    if q == 1:  # from the turned +pi/4 line counter-clockwise to the box edge at 3pi/4
+        in_wedge = (angle >= turn + np.pi / 4 - tol) & (angle <= 3 * np.pi / 4 + tol)
+    else:
+        in_wedge = (angle >= -3 * np.pi / 4 - tol) & (angle <= turn - np.pi / 4 + tol)
+    in_wedge &= np.hypot(p[..., 0], p[..., 1]) <= kappa + tol
     return in_box | in_wedge
 
 
-def _boundary_samples(q, radius=0.5, kappa=KAPPA, n=40001):
+def _boundary_samples(q, turn=0.0, radius=0.5, kappa=KAPPA, n=40001):
     """Points on the boundaries of the box and of the wedge-in-disc of mode q."""
     half = radius + H
     corners = np.sqrt(2.0) * half * np.array([[1, 0], [0, 1], [-1, 0], [0, -1], [1, 0]])
@@ -121,22 +146,24 @@ def _boundary_samples(q, radius=0.5, kappa=KAPPA, n=40001):
     pieces = [a + t * (b - a) for a, b in itertools.pairwise(corners)]
     k = corners[0]
     sign = 1 if q == 1 else -1
-    for direction in ([1, sign], [-1, sign]):
-        d = np.array(direction) / np.sqrt(2)
-        pieces.append(k + t * 4.0 * d)
+    for angle in (turn + sign * np.pi / 4, sign * 3 * np.pi / 4):
+        pieces.append(k + t * 4.0 * np.array([np.cos(angle), np.sin(angle)]))
     phi = np.linspace(-np.pi, np.pi, 8 * n)
     pieces.append(kappa * np.column_stack([np.cos(phi), np.sin(phi)]))
     points = np.concatenate(pieces)
     # keep the boundary of the union: points of either piece not inside the other's interior
-    return points[_in_cut(points, q) & (np.hypot(points[:, 0], points[:, 1]) <= kappa + 1e-12)]
+    return points[
+        _in_cut(points, q, turn) & (np.hypot(points[:, 0], points[:, 1]) <= kappa + 1e-12)
+    ]
 
 
 @pytest.mark.parametrize("q", [1, 2])
-def test_cut_clearance_matches_a_sampled_boundary_and_membership(q, rng):
-    boundary = _boundary_samples(q)
+@pytest.mark.parametrize("turn", [0.0, 0.6, -1.1], ids=["rigid", "turned+", "turned-"])
+def test_cut_clearance_matches_a_sampled_boundary_and_membership(q, turn, rng):
+    boundary = _boundary_samples(q, turn)
     points = rng.uniform(-3.2, 3.2, size=(400, 2))
-    got = cut_clearance(points, [0.0, 0.0], 0.5, H, 0.0, KAPPA, q)
-    inside = _in_cut(points, q)
+    got = cut_clearance(points, [0.0, 0.0], 0.5, H, turn, KAPPA, q, box_axis=0.0)
+    inside = _in_cut(points, q, turn)
     np.testing.assert_array_equal(got.signed <= 0, inside)
     assert np.all(got.z[inside] == 0.0)
     outside = points[~inside]
@@ -148,7 +175,7 @@ def test_cut_clearance_matches_a_sampled_boundary_and_membership(q, rng):
     np.testing.assert_allclose(
         np.linalg.norm(got.nearest - points, axis=-1) ** 2, got.z, rtol=1e-9, atol=1e-12
     )
-    assert np.all(_in_cut(got.nearest * (1 - 1e-9), q) | _in_cut(got.nearest, q))
+    assert np.all(_in_cut(got.nearest, q, turn))
 
 
 @pytest.mark.parametrize(

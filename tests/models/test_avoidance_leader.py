@@ -6,14 +6,13 @@ import pytest
 from hybrid import simulate, simulate_ensemble
 from models.avoidance import (
     HafParameters,
-    cut_clearance,
     haf_leader,
     haf_leader_initial_state,
     haf_zoh_controller_state,
     haf_zoh_leader,
     log_barrier,
-    partition_axis,
     phi_window_samples,
+    robot_cut_clearance,
 )
 from models.seeker import continuous_seeker, zoh_controller_state, zoh_seeker
 from models.source_seeking import (
@@ -59,10 +58,9 @@ def test_in_mode_q_the_filter_is_fed_j_minus_the_barrier(evaluate_at):
     t = 0.37
     pose = x[:3]
     point = sensor_position(pose, t, SEEKING) if evaluate_at == "sensor" else x[:2]
-    axis = partition_axis(x[:2], CENTER, x[4])
     J = measure(pose, t, SEEKING)
     for q in (1, 2):
-        z = cut_clearance(point, CENTER, 0.5, 0.5, axis, 3.0, q).z
+        z = robot_cut_clearance(point, x[:2], CENTER, 0.5, 0.5, 3.0, x[4], q, "lines").z
         assert 0 < z < haf.rho  # the barrier is active here
         eta_rate = leader.system.f(np.array([*x, q]), t, 0)[3]
         assert eta_rate == pytest.approx(SEEKING.h * (J - log_barrier(z, J, haf.rho) - x[3]))
