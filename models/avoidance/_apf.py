@@ -24,19 +24,12 @@ from ._barrier import (
     printed_potential_slope,
 )
 from ._geometry import Clearance, box_clearance, circle_clearance
+from ._options import EVALUATION_POINTS, check_choice
 
 __all__ = ["ApfParameters", "apf_clearance", "apf_signal", "apf_signal_gradient"]
 
 SHAPES = ("circle", "diamond")
 POTENTIALS = ("log-barrier", "printed")
-EVALUATION_POINTS = ("sensor", "centre")
-
-
-def check_choice(name: str, value, allowed: tuple[str, ...]) -> str:
-    """Return ``value`` if it is one of ``allowed``; raise naming the parameter otherwise."""
-    if value not in allowed:
-        raise ValueError(f"{name} must be one of {allowed}, got {value!r}")
-    return value
 
 
 @dataclass(frozen=True, kw_only=True)

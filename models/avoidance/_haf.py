@@ -21,8 +21,8 @@ from typing import Literal, NamedTuple
 import numpy as np
 
 from .._validation import check_nonnegative, check_positive, check_real
-from ._apf import EVALUATION_POINTS, check_choice
 from ._barrier import log_barrier
+from ._options import EVALUATION_POINTS, check_choice
 
 __all__ = [
     "HafParameters",
@@ -35,6 +35,7 @@ __all__ = [
 
 RATIO_COSTS = ("positive", "printed")
 ROTATIONS = ("lines", "figure")
+PHI_FILTERS = ("moving-average", "first-order")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -69,6 +70,12 @@ class HafParameters:
         Rate [Hz] at which those samples are taken, > 0. Default 100 Hz, the
         rate of the ``/obstacles`` and ``/signal_strength`` topics the HAF node
         consumes (Section 4-3): a window of ``N / phi_rate = 25 s``.
+    phi_filter : {"moving-average", "first-order"}
+        The low-pass of ``phi`` in the 40 Hz leader: the thesis's moving average
+        over the window (default; ``N`` states), or the first-order low-pass
+        with the same delay at low frequency, time constant ``phi_window / 2``
+        (one state, for large batches). The continuous leader always uses the
+        first-order form (a moving average is no ODE).
     rotate : {"lines", "figure"}
         What the filtered ``phi`` turns (Fig. 4-8): the partition lines about the
         box corner, the box keeping its corner towards the robot (default), or
@@ -98,6 +105,7 @@ class HafParameters:
     ratio_costs: Literal["positive", "printed"] = "positive"
     phi_samples: int = 2500
     phi_rate: float = 100.0
+    phi_filter: Literal["moving-average", "first-order"] = "moving-average"
     rotate: Literal["lines", "figure"] = "lines"
 
     def __post_init__(self) -> None:
@@ -115,6 +123,7 @@ class HafParameters:
         check_choice("evaluate_at", self.evaluate_at, EVALUATION_POINTS)
         check_choice("ratio_costs", self.ratio_costs, RATIO_COSTS)
         check_choice("rotate", self.rotate, ROTATIONS)
+        check_choice("phi_filter", self.phi_filter, PHI_FILTERS)
         if not (isinstance(self.phi_samples, (int, np.integer)) and self.phi_samples >= 1):
             raise ValueError(f"phi_samples must be an integer >= 1, got {self.phi_samples!r}")
         object.__setattr__(self, "phi_rate", check_positive("phi_rate", self.phi_rate))

@@ -12,7 +12,9 @@ sample; the unicycle moves along its exact arc.
 
 Controller state ``(y_prev, s_prev, q, phi_1, ..., phi_N)``: the filter's last
 output and input (the mode signal), the mode and the window of unwrapped
-``phi`` (oldest first; each sample is unwrapped against the newest).
+``phi`` (oldest first; each sample is unwrapped against the newest). With
+``phi_filter="first-order"`` the window is one state, ``phi_f``, updated by
+the exact step of ``phi_f' = (phi - phi_f) / tau`` over a period.
 """
 
 from __future__ import annotations
@@ -38,7 +40,8 @@ __all__ = ["haf_zoh_controller_state", "haf_zoh_leader", "phi_window_samples"]
 
 def phi_window_samples(haf: HafParameters, period: float) -> int:
     """Samples of the ``phi`` moving average at the controller's ``period``:
-    ``round(phi_window / period)``, at least 1.
+    ``round(phi_window / period)``, at least 1 (the states of the ``phi``
+    filter; 1 with ``phi_filter="first-order"``).
 
     Parameters
     ----------
@@ -56,6 +59,8 @@ def phi_window_samples(haf: HafParameters, period: float) -> int:
     >>> phi_window_samples(HafParameters(kappa=3.0, mu=2.0, lam=0.5), 1 / 40)
     1000
     """
+    if haf.phi_filter == "first-order":
+        return 1
     return max(1, round(haf.phi_window / period))
 
 
@@ -138,15 +143,23 @@ def haf_zoh_leader(
         )
     n_phi = phi_window_samples(haf, seeking.T)
     names = ("y_prev", "s_prev", "q", *(f"phi_{i}" for i in range(1, n_phi + 1)))
+    if haf.phi_filter == "first-order":
+        names = ("y_prev", "s_prev", "q", "phi_f")
+    gain = -np.expm1(-seeking.T / (haf.phi_window / 2.0))  # exact step of the first-order filter
 
     def controller(xc, pose, t, k):
         J = measure(pose, t, seeking, rng)
         window = np.asarray(xc[..., 3:], dtype=float)
         newest = window[..., -1]
-        phi = newest + _wrap(heading_offset(pose, c) - newest)
-        window = np.concatenate([window[..., 1:], phi[..., None]], axis=-1)
+        step = _wrap(heading_offset(pose, c) - newest)  # phi, unwrapped against the newest
+        if haf.phi_filter == "first-order":
+            window = (newest + gain * step)[..., None]
+            phi_f = window[..., 0]
+        else:
+            window = np.concatenate([window[..., 1:], (newest + step)[..., None]], axis=-1)
+            phi_f = window.mean(axis=-1)
         point = sensor_position(pose, t, seeking) if haf.evaluate_at == "sensor" else None
-        inputs, (z1, z2) = _mode_quantities(pose, J, window.mean(axis=-1), c, radius, haf, point)
+        inputs, (z1, z2) = _mode_quantities(pose, J, phi_f, c, radius, haf, point)
         q = mode_update(np.rint(xc[..., 2]).astype(int), inputs, haf)
         z_q = np.maximum(np.where(q == 1, z1, z2), Z_FLOOR)
         signal = haf_signal(J, z_q, q, haf.rho)

@@ -1,5 +1,7 @@
 """The HAF leader, continuous and at 40 Hz: plain seeking beyond kappa, the mode signal within."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -175,3 +177,18 @@ def test_zoh_leader_from_the_thesis_start_avoids_the_obstacle_and_reaches_the_so
     assert clearance.min() > 0.5 + 0.235 / 2
     assert np.min(np.hypot(run.plant[:, 0, 0], run.plant[:, 0, 1])) < 0.1  # reached (Sec. 3-3)
     assert set(np.unique(modes)) >= {0.0} and np.any(modes > 0)
+
+
+def test_the_first_order_phi_filter_is_one_state_with_the_moving_average_delay():
+    haf = HafParameters(kappa=3.0, mu=1e4 + 0.5, lam=0.5, phi_filter="first-order")
+    assert phi_window_samples(haf, SEEKING.T) == 1
+    # a robot parked with the obstacle at phi = 0.2: phi_f relaxes as 1 - e^{-t/12.5}
+    pose = np.array([[5.0, 3.0, np.pi - 0.2]])
+    leader = haf_zoh_leader(dataclasses.replace(SEEKING, V_c=0.0, c=0.0), haf, CENTER, 0.5)
+    xc0 = haf_zoh_controller_state(pose, SEEKING, haf, CENTER)
+    xc0[:, 3] = 0.0  # start the filter at 0
+    run = simulate_ensemble(leader, pose, xc0, n_samples=400)  # 10 s
+    # the controller ran at k = 0..399: 400 steps of the exact discretisation
+    assert run.controller_final[0, 3] == pytest.approx(
+        0.2 * (1 - np.exp(-400 / 40 / 12.5)), rel=1e-9
+    )
