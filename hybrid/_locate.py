@@ -243,12 +243,14 @@ def first_stop(
             found = _earliest_for(watch, step, t0, x0, c0, h, x1, holds, c1, tol)
         else:
             end_components.append(None)  # the flow stops in this step: no next step
-            probe = max(0.0, best.b - 2.0 * tol)
-            x_probe = interpolant(probe)
-            holds, _, c_probe = watch.test(x_probe, t0 + probe)
-            if c_probe is None and watch.components is not None and c0 is not None:
-                c_probe = watch.components(x_probe, t0 + probe)
-            found = _earliest_for(watch, step, t0, x0, c0, probe, x_probe, holds, c_probe, tol)
+            # a later watch comes first only if it holds before the earlier one's
+            # bracket, whose left end (within tol of its stop) is known already
+            holds, _, c_a = watch.test(best.xa, t0 + best.a)
+            if c_a is None and watch.components is not None and c0 is not None:
+                c_a = watch.components(best.xa, t0 + best.a)
+            found = _earliest_for(watch, step, t0, x0, c0, best.a, best.xa, holds, c_a, tol)
+            if found is not None and found[2] > best.b - 2.0 * tol:
+                found = None  # simultaneous within the tolerance: the earlier watch wins
         if found is not None:
             best = Stop(index, *found)
     return best, end_components

@@ -245,12 +245,6 @@ class _Run:
         records once it knows which of a located bracket's ends the solution goes on
         from; a TerminationCause in ``why`` ends the whole solution.
         """
-        # a NaN or inf rate makes the solver reject steps until it fails; R8 reports
-        # that as the cause instead of one floating-point warning per rejected step
-        with np.errstate(invalid="ignore", over="ignore"):
-            return self._flow(t, j, x, t_end, flow_only, bar)
-
-    def _flow(self, t, j, x, t_end, flow_only, bar) -> _FlowEnd:
         stepper = self.stepper(t, j, x, t_end)
         pairs = self.watches(t, j, x, flow_only)
         reasons, watches = [why for why, _ in pairs], [w for _, w in pairs]
@@ -304,7 +298,10 @@ class _Run:
     # -- the solution ------------------------------------------------------------
     def run(self, x0, t0, t_end, j0, j_end) -> HybridArc:
         try:
-            return self._run(x0, t0, t_end, j0, j_end)
+            # a NaN or inf rate makes the solver reject steps until it fails; R8 reports
+            # that as the cause instead of one floating-point warning per rejected step
+            with np.errstate(invalid="ignore", over="ignore"):
+                return self._run(x0, t0, t_end, j0, j_end)
         except SetValueError as error:
             sets = (("flow_set", self.C), ("jump_set", self.D))
             roles = [role for role, s in sets if s.holds(error.owner)]
