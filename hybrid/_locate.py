@@ -45,45 +45,24 @@ Test = Callable[[np.ndarray, float], tuple[bool, float | None, np.ndarray | None
 
 
 class Watch:
-    """A stop condition along a flow.
+    """A stop condition along a flow: the solver's view of "entering D" or "leaving C".
 
-    Give ``value(x, t)``, continuous, positive on the stop side and negative on
-    the other (the stop side is ``value >= 0``, or ``value > 0`` when ``strict``),
-    which guides the secant steps; or, for a set without one, ``stop(x, t)``
-    (then :func:`locate` bisects). ``components(x, t)`` (when given) returns the
-    1-D array of the set's inequality components, whose sign changes are
-    located one by one; ``value_of(c, x)`` (when given) is ``value`` computed from
-    those components, so a point costs one evaluation of the set instead of two.
+    Subclasses give :meth:`test` and :meth:`components`.
     """
 
-    __slots__ = ("components", "stop", "strict", "value", "value_of")
-
-    def __init__(
-        self,
-        *,
-        value: Callable[[np.ndarray, float], float] | None = None,
-        stop: Callable[[np.ndarray, float], bool] | None = None,
-        components: Callable[[np.ndarray, float], np.ndarray | None] | None = None,
-        value_of: Callable[[np.ndarray, np.ndarray], float] | None = None,
-        strict: bool = False,
-    ) -> None:
-        if (value is None) == (stop is None):
-            raise ValueError("a Watch takes exactly one of `value` and `stop`")
-        self.value, self.stop, self.components = value, stop, components
-        self.value_of, self.strict = value_of, strict
+    __slots__ = ()
 
     def test(self, x: np.ndarray, t: float) -> tuple[bool, float | None, np.ndarray | None]:
-        """Whether ``x`` is on the stop side, the signed value, and the components
-        when they came with it."""
-        if self.value is None:
-            return self.stop(x, t), None, None
-        c = None
-        if self.value_of is not None:
-            c = self.components(x, t)
-            v = self.value_of(c, x)
-        else:
-            v = self.value(x, t)
-        return (v > 0.0 if self.strict else v >= 0.0), v, c
+        """Whether ``x`` (at time ``t``) is on the stop side; a continuous signed value,
+        positive on the stop side and negative on the other, which guides the secant
+        steps (``None`` for a set without one: :func:`locate` then bisects); and the
+        set's components when they came with it (else ``None``)."""
+        raise NotImplementedError
+
+    def components(self, x: np.ndarray, t: float) -> np.ndarray | None:
+        """The 1-D array of the set's inequality components at ``x``, whose sign
+        changes are located one by one (``None`` for a set without them)."""
+        raise NotImplementedError
 
 
 class Stop:
@@ -105,9 +84,12 @@ def locate(
     tol: float,
     xa: np.ndarray | None = None,
     xb: np.ndarray | None = None,
+    fa: float | None = None,
+    fb: float | None = None,
 ) -> tuple[float, np.ndarray, float, np.ndarray]:
     """Shrink ``[a, b]`` (offsets from ``t0``; ``a`` off the stop side, ``b`` on it)
-    to width ``tol``; return ``(a, x(a), b, x(b))``.
+    to width ``tol``; return ``(a, x(a), b, x(b))``. States and test values at the ends
+    that are known already may be passed (``xa``, ``xb``, ``fa``, ``fb``).
 
     Uses the Illinois variant of regula falsi on the test's signed value where
     there is one, each point kept a few ulps inside the bracket, and a bisection
@@ -116,7 +98,8 @@ def locate(
     """
     xa = interpolant(a) if xa is None else xa
     xb = interpolant(b) if xb is None else xb
-    fa, fb = test(xa, t0 + a)[1], test(xb, t0 + b)[1]
+    fa = test(xa, t0 + a)[1] if fa is None else fa
+    fb = test(xb, t0 + b)[1] if fb is None else fb
     tol = max(tol, 4.0 * _EPS * max(abs(a), abs(b)))
     nudge = min(0.5 * tol, 2.0 * _EPS * max(abs(a), abs(b)))
     side = 0  # which end was kept by the last step (Illinois halving)
@@ -173,29 +156,32 @@ class _Step:
         return self.states[i]
 
 
-def _earliest_for(watch, step, t0, x0, c0, span, x_span, found_end, c_span, tol):
-    """The earliest stop of ``watch`` on ``[0, span]``, ``found_end`` its test at ``span``."""
-    previous, x_previous, c_previous = 0.0, x0, c0
+def _earliest_for(watch, step, t0, x0, c0, span, x_span, at_span, c_span, tol):
+    """The earliest stop of ``watch`` on ``[0, span]``; ``at_span`` is its test
+    ``(holds, value)`` at ``span``."""
+    previous, x_previous, c_previous, v_previous = 0.0, x0, c0, None
     found = None
     for i, s in enumerate(step.offsets):
         if s >= span:
             break
         xs = step.state(i)
-        holds, _, cs = watch.test(xs, t0 + s)
+        holds, v, cs = watch.test(xs, t0 + s)
         if holds:
-            found = (s, xs)
+            found = (s, xs, v)
             break
-        previous, x_previous, c_previous = s, xs, cs
-    if found is None and found_end:
-        found = (span, x_span)
+        previous, x_previous, c_previous, v_previous = s, xs, cs, v
+    if found is None and at_span[0]:
+        found = (span, x_span, at_span[1])
     best = None
     if found is not None:
-        s, xs = found
-        best = locate(watch.test, step.interpolant, t0, previous, s, tol, x_previous, xs)
+        s, xs, v = found
+        best = locate(
+            watch.test, step.interpolant, t0, previous, s, tol, x_previous, xs, v_previous, v
+        )
         if previous == 0.0:
             return best  # nothing comes before the first check bracket's stop
         upper, x_upper = previous, x_previous
-        if c_previous is None and watch.components is not None:
+        if c_previous is None:
             c_previous = watch.components(x_previous, t0 + previous)
         c_upper = c_previous
     else:
@@ -236,19 +222,19 @@ def first_stop(
     for index, watch in enumerate(watches):
         c0 = start_components[index]
         if best is None:
-            holds, _, c1 = watch.test(x1, t0 + h)
-            if c1 is None and watch.components is not None:
+            holds, v, c1 = watch.test(x1, t0 + h)
+            if c1 is None:
                 c1 = watch.components(x1, t0 + h)
             end_components.append(c1)
-            found = _earliest_for(watch, step, t0, x0, c0, h, x1, holds, c1, tol)
+            found = _earliest_for(watch, step, t0, x0, c0, h, x1, (holds, v), c1, tol)
         else:
             end_components.append(None)  # the flow stops in this step: no next step
             # a later watch comes first only if it holds before the earlier one's
             # bracket, whose left end (within tol of its stop) is known already
-            holds, _, c_a = watch.test(best.xa, t0 + best.a)
-            if c_a is None and watch.components is not None and c0 is not None:
+            holds, v, c_a = watch.test(best.xa, t0 + best.a)
+            if c_a is None and c0 is not None:
                 c_a = watch.components(best.xa, t0 + best.a)
-            found = _earliest_for(watch, step, t0, x0, c0, best.a, best.xa, holds, c_a, tol)
+            found = _earliest_for(watch, step, t0, x0, c0, best.a, best.xa, (holds, v), c_a, tol)
             if found is not None and found[2] > best.b - 2.0 * tol:
                 found = None  # simultaneous within the tolerance: the earlier watch wins
         if found is not None:

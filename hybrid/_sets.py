@@ -185,6 +185,9 @@ class Inequalities(HybridSet):
     def margin(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> float:
         return self.margin_of(_real_values(self._fn(x, t, j), self, x), x)
 
+    def components(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> np.ndarray:
+        return _real_values(self._fn(x, t, j), self, x)
+
     def margin_of(self, values: np.ndarray, x: np.ndarray) -> float:
         """The margin from the components ``values`` at ``x`` (their minimum)."""
         n = values.shape[0]

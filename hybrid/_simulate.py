@@ -67,7 +67,7 @@ from hybrid._causes import diagnose_failure, non_finite_cause
 from hybrid._layout import as_index
 from hybrid._locate import Stop, Watch, first_stop
 from hybrid._options import Settings, ZenoGuard, check_options, check_spans
-from hybrid._sets import Inequalities, SetValueError
+from hybrid._sets import HybridSet, Inequalities, SetValueError
 from hybrid._signature import as_ode_rhs
 from hybrid._simulable import Simulable, as_hybrid_system
 from hybrid._steppers import ClosedFormStepper, Held, ODEStepper, jacobian
@@ -97,6 +97,53 @@ def _checked(value: Any, n: int, name: str) -> np.ndarray:
     if out.shape != (n,):
         raise ValueError(f"`{name}` returned shape {out.shape} for a state of shape ({n},)")
     return out
+
+
+class _Entering(Watch):
+    """The flow enters the set ``s`` (the jump set D) at jump count ``j``."""
+
+    __slots__ = ("j", "kind", "s")
+
+    def __init__(self, s: HybridSet, j: int) -> None:
+        self.s, self.j = s, j
+        self.kind = "plain" if type(s) is Inequalities else "margin" if s.has_margin else "bool"
+
+    def components(self, x, t):
+        return self.s.components(x, t, self.j)
+
+    def test(self, x, t):
+        if self.kind == "plain":  # one evaluation gives membership, value and components
+            c = self.s.components(x, t, self.j)
+            v = self.s.margin_of(c, x)
+            return v >= 0.0, v, c
+        if self.kind == "margin":  # x in s <=> margin >= 0
+            v = self.s.margin(x, t, self.j)
+            return v >= 0.0, v, None
+        return self.s.contains(x, t, self.j), None, None
+
+
+class _Leaving(Watch):
+    """The flow leaves the set ``s`` (the flow set C) at jump count ``j``: its margin
+    drops below ``floor`` (0, or the start's margin for a start within boundary_tol)."""
+
+    __slots__ = ("floor", "j", "kind", "s")
+
+    def __init__(self, s: HybridSet, j: int, floor: float) -> None:
+        self.s, self.j, self.floor = s, j, floor
+        self.kind = "plain" if type(s) is Inequalities else "margin" if s.has_margin else "bool"
+
+    def components(self, x, t):
+        return self.s.components(x, t, self.j)
+
+    def test(self, x, t):
+        if self.kind == "plain":
+            c = self.s.components(x, t, self.j)
+            v = self.floor - self.s.margin_of(c, x)
+            return v > 0.0, v, c
+        if self.kind == "margin":
+            v = self.floor - self.s.margin(x, t, self.j)
+            return v > 0.0, v, None
+        return not self.s.contains(x, t, self.j), None, None
 
 
 # why a flow ended, besides a TerminationCause
@@ -131,16 +178,33 @@ class _Run:
         self.pieces: list[FlowPiece] = []
         self.first_step: float | None = None
         self.message = ""
+        self.classified: tuple[Any, dict] = (None, {})  # classify's last point, components
 
     def record(self, t: float, j: int, x: np.ndarray) -> None:
         self.ts.append(t)
         self.js.append(j)
         self.xs.append(np.array(x, dtype=float))
 
-    def starts_in_c(self, x, t, j) -> bool:
-        if self.C.has_margin:
-            return self.C.margin(x, t, j) >= -self.opts.boundary_tol
-        return self.C.contains(x, t, j)
+    def classify(self, x, t, j) -> tuple[bool, bool]:
+        """Rule R1 for a point that starts a flow: whether it is in C (within
+        ``boundary_tol``) and in D. The components of plain ``Inequalities`` sets,
+        computed on the way, are kept for the flow that may start there."""
+        C, D = self.C, self.D
+        c_components = d_components = None
+        if type(C) is Inequalities:
+            c_components = C.components(x, t, j)
+            in_c = C.margin_of(c_components, x) >= -self.opts.boundary_tol
+        elif C.has_margin:
+            in_c = C.margin(x, t, j) >= -self.opts.boundary_tol
+        else:
+            in_c = C.contains(x, t, j)
+        if type(D) is Inequalities:
+            d_components = D.components(x, t, j)
+            in_d = D.margin_of(d_components, x) >= 0.0
+        else:
+            in_d = D.contains(x, t, j)
+        self.classified = (x, {_ENTERED_D: d_components, _LEFT_C: c_components})
+        return in_c, in_d
 
     def continuous_rate(self, x, j, held):
         """The flow map of the continuous components, as the solver's ``(t, y) -> y'``,
@@ -188,37 +252,14 @@ class _Run:
         """The stop conditions of a flow from ``(t, j, x)`` (rule R4), each with why it
         stops the flow: entering D first (unless the flow runs under the flow-priority
         rule), then leaving C."""
-        C, D = self.C, self.D
         watches: list[tuple[str, Watch]] = []
-        if not flow_only and not D.is_nowhere:
-            d_components = lambda x, t: D.components(x, t, j)  # noqa: E731
-            if D.has_margin:  # x in D <=> margin >= 0
-                entered = Watch(
-                    value=lambda x, t: D.margin(x, t, j),
-                    components=d_components,
-                    value_of=D.margin_of if type(D) is Inequalities else None,
-                )
-            else:
-                entered = Watch(stop=lambda x, t: D.contains(x, t, j), components=d_components)
-            watches.append((_ENTERED_D, entered))
-        if C.is_everywhere:
-            return watches
-        c_components = lambda x, t: C.components(x, t, j)  # noqa: E731
-        if C.has_margin:
+        if not flow_only and not self.D.is_nowhere:
+            watches.append((_ENTERED_D, _Entering(self.D, j)))
+        if not self.C.is_everywhere:
             # a start accepted within boundary_tol outside C leaves C when the margin
             # drops below its starting value, so the start itself is not a stop
-            floor = min(0.0, C.margin(x, t, j))
-            left = Watch(
-                value=lambda x, t: floor - C.margin(x, t, j),
-                components=c_components,
-                value_of=(lambda c, x: floor - C.margin_of(c, x))
-                if type(C) is Inequalities
-                else None,
-                strict=True,
-            )
-        else:
-            left = Watch(stop=lambda x, t: not C.contains(x, t, j), components=c_components)
-        watches.append((_LEFT_C, left))
+            floor = min(0.0, self.C.margin(x, t, j)) if self.C.has_margin else 0.0
+            watches.append((_LEFT_C, _Leaving(self.C, j, floor)))
         return watches
 
     # -- flows -----------------------------------------------------------------
@@ -249,7 +290,11 @@ class _Run:
         pairs = self.watches(t, j, x, flow_only)
         reasons, watches = [why for why, _ in pairs], [w for _, w in pairs]
         opts = self.opts
-        components = [w.components(x, t) for w in watches]
+        known = self.classified[1] if self.classified[0] is x else {}
+        components = [
+            c if (c := known.get(why)) is not None else w.components(x, t)
+            for why, w in zip(reasons, watches)
+        ]
         while stepper.t < t_end:
             t_prev, x_prev = stepper.t, stepper.x
             failure = stepper.step()
@@ -312,7 +357,7 @@ class _Run:
         C, D, g = self.C, self.D, self.system.g
         t, j, x = t0, j0, x0
         self.record(t, j, x)
-        in_c, in_d = self.starts_in_c(x, t, j), D.contains(x, t, j)
+        in_c, in_d = self.classify(x, t, j)
         self.check_maps(x, t, j, in_c, in_d)
         instant_jumps, last_flow = 0, math.inf
         bar = _progress_bar(t0, t_end) if opts.progress else None
@@ -332,7 +377,7 @@ class _Run:
                     cause = non_finite_cause(x)
                     if cause is not None:
                         return self.arc(cause)
-                    in_c, in_d = self.starts_in_c(x, t, j), D.contains(x, t, j)
+                    in_c, in_d = self.classify(x, t, j)
                     continue
                 if not in_c:
                     return self.arc(TerminationCause.STATE_NOT_IN_C_UNION_D)
@@ -376,7 +421,7 @@ class _Run:
     def is_instant(self, last_flow: float, t: float) -> bool:
         """Rule R6: whether the flow before a jump did not advance time."""
         zeno = self.opts.zeno
-        tol = max(self.opts.event_tol, 4.0 * np.spacing(abs(t)))
+        tol = max(self.opts.event_tol, 4.0 * math.ulp(t))
         return last_flow <= max(zeno.min_flow * max(1.0, abs(t)), 10.0 * tol)
 
     def arc(self, cause: TerminationCause) -> HybridArc:
