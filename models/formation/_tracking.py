@@ -1,4 +1,4 @@
-"""Leader tracking by a follower in relative coordinates (thesis Section 5-2).
+"""Leader tracking by a follower in relative coordinates (thesis Section 5-2), private.
 
 Conventions (shared with :mod:`analysis.gains`; see docs/thesis-mapping.md):
 
