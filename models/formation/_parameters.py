@@ -70,10 +70,12 @@ class FollowerParameters:
     obstacle_distance : {"surface", "centre"}
         ``z_obs`` measured to the obstacle's surface (centre distance minus the
         detected radius) or to its centre.
-    match : {"bearing", "normalised"}
-        Which robot object is taken for the target: the one nearest ``psi_d``
-        in bearing (Section 5-5), or nearest ``(z_d, psi_d)`` in
-        ``((z - z_d)/z_range)^2 + ((psi - psi_d)/psi_range)^2``.
+    match : {"normalised", "bearing"}
+        Which robot object is taken for the target: the one nearest
+        ``(z_d, psi_d)`` in ``((z - z_d)/z_range)^2 + ((psi - psi_d)/psi_range)^2``,
+        or the one nearest ``psi_d`` in bearing alone (Section 5-5's words;
+        ambiguous in the snake, where the leader and the follower ahead are
+        both near ``psi_d = 0``).
 
     Examples
     --------
@@ -110,7 +112,7 @@ class FollowerParameters:
     safe_front_speed: str = "reverse"
     saturation: str = "symmetric"
     obstacle_distance: str = "surface"
-    match: str = "bearing"
+    match: str = "normalised"
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
