@@ -345,13 +345,16 @@ class FormationGroup:
             return np.concatenate([np.asarray(lead, float), follower_rates(xp, u)], axis=-1)
 
         plant_solution = None
-        if (sampled and leader.plant_solution is not None) or (not sampled and n == 0):
+        if leader.plant_solution is not None if sampled else (n == 0 or leader.solution):
 
             def plant_solution(xp, u, t, dt):
                 ul, uf = split_u(u)
                 poses = xp[..., n:].reshape(*xp.shape[:-1], m, 3)
                 moved = unicycle_arc(poses, uf[..., 0], uf[..., 1], dt)
-                lead = leader.plant_solution(xp[..., :n], ul, t, dt) if sampled else xp[..., :0]
+                xl = xp[..., :n]
+                lead = (
+                    leader.plant_solution(xl, ul, t, dt) if sampled else leader.advance(xl, t, dt)
+                )
                 return np.concatenate([lead, moved.reshape(*xp.shape[:-1], 3 * m)], axis=-1)
 
         def scan(xp, t):

@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from models._validation import check_nonnegative, check_real
-from models.unicycle import unicycle_rates
+from models.unicycle import unicycle_arc, unicycle_rates
 
 __all__ = ["LeaderMotion", "straight_line_leader"]
 
@@ -37,6 +37,9 @@ class LeaderMotion:
     initial : sequence of float, optional
         A default initial state (length ``n_states``), used when a group's
         initial state is built without one.
+    solution : callable, optional
+        ``(xl, t, dt) -> xl(t + dt)``: the flow in closed form, batched; lets
+        the 40 Hz group move every robot exactly (else it integrates by RK4).
 
     Examples
     --------
@@ -50,6 +53,7 @@ class LeaderMotion:
     flow: Callable[..., Any] | None = None
     state_names: Sequence[str] | None = None
     initial: Sequence[float] | None = None
+    solution: Callable[..., Any] | None = None
 
     def __post_init__(self) -> None:
         if not callable(self.pose):
@@ -73,6 +77,12 @@ class LeaderMotion:
             if len(initial) != n:
                 raise ValueError(f"initial has {len(initial)} values for n_states={n}")
         object.__setattr__(self, "initial", initial)
+
+    def advance(self, xl, t, dt):
+        """``xl(t + dt)`` by :attr:`solution` (``xl`` itself for a leader without state)."""
+        if self.n_states == 0:
+            return np.asarray(xl, dtype=float)
+        return np.asarray(self.solution(xl, t, dt), dtype=float)
 
     def rates(self, xl, t):
         """``xl'`` (zeros of shape ``(..., 0)`` for a leader without state)."""
@@ -113,4 +123,5 @@ def straight_line_leader(start: Sequence[float], speed: float) -> LeaderMotion:
         flow=lambda xl, t: unicycle_rates(xl, speed, 0.0),
         state_names=("leader.x", "leader.y", "leader.theta"),
         initial=start,
+        solution=lambda xl, t, dt: unicycle_arc(xl, speed, 0.0, dt),
     )

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -164,23 +165,27 @@ class FollowerParameters:
         -------
         LeaderTracking
         """
-        z_d, psi_d = check_real("z_d", z_d), check_real("psi_d", psi_d)
-        if not z_d > self.z_range:
-            raise ValueError(
-                f"z_d must be > z_range = {self.z_range!r} (z_min = z_d - z_range > 0), "
-                f"got z_d={z_d!r}"
-            )
-        return LeaderTracking(
-            Barrier(z_d, z_d - self.z_range, z_d + self.z_range, self.beta_z),
-            Barrier(psi_d, psi_d - self.psi_range, psi_d + self.psi_range, self.beta_psi),
-            k_z=self.k_z,
-            k_psi=self.k_psi,
-            delta_z=self.delta_z,
-            delta_psi=self.delta_psi,
-            v_leader=self.v_leader,
-        )
+        return _tracking_law(self, check_real("z_d", z_d), check_real("psi_d", psi_d))
 
-    @property
+    @functools.cached_property
     def obstacle_barrier(self) -> ObstacleBarrier:
         """``B_obs`` of Eq. (5-2.6); the collision barrier of Section 5-2-2 is the same."""
         return ObstacleBarrier(critical_angle=self.psi_obs_d, beta=self.beta_obs)
+
+
+@functools.lru_cache(maxsize=64)
+def _tracking_law(p: FollowerParameters, z_d: float, psi_d: float) -> LeaderTracking:
+    """The law of :meth:`FollowerParameters.tracking`, built once per ``(params, z_d, psi_d)``."""
+    if not z_d > p.z_range:
+        raise ValueError(
+            f"z_d must be > z_range = {p.z_range!r} (z_min = z_d - z_range > 0), got z_d={z_d!r}"
+        )
+    return LeaderTracking(
+        Barrier(z_d, z_d - p.z_range, z_d + p.z_range, p.beta_z),
+        Barrier(psi_d, psi_d - p.psi_range, psi_d + p.psi_range, p.beta_psi),
+        k_z=p.k_z,
+        k_psi=p.k_psi,
+        delta_z=p.delta_z,
+        delta_psi=p.delta_psi,
+        v_leader=p.v_leader,
+    )
