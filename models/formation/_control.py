@@ -16,6 +16,9 @@ from models.unicycle import saturate
 
 __all__ = ["avoidance_command", "collision_command", "follower_command", "tracking_command"]
 
+# the regions as plain integers: comparing arrays with enum members costs an attribute look-up
+_TF, _SF, _SB = int(Region.TF), int(Region.SF), int(Region.SB)
+
 
 def _clip(x, bound):
     return np.clip(x, -bound, bound)
@@ -99,22 +102,18 @@ def avoidance_command(region, v_track, omega_track, psi_obs, params: FollowerPar
     (-0.1, 0.39058)
     """
     region = np.asarray(region)
-    psi_obs = np.nan_to_num(np.asarray(psi_obs, dtype=float))
-    avoid = params.k_obs * params.obstacle_barrier.gradient(psi_obs)
+    psi_obs = np.asarray(psi_obs, dtype=float)
+    avoid = params.k_obs * params.obstacle_barrier.gradient(np.where(np.isnan(psi_obs), 0, psi_obs))
     turned = np.asarray(omega_track) + avoid
     if params.saturation == "symmetric":
         turned = _clip(turned, params.theta_dot_sat)
     else:
         turned = np.minimum(turned, params.theta_dot_sat)
     front_speed = -params.v_avoid if params.safe_front_speed == "reverse" else params.v_avoid
-    v = np.select(
-        [region == Region.SF, region == Region.SB], [front_speed, params.v_avoid], v_track
-    )
-    omega = np.select(
-        [region == Region.TF, region == Region.SF, region == Region.SB],
-        [turned, -avoid, avoid],
-        omega_track,
-    )
+    front, back = region == _SF, region == _SB
+    v = np.where(front, front_speed, np.where(back, params.v_avoid, v_track))
+    omega = np.where(region == _TF, turned, omega_track)
+    omega = np.where(front, -avoid, np.where(back, avoid, omega))
     return v, omega
 
 
@@ -148,7 +147,8 @@ def collision_command(active, v, omega, psi_col, params: FollowerParameters):
     (0.05, -0.39058)
     """
     active = np.asarray(active, dtype=bool)
-    psi_col = np.nan_to_num(np.asarray(psi_col, dtype=float))
+    psi_col = np.asarray(psi_col, dtype=float)
+    psi_col = np.where(np.isnan(psi_col), 0.0, psi_col)
     steer = params.k_obs * params.obstacle_barrier.gradient(psi_col)
     turned = _clip(np.asarray(omega) + steer, params.theta_dot_sat)
     return np.where(active, _clip(v, params.v_col), v), np.where(active, turned, omega)
@@ -190,6 +190,6 @@ def follower_command(z, psi, region, psi_obs, colliding, psi_col, z_d: float, ps
     v, omega = tracking_command(z, psi, z_d, psi_d, params)
     v, omega = avoidance_command(region, v, omega, psi_obs, params)
     region = np.asarray(region)
-    tracking = (region != Region.SF) & (region != Region.SB)
+    tracking = (region != _SF) & (region != _SB)
     v, omega = collision_command(np.asarray(colliding, bool) & tracking, v, omega, psi_col, params)
     return saturate(v, omega, params.limits)
