@@ -277,6 +277,10 @@ class FormationGroup:
         leader's, then ``(f1.v, f1.omega, f2.v, f2.omega)``. At every sample a
         follower applies :func:`follower_command` to its held view; at every
         ``1 / (rate period)``-th sample (every 4th for 10 Hz at 40 Hz) it scans.
+        The held views carry the diagnostics a run reports (``f1.found``: a
+        target was seen; ``f1.mistaken``, ``f1.target_error``: Fig. 5-7b;
+        ``f1.region``: Algorithm 2's branch); pass ``observe`` to
+        :func:`~hybrid.simulate_ensemble` to record them at every sample.
 
         Parameters
         ----------

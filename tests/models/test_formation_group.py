@@ -236,3 +236,28 @@ def test_the_group_stops_when_a_follower_touches_an_obstacle():
     assert group.contact_clearance(group.robot_poses(xp0, 0.0)) == pytest.approx(-0.055)
     run = simulate_ensemble(group.zoh(), xp0[None], xc0[None], n_samples=10)
     assert run.end_time[0] == 0.0
+
+
+def test_a_source_seeking_leader_plugs_in_as_a_sampled_data_system():
+    # the Chapter 3 oscillating-sensor seeker (Fig. C-2's leader) leads the triangle from
+    # the Appendix D start; the ensemble engine and simulate (the hybrid form) agree
+    from models.seeker import zoh_controller_state, zoh_seeker
+    from models.source_seeking import SourceSeekingParameters
+
+    p = SourceSeekingParameters(
+        sensor="oscillating", omega=20, h=1, c=80, alpha=1.8, R=0.1, b=0.0, V_c=0.1
+    )
+    theta = -3 * math.pi / 4
+    start = np.array([6.0, 6.0, theta])
+    group = FormationGroup(zoh_seeker(p), TRIANGLE)
+    poses = [[6.0, 6 + math.sqrt(2), theta], [6 + math.sqrt(2), 6.0, theta]]
+    xp0, xc0 = group.zoh_initial_state(poses, start, zoh_controller_state(start, p))
+    system = group.zoh()
+    assert system.input_names == ("v", "Omega", "f1.v", "f1.omega", "f2.v", "f2.omega")
+    run = simulate_ensemble(system, xp0[None], xc0[None], n_samples=80)
+    x0 = np.concatenate([xp0, xc0, np.zeros(system.n_input), [system.period]])
+    arc = simulate(system.hybrid_system(), x0, (0, 2.0), 100)
+    np.testing.assert_allclose(arc.x[-1][: system.n_plant], run.plant_final[0], atol=1e-9)
+    assert np.hypot(*run.plant_final[0, :2]) < np.hypot(6.0, 6.0)  # the leader heads in
+    held = dict(zip(system.controller_names, run.controller_final[0], strict=True))
+    assert held["f1.mistaken"] == held["f2.mistaken"] == 0.0
