@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from hybrid import HybridSystem, Inequalities, SampledDataSystem
+from hybrid import HybridSystem, Inequalities, MemberStreams, SampledDataSystem
 from models._validation import check_positive
 from models.formation._control import follower_command
 from models.formation._identify import FollowerView, follower_view
@@ -65,6 +65,24 @@ _FAR = 1.0e6  # distance and front coordinate of "no obstacle" in the continuous
 
 def _none_to_nan(value):
     return np.where(value < 0.0, np.nan, value)
+
+
+class _MemberNormals:
+    """``standard_normal(shape)`` for a batch of ``members`` drawn from per-member streams.
+
+    The sensing models draw arrays whose leading axis is the batch; each member's
+    values come from its own stream of the :class:`~hybrid.MemberStreams`, one
+    value per member per draw, so they do not depend on the batch around it.
+    """
+
+    def __init__(self, streams: MemberStreams, members: int) -> None:
+        self.streams, self.members = streams, members
+
+    def standard_normal(self, shape) -> np.ndarray:
+        shape = tuple(shape)
+        per_member = math.prod(shape) // self.members
+        draws = [self.streams.normal(size=self.members) for _ in range(per_member)]
+        return np.reshape(np.stack(draws, axis=-1), shape)
 
 
 @dataclass(frozen=True, eq=False)
@@ -235,8 +253,10 @@ class FormationGroup:
             All robots' poses.
         sensing : Sensing
             How detections are produced (ray casting, analytic, perfect).
-        rng : numpy.random.Generator, optional
-            LiDAR range noise.
+        rng : numpy.random.Generator or MemberStreams, optional
+            LiDAR range noise; from :class:`~hybrid.MemberStreams`, each
+            member of the batch (the leading axes of ``poses``) draws from its
+            own stream.
 
         Returns
         -------
@@ -244,6 +264,8 @@ class FormationGroup:
             One per follower.
         """
         poses = np.asarray(poses, dtype=float)
+        if isinstance(rng, MemberStreams):
+            rng = _MemberNormals(rng, math.prod(poses.shape[:-2]))
         views = []
         for i in range(1, self.shape.n_followers + 1):
             circles, truth = self.scene(poses, i)
@@ -266,7 +288,7 @@ class FormationGroup:
         sensing: Sensing | None = None,
         *,
         period: float = 0.025,
-        rng: np.random.Generator | None = None,
+        rng: np.random.Generator | MemberStreams | None = None,
         stop_on_contact: bool = True,
     ) -> SampledDataSystem:
         """The group at the thesis's 40 Hz: each follower on its own LiDAR (Section 5-3).
@@ -289,8 +311,11 @@ class FormationGroup:
             LiDAR's ``rate`` sets the scan instants.
         period : float
             Controller period [s] (0.025: 40 Hz, Section 3-2).
-        rng : numpy.random.Generator, optional
-            Range noise of the scans (none without it).
+        rng : numpy.random.Generator or MemberStreams, optional
+            Range noise of the scans (none without it). With
+            :class:`~hybrid.MemberStreams`, pass the same object to
+            :func:`~hybrid.simulate_ensemble` as ``streams``: each group's noise
+            then depends only on the seed and its index in the batch.
         stop_on_contact : bool
             Stop a member when two bodies or a body and an obstacle touch
             (``alive`` is :meth:`contact_clearance`).

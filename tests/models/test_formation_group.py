@@ -261,3 +261,29 @@ def test_a_source_seeking_leader_plugs_in_as_a_sampled_data_system():
     assert np.hypot(*run.plant_final[0, :2]) < np.hypot(6.0, 6.0)  # the leader heads in
     held = dict(zip(system.controller_names, run.controller_final[0], strict=True))
     assert held["f1.mistaken"] == held["f2.mistaken"] == 0.0
+
+
+def test_lidar_noise_from_member_streams_depends_only_on_the_member():
+    from hybrid import MemberStreams
+
+    group = FormationGroup(
+        straight_line_leader((0.0, 0.0, 0.0), 0.1), TRIANGLE, obstacles=[[3.0, -1.2, 0.5]]
+    )
+    starts = np.array([STARTS["triangle"], [[-1.0, -1.0, 0.0], [-1.0, 1.0, 0.0]]] * 2)
+    xp0, xc0 = group.zoh_initial_state(starts)
+    sensing = Sensing(model="raycast")
+
+    def run(members):
+        streams = MemberStreams(2020)
+        system = group.zoh(sensing, rng=streams)
+        return simulate_ensemble(
+            system, xp0[members], xc0[members], n_samples=20, streams=streams
+        ).plant_final
+
+    # member i's noise is the i-th stream's, whatever the batch around it
+    batch, fewer, alone = run([0, 1, 2, 3]), run([0, 1, 2]), run([0])
+    np.testing.assert_array_equal(batch[:3], fewer)
+    np.testing.assert_array_equal(batch[0], alone[0])
+    assert not np.array_equal(batch[0], batch[2])  # same start, different noise
+    noiseless = simulate_ensemble(group.zoh(sensing), xp0[:1], xc0[:1], n_samples=20)
+    assert not np.array_equal(noiseless.plant_final[0], alone[0])  # the noise acts
