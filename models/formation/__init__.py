@@ -25,7 +25,6 @@ from models.formation._control import avoidance_command as avoidance_command
 from models.formation._control import collision_command as collision_command
 from models.formation._control import follower_command as follower_command
 from models.formation._control import tracking_command as tracking_command
-from models.formation._group import VIEW_NAMES as VIEW_NAMES
 from models.formation._group import FormationGroup as FormationGroup
 from models.formation._identify import FollowerView as FollowerView
 from models.formation._identify import follower_view as follower_view
@@ -45,6 +44,7 @@ from models.formation._tracking import ObstacleBarrier as ObstacleBarrier
 from models.formation._tracking import range_bearing as range_bearing
 from models.formation._tracking import relative_dynamics as relative_dynamics
 from models.formation._tracking import relative_position as relative_position
+from models.formation._zoh import VIEW_NAMES as VIEW_NAMES
 
 __all__ = [
     "REGION_CROSSINGS",

@@ -25,46 +25,18 @@ from typing import Any
 
 import numpy as np
 
-from hybrid import HybridSystem, Inequalities, MemberStreams, SampledDataSystem
+from hybrid import HybridSystem, MemberStreams, SampledDataSystem
 from models._validation import check_positive
-from models.formation._control import follower_command
+from models.formation._continuous import continuous_initial_state, continuous_system
 from models.formation._identify import FollowerView, follower_view
 from models.formation._leaders import LeaderMotion
 from models.formation._parameters import FollowerParameters
-from models.formation._regions import (
-    Region,
-    crossed_region,
-    region_margins,
-    region_of,
-    true_obstacle,
-)
 from models.formation._shapes import TRIANGLE, FormationShape
-from models.formation._tracking import range_bearing, relative_position
+from models.formation._tracking import relative_position
+from models.formation._zoh import NONE, VIEW_NAMES, zoh_system
 from models.sensing import Sensing
-from models.unicycle import unicycle_arc, unicycle_rates
 
-__all__ = ["VIEW_NAMES", "FormationGroup"]
-
-#: What each follower's controller holds between scans, per follower (``"f1.z"``, ...).
-#: Distances are -1 where nothing was detected (the state stays finite).
-VIEW_NAMES = (
-    "z",
-    "psi",
-    "z_obs",
-    "psi_obs",
-    "z_col",
-    "psi_col",
-    "region",
-    "found",
-    "mistaken",
-    "target_error",
-)
-_NONE = -1.0
-_FAR = 1.0e6  # distance and front coordinate of "no obstacle" in the continuous model
-
-
-def _none_to_nan(value):
-    return np.where(value < 0.0, np.nan, value)
+__all__ = ["FormationGroup"]
 
 
 class _MemberNormals:
@@ -337,138 +309,7 @@ class FormationGroup:
         >>> run.plant_final.shape
         (1, 9)
         """
-        sensing = Sensing(model="perfect") if sensing is None else sensing
-        if not isinstance(sensing, Sensing):
-            raise TypeError(f"sensing must be a Sensing, got {type(sensing).__name__}")
-        period = check_positive("period", period)
-        every = 1.0 / (sensing.lidar.rate * period)
-        if abs(every - round(every)) > 1e-9 or round(every) < 1:
-            raise ValueError(
-                f"the LiDAR's period 1/{sensing.lidar.rate:g} s must be a whole number of "
-                f"controller periods (period={period!r})"
-            )
-        every = round(every)
-        leader = self.leader
-        sampled = isinstance(leader, SampledDataSystem)
-        if sampled and not math.isclose(leader.period, period):
-            raise ValueError(
-                f"the leader's period {leader.period!r} differs from the group's period={period!r}"
-            )
-        n, m, nv = self.n_leader, self.shape.n_followers, len(VIEW_NAMES)
-        ncl = leader.n_controller if sampled else 0
-        nul = leader.n_input if sampled else 0
-
-        def split_u(u):
-            return u[..., :nul], u[..., nul:].reshape(*u.shape[:-1], m, 2)
-
-        def follower_rates(xp, u):
-            poses = xp[..., n:].reshape(*xp.shape[:-1], m, 3)
-            uf = split_u(u)[1]
-            return unicycle_rates(poses, uf[..., 0], uf[..., 1]).reshape(*xp.shape[:-1], 3 * m)
-
-        def plant_flow(xp, u, t):
-            ul = split_u(u)[0]
-            lead = (
-                leader.plant_flow(xp[..., :n], ul, t) if sampled else leader.rates(xp[..., :n], t)
-            )
-            return np.concatenate([np.asarray(lead, float), follower_rates(xp, u)], axis=-1)
-
-        plant_solution = None
-        if leader.plant_solution is not None if sampled else (n == 0 or leader.solution):
-
-            def plant_solution(xp, u, t, dt):
-                ul, uf = split_u(u)
-                poses = xp[..., n:].reshape(*xp.shape[:-1], m, 3)
-                moved = unicycle_arc(poses, uf[..., 0], uf[..., 1], dt)
-                xl = xp[..., :n]
-                lead = (
-                    leader.plant_solution(xl, ul, t, dt) if sampled else leader.advance(xl, t, dt)
-                )
-                return np.concatenate([lead, moved.reshape(*xp.shape[:-1], 3 * m)], axis=-1)
-
-        def scan(xp, t):
-            views = self.observe(self.robot_poses(xp, t), sensing, rng=rng)
-            rows = []
-            for v in views:
-                rows.append(
-                    [
-                        v.z,
-                        v.psi,
-                        v.z_obs,
-                        v.psi_obs,
-                        v.z_col,
-                        v.psi_col,
-                        region_of(v.z_obs, v.psi_obs, self.followers[len(rows)]),
-                        v.found,
-                        v.mistaken,
-                        v.target_error,
-                    ]
-                )
-            held = np.stack([np.stack(np.broadcast_arrays(*r), axis=-1) for r in rows], axis=-2)
-            held = held.astype(float)
-            held[..., (1, 3, 5)] = np.nan_to_num(held[..., (1, 3, 5)])  # angles of nothing: 0
-            return np.where(np.isnan(held), _NONE, held)
-
-        def controller(xc, xp, t, k):
-            xcl, held = xc[..., :ncl], xc[..., ncl:].reshape(*xc.shape[:-1], m, nv)
-            if sampled:
-                xcl, ul = leader.controller(xcl, leader.measure(xp[..., :n], t), t, k)
-                xcl, ul = np.asarray(xcl, float), np.asarray(ul, float)
-            else:
-                ul = np.zeros((*xp.shape[:-1], 0))
-            if k % every == 0:
-                held = scan(xp, t)
-            u = np.empty((*held.shape[:-1], 2))
-            for i in range(m):
-                h = held[..., i, :]
-                p = self.followers[i]
-                v, w = follower_command(
-                    _none_to_nan(h[..., 0]),
-                    h[..., 1],
-                    h[..., 6].astype(int),
-                    h[..., 3],
-                    (h[..., 4] >= 0) & (h[..., 4] <= p.z_col_safe),
-                    h[..., 5],
-                    self.shape.z_d,
-                    self.shape.bearings[i],
-                    p,
-                )
-                u[..., i, 0], u[..., i, 1] = v, w
-            batch = held.shape[:-2]
-            xc_next = np.concatenate(
-                [np.broadcast_to(xcl, (*batch, ncl)), held.reshape(*batch, m * nv)], axis=-1
-            )
-            u_next = np.concatenate(
-                [np.broadcast_to(ul, (*batch, nul)), u.reshape(*batch, 2 * m)], axis=-1
-            )
-            return xc_next, u_next
-
-        def alive(xp, t):
-            return self.contact_clearance(self.robot_poses(xp, t))
-
-        prefixes = [f"f{i}" for i in range(1, m + 1)]
-        if sampled:  # the leader's (xp, xc, u, tau) names
-            lead_names = leader.state_names
-            lead_plant, lead_controller = lead_names[:n], lead_names[n : n + ncl]
-            lead_input = lead_names[n + ncl : n + ncl + nul]
-        else:
-            lead_plant, lead_controller, lead_input = leader.state_names, (), ()
-        return SampledDataSystem(
-            plant_flow=plant_flow,
-            controller=controller,
-            period=period,
-            n_plant=n + 3 * m,
-            n_controller=ncl + nv * m,
-            n_input=nul + 2 * m,
-            plant_solution=plant_solution,
-            alive=alive if stop_on_contact else None,
-            plant_names=(*lead_plant, *(f"{f}.{c}" for f in prefixes for c in ("x", "y", "theta"))),
-            controller_names=(
-                *lead_controller,
-                *(f"{f}.{c}" for f in prefixes for c in VIEW_NAMES),
-            ),
-            input_names=(*lead_input, *(f"{f}.{c}" for f in prefixes for c in ("v", "omega"))),
-        )
+        return zoh_system(self, sensing, period=period, rng=rng, stop_on_contact=stop_on_contact)
 
     def zoh_initial_state(
         self, follower_poses, leader_state=None, leader_controller=None
@@ -493,7 +334,7 @@ class FormationGroup:
         ncl = self.leader.n_controller if isinstance(self.leader, SampledDataSystem) else 0
         xcl = np.zeros((*batch, ncl)) if leader_controller is None else leader_controller
         xcl = np.broadcast_to(np.asarray(xcl, float), (*batch, ncl))
-        views = np.full((*batch, self.shape.n_followers * len(VIEW_NAMES)), _NONE)
+        views = np.full((*batch, self.shape.n_followers * len(VIEW_NAMES)), NONE)
         xp0 = np.concatenate([xl, poses.reshape(*batch, -1)], axis=-1)
         return xp0, np.concatenate([xcl, views], axis=-1)
 
@@ -512,25 +353,6 @@ class FormationGroup:
         return np.broadcast_to(xl, (*poses.shape[:-2], self.n_leader)), poses
 
     # -- the continuous-time model -------------------------------------------------
-    def _true_measurements(self, poses, follower: int):
-        """Perfect sensing in continuous time: the true target, obstacle and other robot."""
-        p = self.followers[follower - 1]
-        pose = poses[..., follower, :]
-        target = poses[..., self.shape.targets[follower - 1], :2]
-        z, psi = range_bearing(relative_position(pose, target))
-        z_obs, psi_obs, x_obs = true_obstacle(pose, self.obstacles, p)
-        others = list(self.shape.non_targets(follower))
-        if others:
-            z_all, psi_all = range_bearing(
-                relative_position(pose[..., None, :], poses[..., others, :2])
-            )
-            k = np.argmin(z_all, axis=-1)[..., None]
-            z_col = np.take_along_axis(z_all, k, -1)[..., 0]
-            psi_col = np.take_along_axis(psi_all, k, -1)[..., 0]
-        else:
-            z_col, psi_col = np.full(z.shape, _FAR), np.zeros(z.shape)
-        return z, psi, z_obs, psi_obs, x_obs, z_col, psi_col
-
     def continuous(self) -> HybridSystem:
         """The group in continuous time with perfect sensing; run with ``priority="flow"``.
 
@@ -561,78 +383,7 @@ class FormationGroup:
         >>> arc.termination_cause.name
         'T_REACHED_END_OF_TSPAN'
         """
-        if not isinstance(self.leader, LeaderMotion):
-            raise TypeError(
-                "the continuous model needs the leader as a LeaderMotion; a SampledDataSystem "
-                "leader runs in zoh()"
-            )
-        leader, n, m = self.leader, self.n_leader, self.shape.n_followers
-        q_at = n + 3 * m
-        names = (
-            *leader.state_names,
-            *(f"f{i}.{c}" for i in range(1, m + 1) for c in ("x", "y", "theta")),
-            *(f"f{i}.region" for i in range(1, m + 1)),
-            *(f"f{i}.colliding" for i in range(1, m + 1)),
-        )
-
-        def modes(x):
-            return x[q_at : q_at + m].round().astype(int), x[q_at + m :].round().astype(int)
-
-        def measured(x, t):
-            poses = self.robot_poses(x[:q_at], t)
-            return poses, [self._true_measurements(poses, i) for i in range(1, m + 1)]
-
-        def margins(x, t):
-            regions, colliding = modes(x)
-            _, seen = measured(x, t)
-            out = []
-            for i, (_, _, z_obs, _, x_obs, z_col, _) in enumerate(seen):
-                p = self.followers[i]
-                out.extend(region_margins(regions[i], z_obs, x_obs, p))
-                col = p.z_col_safe + p.hysteresis - z_col if colliding[i] else z_col - p.z_col_safe
-                out.append(col)
-            return np.array(out, dtype=float)
-
-        def flow_map(x, t):
-            regions, colliding = modes(x)
-            poses, seen = measured(x, t)
-            rate = np.zeros_like(x)
-            rate[:n] = leader.rates(x[:n], t)
-            for i, (z, psi, _, psi_obs, _, _, psi_col) in enumerate(seen):
-                v, w = follower_command(
-                    z,
-                    psi,
-                    regions[i],
-                    psi_obs,
-                    bool(colliding[i]),
-                    psi_col,
-                    self.shape.z_d,
-                    self.shape.bearings[i],
-                    self.followers[i],
-                )
-                rate[n + 3 * i : n + 3 * i + 3] = unicycle_rates(poses[i + 1], float(v), float(w))
-            return rate
-
-        def jump_map(x, t):
-            regions, colliding = modes(x)
-            k = int(np.argmin(margins(x, t)))
-            i, slot = divmod(k, 4)
-            out = x.copy()
-            if slot == 3:
-                out[q_at + m + i] = 1.0 - colliding[i]
-            else:
-                x_obs = measured(x, t)[1][i][4]
-                out[q_at + i] = float(crossed_region(Region(regions[i]), slot, float(x_obs)))
-            return out
-
-        return HybridSystem(
-            flow_map=flow_map,
-            jump_map=jump_map,
-            flow_set=Inequalities(margins),
-            jump_set=Inequalities(lambda x, t: np.array([-np.min(margins(x, t))])),
-            state_names=names,
-            discrete_states=range(q_at, q_at + 2 * m),
-        )
+        return continuous_system(self)
 
     def continuous_initial_state(self, follower_poses, leader_state=None, t0: float = 0.0):
         """The state of :meth:`continuous` at ``t0``: poses, regions and collision flags.
@@ -651,14 +402,4 @@ class FormationGroup:
         ndarray
         """
         xl, poses = self._initial_parts(follower_poses, leader_state)
-        if poses.ndim != 2:
-            raise ValueError(f"follower_poses must have shape (n_followers, 3), got {poses.shape}")
-        x = np.concatenate([xl, poses.reshape(-1)])
-        all_poses = self.robot_poses(x, t0)
-        regions, colliding = [], []
-        for i in range(1, self.shape.n_followers + 1):
-            p = self.followers[i - 1]
-            _, _, z_obs, psi_obs, _, z_col, _ = self._true_measurements(all_poses, i)
-            regions.append(float(region_of(z_obs, psi_obs, p)))
-            colliding.append(float(z_col <= p.z_col_safe))
-        return np.concatenate([x, regions, colliding])
+        return continuous_initial_state(self, xl, poses, t0)
