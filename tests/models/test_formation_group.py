@@ -287,3 +287,24 @@ def test_lidar_noise_from_member_streams_depends_only_on_the_member():
     assert not np.array_equal(batch[0], batch[2])  # same start, different noise
     noiseless = simulate_ensemble(group.zoh(sensing), xp0[:1], xc0[:1], n_samples=20)
     assert not np.array_equal(noiseless.plant_final[0], alone[0])  # the noise acts
+
+
+def test_a_run_reports_when_a_follower_takes_the_other_follower_for_the_leader():
+    # From this start follower 1 sees follower 2 nearer (z_d, psi_d) than the leader
+    # (cost 0.57 against 1.38 in the normalised match) and tracks it: Fig. 5-7b's failure,
+    # kept possible and reported sample by sample through the held view.
+    group = FormationGroup(straight_line_leader((0.0, 0.0, 0.0), 0.1), TRIANGLE, TABLE_C1)
+    xp0, xc0 = group.zoh_initial_state([[-1.5, -0.6, 0.3], [-0.7, 1.4, -0.2]])
+    system = group.zoh()
+    col = {name: system.controller_names.index(name) for name in ("f1.mistaken", "f2.mistaken")}
+    seen = []
+    simulate_ensemble(
+        system,
+        xp0[None],
+        xc0[None],
+        n_samples=200,
+        observe=lambda k, t, xp, xc, members: seen.append(xc[0, list(col.values())]),
+    )
+    seen = np.array(seen[1:])  # the state held after each sample's controller update
+    assert seen[:, 0].all()  # follower 1 tracks follower 2 throughout
+    assert not seen[:, 1].any()  # follower 2 tracks the leader
