@@ -82,8 +82,12 @@ def zoh_system(
         lead = leader.plant_flow(xp[..., :n], ul, t) if sampled else leader.rates(xp[..., :n], t)
         return np.concatenate([np.asarray(lead, float), follower_rates(xp, u)], axis=-1)
 
+    if sampled:
+        closed_form = leader.plant_solution is not None
+    else:
+        closed_form = n == 0 or leader.solution is not None
     plant_solution = None
-    if leader.plant_solution is not None if sampled else (n == 0 or leader.solution):
+    if closed_form:  # every robot moved exactly; else RK4 sub-steps for all
 
         def plant_solution(xp, u, t, dt):
             ul, uf = split_u(u)
@@ -95,22 +99,21 @@ def zoh_system(
 
     def scan(xp, t):
         views = group.observe(group.robot_poses(xp, t), sensing, rng=rng)
-        rows = []
-        for v in views:
-            rows.append(
-                [
-                    v.z,
-                    v.psi,
-                    v.z_obs,
-                    v.psi_obs,
-                    v.z_col,
-                    v.psi_col,
-                    region_of(v.z_obs, v.psi_obs, group.followers[len(rows)]),
-                    v.found,
-                    v.mistaken,
-                    v.target_error,
-                ]
+        rows = [
+            (
+                v.z,
+                v.psi,
+                v.z_obs,
+                v.psi_obs,
+                v.z_col,
+                v.psi_col,
+                region_of(v.z_obs, v.psi_obs, p),
+                v.found,
+                v.mistaken,
+                v.target_error,
             )
+            for v, p in zip(views, group.followers, strict=True)
+        ]
         held = np.stack([np.stack(np.broadcast_arrays(*r), axis=-1) for r in rows], axis=-2)
         held = held.astype(float)
         held[..., (1, 3, 5)] = np.nan_to_num(held[..., (1, 3, 5)])  # angles of nothing: 0
