@@ -308,3 +308,18 @@ def test_a_run_reports_when_a_follower_takes_the_other_follower_for_the_leader()
     seen = np.array(seen[1:])  # the state held after each sample's controller update
     assert seen[:, 0].all()  # follower 1 tracks follower 2 throughout
     assert not seen[:, 1].any()  # follower 2 tracks the leader
+
+
+def test_collision_flags_switch_exactly_at_z_col_safe():
+    # the followers start 0.45 m apart (both avoiding each other, Section 5-2-2) and part
+    # as follower 2 makes for its side; both flags drop where they are z_col,safe apart
+    p = TABLE_C1
+    group = FormationGroup(straight_line_leader((0.0, 0.0, 0.0), 0.1), TRIANGLE, p)
+    x0 = group.continuous_initial_state([[-1.0, -1.0, 0.785], [-1.2, -0.6, 0.3]])
+    assert x0[-2:].tolist() == [1.0, 1.0]
+    arc = simulate(group.continuous(), x0, (0, 60), 10, priority="flow")
+    assert arc.n_jumps == 2 and arc.x[-1, -2:].tolist() == [0.0, 0.0]
+    for k in arc.jump_indices:
+        poses = group.robot_poses(arc.x[k][:9], arc.t[k])
+        gap = np.linalg.norm(poses[1, :2] - poses[2, :2])
+        assert gap == pytest.approx(p.z_col_safe, abs=1e-9)
