@@ -18,8 +18,10 @@ from models.unicycle import unicycle_arc, unicycle_rates
 
 __all__ = ["VIEW_NAMES", "zoh_system"]
 
-#: What each follower's controller holds between scans, per follower (``"f1.z"``, ...).
-#: Distances are -1 where nothing was detected (the state stays finite).
+#: What each follower's controller holds between scans, per follower (``"f1.z"``, ...):
+#: its view and the command ``(v, omega)`` it gives (a function of the view alone, so it
+#: is computed once per scan). Distances are -1 where nothing was detected (the state
+#: stays finite).
 VIEW_NAMES = (
     "z",
     "psi",
@@ -31,8 +33,11 @@ VIEW_NAMES = (
     "found",
     "mistaken",
     "target_error",
+    "v_cmd",
+    "omega_cmd",
 )
 NONE = -1.0  #: the held value of a distance where nothing was detected
+_V, _OMEGA = VIEW_NAMES.index("v_cmd"), VIEW_NAMES.index("omega_cmd")
 
 
 def _none_to_nan(value):
@@ -114,25 +119,18 @@ def zoh_system(
             )
             for v, p in zip(views, group.followers, strict=True)
         ]
+        zeros = np.zeros(np.shape(views[0].z))  # the command slots, filled by commands()
+        rows = [(*r, zeros, zeros) for r in rows]
         held = np.stack([np.stack(np.broadcast_arrays(*r), axis=-1) for r in rows], axis=-2)
         held = held.astype(float)
         held[..., (1, 3, 5)] = np.nan_to_num(held[..., (1, 3, 5)])  # angles of nothing: 0
         return np.where(np.isnan(held), NONE, held)
 
-    def controller(xc, xp, t, k):
-        xcl, held = xc[..., :ncl], xc[..., ncl:].reshape(*xc.shape[:-1], m, nv)
-        if sampled:
-            xcl, ul = leader.controller(xcl, leader.measure(xp[..., :n], t), t, k)
-            xcl, ul = np.asarray(xcl, float), np.asarray(ul, float)
-        else:
-            ul = np.zeros((*xp.shape[:-1], 0))
-        if k % every == 0:
-            held = scan(xp, t)
-        u = np.empty((*held.shape[:-1], 2))
-        for i in range(m):
+    def commands(held):
+        """Each follower's ``(v, omega)`` from its held view, stored in its last two slots."""
+        for i, p in enumerate(group.followers):
             h = held[..., i, :]
-            p = group.followers[i]
-            v, w = follower_command(
+            held[..., i, _V], held[..., i, _OMEGA] = follower_command(
                 _none_to_nan(h[..., 0]),
                 h[..., 1],
                 h[..., 6].astype(int),
@@ -143,14 +141,21 @@ def zoh_system(
                 group.shape.bearings[i],
                 p,
             )
-            u[..., i, 0], u[..., i, 1] = v, w
-        batch = held.shape[:-2]
-        xc_next = np.concatenate(
-            [np.broadcast_to(xcl, (*batch, ncl)), held.reshape(*batch, m * nv)], axis=-1
-        )
-        u_next = np.concatenate(
-            [np.broadcast_to(ul, (*batch, nul)), u.reshape(*batch, 2 * m)], axis=-1
-        )
+        return held
+
+    def controller(xc, xp, t, k):
+        batch = xc.shape[:-1]
+        held = xc[..., ncl:].reshape(*batch, m, nv)
+        if k % every == 0:
+            held = commands(scan(xp, t))
+        if sampled:
+            xcl, ul = leader.controller(xc[..., :ncl], leader.measure(xp[..., :n], t), t, k)
+            xcl = np.broadcast_to(np.asarray(xcl, float), (*batch, ncl))
+            ul = np.broadcast_to(np.asarray(ul, float), (*batch, nul))
+        else:
+            xcl, ul = xc[..., :0], xc[..., :0]
+        xc_next = np.concatenate([xcl, held.reshape(*batch, m * nv)], axis=-1)
+        u_next = np.concatenate([ul, held[..., _V : _OMEGA + 1].reshape(*batch, 2 * m)], axis=-1)
         return xc_next, u_next
 
     def alive(xp, t):
