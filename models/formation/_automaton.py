@@ -34,7 +34,9 @@ def region_automaton(
     :data:`REGION_CROSSINGS`'s region, its guard the crossed margin ``<= 0``.
     Simulate with ``priority="flow"``: the switch is then where the flow
     leaves its region, on Eq. (5-2.7)'s boundary to ``event_tol`` (with
-    ``params.hysteresis = 0``).
+    ``params.hysteresis = 0``). Neighbouring regions share their boundary, so
+    under jump priority a switch would be undone at once; with
+    ``params.hysteresis > 0`` both priorities give the same solution.
 
     Parameters
     ----------

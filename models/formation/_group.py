@@ -14,7 +14,7 @@ Robots are numbered ``0`` (leader), ``1``, ``2`` (followers), as in
   follower knows its target, and its region of Eq. (5-2.7) and collision flag
   are discrete states switched exactly on the region boundaries. Run it with
   ``simulate(..., priority="flow")`` (the regions share their boundaries; see
-  :func:`region_margins`).
+  :func:`region_margins`), or with any priority when ``hysteresis > 0``.
 """
 
 from __future__ import annotations
@@ -364,7 +364,8 @@ class FormationGroup:
         root-found by the solver); a jump switches the follower and boundary
         whose margin is lowest to the region beyond it (``D`` is where some
         margin is <= 0). Under flow priority a switch happens where the
-        flow leaves its region, i.e. exactly on Eq. (5-2.7)'s boundaries.
+        flow leaves its region, i.e. exactly on Eq. (5-2.7)'s boundaries;
+        jump priority needs ``hysteresis > 0`` (else a switch is undone at once).
 
         Returns
         -------

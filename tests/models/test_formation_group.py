@@ -323,3 +323,22 @@ def test_collision_flags_switch_exactly_at_z_col_safe():
         poses = group.robot_poses(arc.x[k][:9], arc.t[k])
         gap = np.linalg.norm(poses[1, :2] - poses[2, :2])
         assert gap == pytest.approx(p.z_col_safe, abs=1e-9)
+
+
+def test_with_hysteresis_both_priorities_switch_alike():
+    p = FollowerParameters(hysteresis=0.01)
+    leader = straight_line_leader((0.0, 0.0, 0.0), 0.1)
+    auto = region_automaton(p, leader, z_d=1.25, psi_d=0.0, obstacles=[[1.0, -1.2, 0.5]])
+    x0 = auto.initial_state("FREE", [0.0, 0.0, 0.0, -1.25, 0.0, 0.0])
+    arcs = [simulate(auto.system, x0, (0, 40), 20, priority=pr) for pr in ("jump", "flow")]
+    assert (
+        auto.mode_sequence(arcs[0])
+        == auto.mode_sequence(arcs[1])
+        == (
+            "FREE",
+            "TF",
+            "TB",
+            "FREE",
+        )
+    )
+    np.testing.assert_allclose(arcs[0].jump_times, arcs[1].jump_times, atol=1e-9)
