@@ -1,4 +1,4 @@
-"""Leader tracking by a follower in relative coordinates (thesis Section 5-2).
+"""Leader tracking by a follower in relative coordinates (thesis Section 5-2), private.
 
 Conventions (shared with :mod:`analysis.gains`; see docs/thesis-mapping.md):
 
@@ -169,7 +169,7 @@ class Barrier:
                 f"lower={self.lower!r}, desired={self.desired!r}, upper={self.upper!r}"
             )
         if not self.beta > 0:
-            raise ValueError(f"beta must be > 0, got {self.beta!r}")
+            raise ValueError(f"`beta` must be > 0, got {self.beta!r}")
 
     def _scale(self, x: NDArray) -> NDArray:
         return np.where(x > self.desired, self.upper - self.desired, self.desired - self.lower)
@@ -210,9 +210,9 @@ class ObstacleBarrier:
 
     def __post_init__(self) -> None:
         if not 0 < self.critical_angle <= np.pi:
-            raise ValueError(f"critical_angle must be in (0, pi], got {self.critical_angle!r}")
+            raise ValueError(f"`critical_angle` must be in (0, pi], got {self.critical_angle!r}")
         if not self.beta > 0:
-            raise ValueError(f"beta must be > 0, got {self.beta!r}")
+            raise ValueError(f"`beta` must be > 0, got {self.beta!r}")
 
     def _offset(self, psi: NDArray) -> NDArray:
         inside = np.abs(psi) <= self.critical_angle
@@ -275,9 +275,9 @@ class LeaderTracking:
         for name in ("k_z", "k_psi", "delta_z", "delta_psi"):
             value = getattr(self, name)
             if not value > 0:
-                raise ValueError(f"{name} must be > 0, got {value!r}")
+                raise ValueError(f"`{name}` must be > 0, got {value!r}")
         if not self.v_leader >= 0:
-            raise ValueError(f"v_leader must be >= 0, got {self.v_leader!r}")
+            raise ValueError(f"`v_leader` must be >= 0, got {self.v_leader!r}")
 
     def forward_velocity(self, z: ArrayLike, psi: ArrayLike) -> NDArray:
         """Unsaturated forward velocity command, Eq. (5-2.5a)."""
