@@ -65,7 +65,7 @@ def test_barrier_values_and_gradient():
     assert float(abs(b.gradient(0.414))) == pytest.approx(b.max_gradient)
     with pytest.raises(ValueError, match="lower < desired < upper"):
         Barrier(desired=0.3, lower=0.414, upper=2.0, beta=1.0)
-    with pytest.raises(ValueError, match="beta must be > 0, got -1"):
+    with pytest.raises(ValueError, match="`beta` must be > 0, got -1"):
         Barrier(desired=1.0, lower=0.5, upper=2.0, beta=-1)
 
 
@@ -103,5 +103,5 @@ def test_tracking_law_makes_closed_loop_of_eq_5_2_5():
         -0.6 * gp - 0.1 / z * np.tanh(0.1 * gp / (z * 0.1)) + 0.1 / z * np.sin(alpha),
         atol=1e-12,
     )
-    with pytest.raises(ValueError, match="k_psi must be > 0, got 0"):
+    with pytest.raises(ValueError, match="`k_psi` must be > 0, got 0"):
         LeaderTracking(law.barrier_z, law.barrier_psi, 0.01, 0, 0.6, 0.1, 0.1)
