@@ -124,7 +124,12 @@ def bench_timer40hz(quick: bool) -> dict:
             y, jumps = np.zeros(1), jumps + 1
         return jumps
 
-    timed = _timed(3, ours=lambda: simulate(timer, [0.0], (0.0, t_end), 10**6), base=scipy_loop)
+    # the baselines keep no interpolants: neither does simulate here (like for like)
+    timed = _timed(
+        3,
+        ours=lambda: simulate(timer, [0.0], (0.0, t_end), 10**6, dense_output=False),
+        base=scipy_loop,
+    )
     (ours, arc), (base, jumps) = timed["ours"], timed["base"]
     return _record(
         "timer40hz",
@@ -163,7 +168,10 @@ def bench_bouncing_ball(quick: bool) -> dict:
         return np.array(times)
 
     timed = _timed(
-        7, 20, ours=lambda: simulate(ball, ball.initial_state(), (0.0, 10.0), 30), base=scipy_loop
+        7,
+        20,
+        ours=lambda: simulate(ball, ball.initial_state(), (0.0, 10.0), 30, dense_output=False),
+        base=scipy_loop,
     )
     (ours, arc), (base, times) = timed["ours"], timed["base"]
     error = float(np.max(np.abs(arc.jump_times - exact)))
@@ -359,10 +367,10 @@ def bench_continuous_loop(quick: bool) -> list[dict]:
         3,
         # the same tolerances as simulate's defaults (solve_ivp's own are 1e-3 / 1e-6)
         base=lambda: solve_ivp(_monolithic_rhs, (0.0, t_end), [*pose, eta0], rtol=1e-6, atol=1e-9),
-        composed=lambda: simulate(composed, z0, (0.0, t_end), 0),
-        fused=lambda: simulate(fused, np.r_[pose, eta0], (0.0, t_end), 0),
-        scalar=lambda: simulate(scalar, z0_scalar, (0.0, t_end), 0),
-        mono=lambda: simulate(monolithic, [*pose, eta0], (0.0, t_end), 0),
+        composed=lambda: simulate(composed, z0, (0.0, t_end), 0, dense_output=False),
+        fused=lambda: simulate(fused, np.r_[pose, eta0], (0.0, t_end), 0, dense_output=False),
+        scalar=lambda: simulate(scalar, z0_scalar, (0.0, t_end), 0, dense_output=False),
+        mono=lambda: simulate(monolithic, [*pose, eta0], (0.0, t_end), 0, dense_output=False),
     )
     base, t_comp, t_fused, t_scalar, t_mono = (
         timed[k][0] for k in ("base", "composed", "fused", "scalar", "mono")

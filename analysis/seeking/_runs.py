@@ -216,6 +216,7 @@ def run_preset(
             max_step=max_step,
             rtol=rtol,
             atol=rtol / 100,
+            dense_output=False,  # the metrics use the solver's own samples
             progress=progress is not None,
         )
         runs = [(run.t, run.x[:, :3]) for run in split_replicas(arc, n)]
@@ -243,7 +244,9 @@ def run_preset(
             streams = preset.noise_streams().select([i]) if params.noise_std else None
             loop = zoh_seeker(params, rng=streams)
             z0 = loop.initial_state(pose, zoh_controller_state(pose, params))
-            arc = simulate(loop, z0, (0.0, n_samples * params.T), 10 * n_samples)
+            arc = simulate(
+                loop, z0, (0.0, n_samples * params.T), 10 * n_samples, dense_output=False
+            )
             t, at_samples = _at_samples(arc, n_samples, params.T)
             runs.append((t, loop.split(at_samples)[0]))
             report(n_samples * params.T)
