@@ -190,8 +190,9 @@ def _earliest_for(watch, step, t0, x0, c0, span, x_span, at_span, c_span, tol):
         return best
     # a component that changes sign before the first check point on the stop side:
     # the set may be entered (and left again) between check points
-    for k in np.flatnonzero((c0 < 0.0) != (c_upper < 0.0)):
-        test = _component_test(watch, int(k), bool(c0[k] < 0.0))
+    flips = [k for k, (a, b) in enumerate(zip(c0.tolist(), c_upper.tolist())) if (a < 0) != (b < 0)]
+    for k in flips:
+        test = _component_test(watch, k, bool(c0[k] < 0.0))
         a, xa, b, xb = locate(test, step.interpolant, t0, 0.0, upper, tol, x0, x_upper)
         if (best is None or b < best[2]) and watch.test(xb, t0 + b)[0]:
             best = (a, xa, b, xb)

@@ -99,14 +99,19 @@ def _checked(value: Any, n: int, name: str) -> np.ndarray:
     return out
 
 
+def _kind(s: HybridSet) -> str:
+    """How a watch evaluates ``s``: one call for its components and margin (a plain
+    ``Inequalities``), its margin, or its membership."""
+    return "plain" if type(s) is Inequalities else "margin" if s.has_margin else "bool"
+
+
 class _Entering(Watch):
     """The flow enters the set ``s`` (the jump set D) at jump count ``j``."""
 
     __slots__ = ("j", "kind", "s")
 
-    def __init__(self, s: HybridSet, j: int) -> None:
-        self.s, self.j = s, j
-        self.kind = "plain" if type(s) is Inequalities else "margin" if s.has_margin else "bool"
+    def __init__(self, s: HybridSet, j: int, kind: str) -> None:
+        self.s, self.j, self.kind = s, j, kind
 
     def components(self, x, t):
         return self.s.components(x, t, self.j)
@@ -128,9 +133,8 @@ class _Leaving(Watch):
 
     __slots__ = ("floor", "j", "kind", "s")
 
-    def __init__(self, s: HybridSet, j: int, floor: float) -> None:
-        self.s, self.j, self.floor = s, j, floor
-        self.kind = "plain" if type(s) is Inequalities else "margin" if s.has_margin else "bool"
+    def __init__(self, s: HybridSet, j: int, kind: str, floor: float) -> None:
+        self.s, self.j, self.kind, self.floor = s, j, kind, floor
 
     def components(self, x, t):
         return self.s.components(x, t, self.j)
@@ -167,6 +171,7 @@ class _Run:
     def __init__(self, system: HybridSystem, n: int, settings: Settings) -> None:
         self.system, self.n, self.opts = system, n, settings
         self.C, self.D = system.flow_set, system.jump_set
+        self.kinds = (_kind(self.C), _kind(self.D))
         self.ode_rhs = as_ode_rhs(system.flow_map, "flow_map")
         discrete = _discrete_indices(system, n)
         # the components the ODE solver integrates (None: all of them)
@@ -254,12 +259,16 @@ class _Run:
         rule), then leaving C."""
         watches: list[tuple[str, Watch]] = []
         if not flow_only and not self.D.is_nowhere:
-            watches.append((_ENTERED_D, _Entering(self.D, j)))
+            watches.append((_ENTERED_D, _Entering(self.D, j, self.kinds[1])))
         if not self.C.is_everywhere:
             # a start accepted within boundary_tol outside C leaves C when the margin
             # drops below its starting value, so the start itself is not a stop
-            floor = min(0.0, self.C.margin(x, t, j)) if self.C.has_margin else 0.0
-            watches.append((_LEFT_C, _Leaving(self.C, j, floor)))
+            floor = 0.0
+            if self.C.has_margin:
+                known = self.classified[1].get(_LEFT_C) if self.classified[0] is x else None
+                margin = self.C.margin_of(known, x) if known is not None else self.C.margin(x, t, j)
+                floor = min(0.0, margin)
+            watches.append((_LEFT_C, _Leaving(self.C, j, self.kinds[0], floor)))
         return watches
 
     # -- flows -----------------------------------------------------------------
