@@ -6,7 +6,9 @@
   ``(v, Omega)`` (Eq. 3-1.4 or 3-1.8), saturated to the ROSbot's limits, and
   the unicycle (Eq. 3-1.2) moves along the exact arc under the held inputs.
   Optionally the sensor is sampled at its own faster rate (100 Hz in the
-  thesis's ROS graph, Fig. 3-5) and the controller uses the latest sample.
+  thesis's ROS graph, Fig. 3-5) and the controller uses the latest sample,
+  and a :class:`~models.drive.Drive` (lag, acceleration limits, command rate)
+  stands between the commands and the unicycle.
 * :func:`continuous_seeker`: the continuous scheme of Fig. 3-2, state
   ``(x, y, theta, eta)`` with the high-pass filter in state form.
 
@@ -17,7 +19,7 @@ Both run in :func:`hybrid.simulate`; the ZOH loop also in
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
@@ -34,12 +36,14 @@ from hybrid import (
     interconnect,
     stack_states,
 )
+from models.drive import Drive, drive_interval
 from models.source_seeking import (
     SourceSeekingParameters,
     closed_loop_state_labels,
     continuous_closed_loop_rhs,
     discrete_hpf_step,
     es_inputs,
+    filter_pole,
     initial_filter_state,
     measure,
 )
@@ -47,10 +51,12 @@ from models.unicycle import saturate, unicycle_arc, unicycle_rates
 
 __all__ = [
     "FIG_3_2_CONNECTIONS",
+    "VARIABLE_PARAMETERS",
     "compose_fig_3_2",
     "composed_continuous_seeker",
     "continuous_seeker",
     "high_pass_subsystem",
+    "zoh_controller_names",
     "zoh_controller_state",
     "zoh_seeker",
 ]
@@ -67,12 +73,29 @@ FIG_3_2_CONNECTIONS = {
 
 #: Controller state of the ZOH loop: filter output y(k-1) and measurement J(k-1).
 ZOH_CONTROLLER_NAMES = ("y_prev", "J_prev")
+_DRIVE_PARAMETERS = ("tau", "accel", "angular_accel")
+#: Numbers ``zoh_seeker(..., vary=...)`` can take per member.
+VARIABLE_PARAMETERS = (
+    "omega",
+    "h",
+    "c",
+    "alpha",
+    "R",
+    "b",
+    "V_c",
+    "dither_t0",
+    "xi_scale",
+    "filter_period",
+    *_DRIVE_PARAMETERS,
+)
 
 
 def zoh_seeker(
     params: SourceSeekingParameters,
     *,
     sensor_rate: float | None = None,
+    drive: Drive | None = None,
+    vary: Sequence[str] = (),
     rng: np.random.Generator | None = None,
 ) -> SampledDataSystem:
     """The 40 Hz ZOH source seeker of Section 3-2 as a :class:`~hybrid.SampledDataSystem`.
@@ -87,14 +110,32 @@ def zoh_seeker(
         the controller at ``t_k`` uses the measurement of the latest sensor
         instant ``s = floor(t_k f) / f``, taken at the pose on the unicycle's
         arc at ``s``; the controller then also keeps the held input.
+    drive
+        The ROSbot's drive between the commands and the vehicle
+        (:class:`models.drive.Drive`; None, the default, is Eq. 3-1.2's
+        kinematic model). The drive starts at rest; over each interval the
+        vehicle moves along the arc of the drive's mean velocities. With a
+        ``drive.command_rate`` the drive reads the latest saturated command at
+        its own instants, each rounded up to the next controller sample.
+    vary
+        Names of numbers that differ between members, taken from the
+        per-member parameters of :func:`~hybrid.simulate_ensemble`
+        (``parameters=``, one column per name, in this order): any of
+        :data:`VARIABLE_PARAMETERS`, i.e. the numbers of
+        :class:`~models.source_seeking.SourceSeekingParameters` and the
+        drive's ``tau`` (both velocities), ``accel`` and ``angular_accel``
+        (which need a ``drive``). ``params`` gives every other value. A whole
+        parameter study then runs as one batch.
     rng
         Generator of the measurement noise (needed when ``params.noise_std > 0``).
 
     Returns
     -------
     SampledDataSystem
-        Plant ``(x, y, theta)``, controller ``(y_prev, J_prev)`` (and ``(v, Omega)``
-        with a ``sensor_rate``), input ``(v, Omega)``.
+        Plant ``(x, y, theta)``, controller ``(y_prev, J_prev)`` (and the held
+        input ``(v, Omega)`` with a ``sensor_rate``, the drive's velocities
+        ``(v_a, Omega_a)`` with a ``drive``, its latched command
+        ``(v_cmd, Omega_cmd)`` with a ``command_rate``), input ``(v, Omega)``.
         Start the controller with :func:`zoh_controller_state`.
 
     Examples
@@ -107,6 +148,14 @@ def zoh_seeker(
     >>> run = simulate_ensemble(loop, poses, zoh_controller_state(poses, p), n_samples=400)
     >>> bool(np.all(np.hypot(*run.plant_final[:, :2].T) < np.hypot(3, 3)))
     True
+
+    Two cut-offs in one batch:
+
+    >>> loop = zoh_seeker(p, vary=("h",))
+    >>> run = simulate_ensemble(loop, poses, zoh_controller_state(poses, p), n_samples=400,
+    ...                         parameters=np.array([[1.0], [5.0]]))
+    >>> run.plant_final.shape
+    (2, 3)
     """
     if params.noise_std > 0 and rng is None:
         raise ValueError(
@@ -114,52 +163,123 @@ def zoh_seeker(
         )
     if sensor_rate is not None and not sensor_rate > 0:
         raise ValueError(f"sensor_rate must be > 0 Hz, got {sensor_rate!r}")
+    if drive is not None and not isinstance(drive, Drive):
+        raise TypeError(f"drive must be a Drive or None, got {type(drive).__name__}")
+    vary = tuple(vary)
+    unknown = [name for name in vary if name not in VARIABLE_PARAMETERS]
+    if unknown or len(set(vary)) != len(vary):
+        raise ValueError(f"vary must name distinct entries of {VARIABLE_PARAMETERS}, got {vary!r}")
+    drive_names = [name for name in vary if name in _DRIVE_PARAMETERS]
+    if drive_names and drive is None:
+        raise ValueError(f"vary names drive parameters {drive_names} but drive is None")
     limits, T = params.limits, params.T
-    names = ZOH_CONTROLLER_NAMES if sensor_rate is None else (*ZOH_CONTROLLER_NAMES, "v", "Omega")
+    names = zoh_controller_names(sensor_rate=sensor_rate, drive=drive)
+    slot = {name: i for i, name in enumerate(names)}
+    rate = None if drive is None else drive.command_rate
 
-    def sense(xc, pose, t, k):
+    def sense(xc, pose, t, k, prm):
         """J at the controller's instant, or at the latest sensor instant before it."""
         if sensor_rate is None or k == 0:
-            return measure(pose, t, params, rng)
+            return measure(pose, t, prm, rng)
         s = math.floor(k * T * sensor_rate + 1e-9) / sensor_rate
         # run the arc under the held input back from t to s (exact for dt < 0 too)
-        earlier = unicycle_arc(pose, xc[..., 2], xc[..., 3], s - t)
-        return measure(earlier, s, params, rng)
+        earlier = unicycle_arc(pose, xc[..., slot["v"]], xc[..., slot["Omega"]], s - t)
+        return measure(earlier, s, prm, rng)
 
-    def controller(xc, pose, t, k):
-        J = sense(xc, pose, t, k)
+    def drive_reads(k):
+        """Whether a drive instant falls in ``((k-1)T, kT]``."""
+        return k == 0 or math.floor(k * T * rate + 1e-9) != math.floor((k - 1) * T * rate + 1e-9)
+
+    def controller(xc, pose, t, k, *p):
+        prm = _MemberParameters(params, vary, p[0]) if vary else params
+        J = sense(xc, pose, t, k, prm)
         # the new controller state and input, written in place (component-major)
         memory = np.empty((len(names), *np.shape(J)))
         y, memory[1] = memory[0, ...], J  # [0, ...]: a view, 0-d for one member
         if k == 0:
             y[...] = 0.0
         else:
-            discrete_hpf_step(xc[..., 0], J, xc[..., 1], params, out=y)
+            discrete_hpf_step(xc[..., 0], J, xc[..., 1], prm, out=y)
         u = np.empty((2, *np.shape(J)))
-        saturate(*es_inputs(y, t, params), limits, out=(u[0, ...], u[1, ...]))
+        saturate(*es_inputs(y, t, prm), limits, out=(u[0, ...], u[1, ...]))
+        if drive is not None:
+            if rate is not None:
+                i = slot["v_cmd"]
+                if not drive_reads(k):
+                    u[0, ...], u[1, ...] = xc[..., i], xc[..., i + 1]
+                memory[i : i + 2] = u
+            i = slot["v_a"]
+            overrides = {name: getattr(prm, name) for name in drive_names}
+            ends, means = drive_interval(
+                xc[..., i], xc[..., i + 1], u[0, ...], u[1, ...], drive, T, **overrides
+            )
+            memory[i], memory[i + 1] = ends
+            u[0, ...], u[1, ...] = means
         if sensor_rate is not None:
-            memory[2:] = u
+            memory[slot["v"] : slot["v"] + 2] = u
         return component_last(memory), component_last(u)
 
     return SampledDataSystem(
-        plant_flow=lambda pose, u, t: unicycle_rates(pose, u[..., 0], u[..., 1]),
-        plant_solution=lambda pose, u, t, dt: unicycle_arc(pose, u[..., 0], u[..., 1], dt),
+        plant_flow=lambda pose, u, t, *p: unicycle_rates(pose, u[..., 0], u[..., 1]),
+        plant_solution=lambda pose, u, t, dt, *p: unicycle_arc(pose, u[..., 0], u[..., 1], dt),
         controller=controller,
         period=T,
         n_plant=3,
         n_controller=len(names),
         n_input=2,
+        n_parameters=len(vary),
         plant_names=("x", "y", "theta"),
         controller_names=names,
         input_names=("v", "Omega"),
     )
 
 
+class _MemberParameters:
+    """``params`` with the numbers named in ``names`` replaced by columns of ``p``."""
+
+    def __init__(self, params: SourceSeekingParameters, names: tuple[str, ...], p) -> None:
+        self._params = params
+        for i, name in enumerate(names):
+            setattr(self, name, p[..., i])
+
+    def __getattr__(self, name: str):
+        return getattr(self._params, name)
+
+    @property
+    def filter_pole(self):
+        return filter_pole(self)
+
+
+def zoh_controller_names(
+    *, sensor_rate: float | None = None, drive: Drive | None = None
+) -> tuple[str, ...]:
+    """Names of the ZOH controller's state for these options (see :func:`zoh_seeker`).
+
+    Examples
+    --------
+    >>> zoh_controller_names(drive=Drive(tau=0.1))
+    ('y_prev', 'J_prev', 'v_a', 'Omega_a')
+    """
+    names = ZOH_CONTROLLER_NAMES
+    if sensor_rate is not None:
+        names += ("v", "Omega")
+    if drive is not None:
+        names += ("v_a", "Omega_a")
+        if drive.command_rate is not None:
+            names += ("v_cmd", "Omega_cmd")
+    return names
+
+
 def zoh_controller_state(
-    poses: np.ndarray, params: SourceSeekingParameters, *, sensor_rate: float | None = None
+    poses: np.ndarray,
+    params: SourceSeekingParameters,
+    *,
+    sensor_rate: float | None = None,
+    drive: Drive | None = None,
 ) -> np.ndarray:
-    """Initial controller state for each pose: ``(y(-1), J(-1)) = (0, J(0))``, plus a
-    zero held input ``(v, Omega)`` with a ``sensor_rate``; shape ``(..., 2)`` or ``(..., 4)``.
+    """Initial controller state for each pose: ``(y(-1), J(-1)) = (0, J(0))``, then zeros
+    for the held input, the drive's velocities (at rest) and its latched command,
+    as :func:`zoh_controller_names` lists them.
 
     With ``J(-1) := J(0)`` the first filter output is ``y(0) = 0`` (the
     filter starts at rest, as in the benchmarks' reference implementations; the
@@ -172,18 +292,17 @@ def zoh_controller_state(
     params : SourceSeekingParameters
         The parameters given to :func:`zoh_seeker`; ``J(0)`` is measured
         without noise.
-    sensor_rate : float or None
-        As in :func:`zoh_seeker`; with a rate, the state also holds the input.
-        Default None.
+    sensor_rate, drive
+        As in :func:`zoh_seeker`. Default None.
 
     Returns
     -------
-    ndarray, shape (..., 2) or (..., 4)
+    ndarray, shape (..., len(zoh_controller_names(...)))
     """
     J0 = initial_filter_state(poses, params)
     zero = np.zeros_like(J0)
-    memory = (zero, J0) if sensor_rate is None else (zero, J0, zero, zero)
-    return stack_states(memory)
+    n = len(zoh_controller_names(sensor_rate=sensor_rate, drive=drive))
+    return stack_states((zero, J0) + (zero,) * (n - 2))
 
 
 def continuous_seeker(params: SourceSeekingParameters) -> HybridSystem:
@@ -296,7 +415,7 @@ def compose_fig_3_2(
             output_map=controller_map,
         ),
         Saturation(
-            ([-limits.v_max, -limits.omega_max], [limits.v_max, limits.omega_max]),
+            ([limits.v_min, -limits.omega_max], [limits.v_max, limits.omega_max]),
             2,
             input="u_raw",
             output="u",

@@ -27,11 +27,28 @@ at ``-e^{-hT}`` (near ``z = -1``), so it is no high-pass filter with cut-off
 ``2/(1 - e^{-hT})`` (80 for ``h = 1``, ``T = 1/40``) near the Nyquist frequency.
 ``discrete_filter_sign="c2d"`` (default) uses ``+e^{-hT}``;
 ``"thesis-printed"`` reproduces the printed sign.
+
+Three implementation details the thesis leaves open are options too (defaults
+keep the reading above):
+
+* ``filter_period``: the period ``T_f`` in the pole ``e^{-h T_f}`` (default
+  ``T``). A pole computed with the 100 Hz sensor period while the filter runs
+  at 40 Hz (``T_f = 0.01``) lowers the cut-off to ``h T_f / T`` and scales the
+  low-frequency output ``xi ~ T J'/(1 - e^{-h T_f})`` by ``T/T_f``.
+* ``xi_scale``: a gain ``k_xi`` on the filter output before it enters
+  Eq. 3-1.4 (``v = V_c + b k_xi xi``, ``Omega = ... + c k_xi xi sin``).
+* ``dither_t0``: the time origin of the dither, ``sin(omega (t + t0))`` (and
+  the arm angle of Eq. 3-1.7): 0 is the start of the run; a ROS node that uses
+  the wall clock has an arbitrary origin.
+
+Sampling the continuous filter exactly under a held ``J`` gives the c2d filter
+itself (``eta(k+1) = e^{-hT} eta(k) + (1 - e^{-hT}) J(k)``, ``xi = J - eta``
+has transfer function ``(z - 1)/(z - e^{-hT})``), so "the continuous filter"
+in the sampled loop is no third form.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, replace
 from typing import Literal
 
@@ -57,6 +74,7 @@ __all__ = [
     "discrete_hpf_coefficients",
     "discrete_hpf_step",
     "es_inputs",
+    "filter_pole",
     "initial_filter_state",
     "measure",
     "sensor_angle",
@@ -102,6 +120,13 @@ class SourceSeekingParameters:
         Signal field.  Default: Eq. 3-1.5 with ``f* = 1``, ``q_x = q_y = 1``, source at origin.
     noise_std : float
         Standard deviation of additive Gaussian measurement noise on ``J``, >= 0.  Default 0.
+    dither_t0 : float
+        Time origin of the dither [s]: ``sin(omega (t + dither_t0))``.  Default 0.
+    xi_scale : float
+        Gain on the filter output before the control law, > 0.  Default 1.
+    filter_period : float or None
+        Period [s] used in the discrete filter's pole ``e^{-h filter_period}``, > 0;
+        None (default) uses ``T``.
     discrete_filter_sign : {"c2d", "thesis-printed"}
         Sign of ``e^{-hT} y(n-1)`` in Eq. 3-2.1: ``"c2d"`` (``+``, the ZOH
         discretisation of ``s/(s+h)``) or ``"thesis-printed"`` (``-``).
@@ -133,6 +158,9 @@ class SourceSeekingParameters:
     limits: UnicycleLimits = ROSBOT_LIMITS
     field: SignalField = THESIS_FIELD
     noise_std: float = 0.0
+    dither_t0: float = 0.0
+    xi_scale: float = 1.0
+    filter_period: float | None = None
     discrete_filter_sign: Literal["c2d", "thesis-printed"] = "c2d"
     actuator_lag: ActuatorLag | None = None
 
@@ -150,6 +178,8 @@ class SourceSeekingParameters:
             "T": check_positive,
             "R": check_nonnegative,
             "noise_std": check_nonnegative,
+            "xi_scale": check_positive,
+            "dither_t0": check_real,
             "c": check_real,
             "alpha": check_real,
             "b": check_real,
@@ -157,6 +187,10 @@ class SourceSeekingParameters:
         }
         for name, check in checks.items():
             object.__setattr__(self, name, check(name, getattr(self, name)))
+        if self.filter_period is not None:
+            object.__setattr__(
+                self, "filter_period", check_positive("filter_period", self.filter_period)
+            )
         if not isinstance(self.limits, UnicycleLimits):
             raise TypeError(f"limits must be a UnicycleLimits, got {type(self.limits).__name__}")
         if not isinstance(self.field, SignalField):
@@ -172,9 +206,26 @@ class SourceSeekingParameters:
 
     @property
     def filter_pole(self) -> float:
-        """Coefficient ``p`` of ``y(n-1)`` in Eq. 3-2.1: ``e^{-hT}`` ("c2d") or ``-e^{-hT}``."""
-        pole = math.exp(-self.h * self.T)
-        return pole if self.discrete_filter_sign == "c2d" else -pole
+        """Coefficient ``p`` of ``y(n-1)`` in Eq. 3-2.1: ``e^{-hT}`` ("c2d") or ``-e^{-hT}``
+        (with ``filter_period`` in place of ``T`` when it is set)."""
+        return filter_pole(self)
+
+
+def filter_pole(params):
+    """Pole ``p`` of Eq. 3-2.1 from ``params.h``, ``params.T`` (or ``params.filter_period``)
+    and ``params.discrete_filter_sign``; ``h`` may be an array (one pole per member).
+
+    Examples
+    --------
+    >>> p = SourceSeekingParameters(sensor="fixed", omega=0.5, h=1, c=80, alpha=1.8,
+    ...                             R=0.1, b=0.5, V_c=0.005, filter_period=0.01)
+    >>> round(float(filter_pole(p)), 6)
+    0.99005
+    """
+    period = params.T if params.filter_period is None else params.filter_period
+    pole = np.exp(np.multiply(params.h, -period))
+    pole = float(pole) if np.ndim(pole) == 0 else pole
+    return pole if params.discrete_filter_sign == "c2d" else -pole
 
 
 def sensor_angle(t, params: SourceSeekingParameters):
@@ -198,7 +249,7 @@ def sensor_angle(t, params: SourceSeekingParameters):
     """
     if params.sensor == "fixed":
         return np.zeros_like(np.asarray(t, dtype=float))
-    return params.alpha * sin(params.omega * operand(t))
+    return params.alpha * sin(params.omega * (operand(t) + params.dither_t0))
 
 
 def _sensor_xy(pose, t, params):
@@ -263,7 +314,8 @@ def es_inputs(xi, t, params: SourceSeekingParameters):
 
     Fixed sensor, Eq. 3-1.4: ``Omega = alpha omega cos(omega t) + c xi sin(omega t)``.
     Oscillating sensor, Eq. 3-1.8: ``Omega = c xi sin(omega t)``.
-    Both: ``v = V_c + b xi`` (Eq. 3-1.4b).
+    Both: ``v = V_c + b xi`` (Eq. 3-1.4b).  ``t`` is shifted by ``params.dither_t0``
+    and ``xi`` multiplied by ``params.xi_scale`` (both neutral by default).
 
     Parameters
     ----------
@@ -278,7 +330,9 @@ def es_inputs(xi, t, params: SourceSeekingParameters):
     v, omega : ndarray, shape (...)
         Floats for one ``xi`` and one ``t``.
     """
-    phase, xi = params.omega * operand(t), operand(xi)
+    phase, xi = params.omega * (operand(t) + params.dither_t0), operand(xi)
+    if not (isinstance(params.xi_scale, float) and params.xi_scale == 1.0):
+        xi = params.xi_scale * xi
     omega = params.c * xi * sin(phase)
     if params.sensor == "fixed":
         omega = omega + params.alpha * params.omega * cos(phase)

@@ -62,19 +62,33 @@ class UnicycleLimits:
         Bound on the forward velocity, ``|v| <= v_max`` [m/s].  Default 1.0.
     omega_max : float
         Bound on the angular velocity, ``|Omega| <= omega_max`` [rad/s].  Default 7.33.
+    reverse : bool
+        Whether the vehicle may drive backwards: ``v >= -v_max`` (True, default; the
+        ROSbot's drive reverses) or ``v >= 0`` (False: a commanded reversal stops it).
+        The thesis states ``|v| <= 1.0 m/s`` only.
 
     Examples
     --------
     >>> UnicycleLimits().omega_max
     7.33
+    >>> UnicycleLimits(reverse=False).v_min
+    0.0
     """
 
     v_max: float = 1.0
     omega_max: float = 7.33
+    reverse: bool = True
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "v_max", check_positive("v_max", self.v_max))
         object.__setattr__(self, "omega_max", check_positive("omega_max", self.omega_max))
+        if not isinstance(self.reverse, bool):
+            raise TypeError(f"reverse must be a bool, got {self.reverse!r}")
+
+    @property
+    def v_min(self) -> float:
+        """Lower bound of the forward velocity: ``-v_max``, or 0 without reverse."""
+        return -self.v_max if self.reverse else 0.0
 
 
 @dataclass(frozen=True)
@@ -108,8 +122,8 @@ def saturate(v, omega, limits: UnicycleLimits, out=None):
     Returns
     -------
     v_sat, omega_sat : ndarray
-        ``clip(v, -v_max, v_max)`` and ``clip(omega, -omega_max, omega_max)``
-        (numbers for numbers).
+        ``clip(v, v_min, v_max)`` (``v_min = -v_max``, or 0 without reverse) and
+        ``clip(omega, -omega_max, omega_max)`` (numbers for numbers).
 
     Examples
     --------
@@ -118,7 +132,7 @@ def saturate(v, omega, limits: UnicycleLimits, out=None):
     """
     v_out, omega_out = (None, None) if out is None else out
     return (
-        clip(v, -limits.v_max, limits.v_max, out=v_out),
+        clip(v, limits.v_min, limits.v_max, out=v_out),
         clip(omega, -limits.omega_max, limits.omega_max, out=omega_out),
     )
 
