@@ -119,7 +119,8 @@ def _follow(w0, c, tau, a, T):
         w_ramp = w0 + np.sign(error) * np.where(ramp > 0.0, a * ramp, 0.0)
         rest = T - ramp
         lagged = tau > 0.0
-        decay = np.where(lagged, np.exp(-rest / np.where(lagged, tau, 1.0)), 0.0)
+        # without a lag the command is reached at the end of the ramp (rest > 0), or not at all
+        decay = np.where(lagged, np.exp(-rest / np.where(lagged, tau, 1.0)), rest <= 0.0)
     left = c - w_ramp  # error when the exponential phase starts
     end = c - left * decay
     area = ramp * (w0 + w_ramp) / 2.0 + c * rest - left * tau * (1.0 - decay)
