@@ -10,6 +10,7 @@ from analysis.gains import (
     GainReport,
     admissible_maxima,
     check,
+    compare_readings,
     list_presets,
     load_parameters,
     max_leader_speed,
@@ -79,6 +80,7 @@ def format_report(report: GainReport) -> str:
     ranges = [*admissible_maxima(p, reading=report.reading).values()]
     ranges.append(max_leader_speed(p, reading=report.reading))
     lines.extend(f"  {r}" for r in ranges)
+    lines += ["", compare_readings(p, reading=report.reading).table()]
     return "\n".join(lines)
 
 

@@ -31,12 +31,17 @@ from analysis.gains._ranges import admissible_maxima as admissible_maxima
 from analysis.gains._ranges import admissible_range as admissible_range
 from analysis.gains._ranges import feasible_region as feasible_region
 from analysis.gains._ranges import max_leader_speed as max_leader_speed
+from analysis.gains._readings import THESIS_LEADERS as THESIS_LEADERS
+from analysis.gains._readings import ReadingVerdicts as ReadingVerdicts
+from analysis.gains._readings import compare_readings as compare_readings
+from analysis.gains._readings import with_range_reading as with_range_reading
 
 __all__ = [
     "CONDITION_IDS",
     "PARAMETER_NAMES",
     "READINGS",
     "TANH_KAPPA",
+    "THESIS_LEADERS",
     "TUNABLE",
     "AdmissibleRange",
     "Condition",
@@ -47,11 +52,13 @@ __all__ = [
     "GainParameters",
     "GainReport",
     "LeaderLimits",
+    "ReadingVerdicts",
     "TrackingRun",
     "admissible_maxima",
     "admissible_range",
     "allowed_keys",
     "check",
+    "compare_readings",
     "conditions",
     "feasible_region",
     "list_presets",
@@ -59,4 +66,5 @@ __all__ = [
     "max_leader_speed",
     "parse_value",
     "simulate_tracking",
+    "with_range_reading",
 ]

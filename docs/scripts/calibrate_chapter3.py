@@ -66,8 +66,19 @@ TABLED = (
     "figA-15",
 )
 SIMULATED = {
-    "fixed": ("figA-1", "figA-2", "figA-3", "figA-4", "figA-5", "figA-6", "figA-7", "figA-8")
-    + ("figA-9", "figA-10", "figA-11"),
+    "fixed": (
+        "figA-1",
+        "figA-2",
+        "figA-3",
+        "figA-4",
+        "figA-5",
+        "figA-6",
+        "figA-7",
+        "figA-8",
+        "figA-9",
+        "figA-10",
+        "figA-11",
+    ),
     "oscillating": ("figA-12", "figA-13", "figA-14", "figA-15", "fig3-8"),
 }
 SAME_AS = {"fig3-7": "figA-2"}  # identical tables: one simulation serves both
@@ -106,7 +117,9 @@ class Candidate:
 
 NO_REVERSE = {"limits": UnicycleLimits(reverse=False)}
 XI = {"xi_scale": [round(x, 2) for x in np.arange(0.5, 4.01, 0.25)]}
-XI_COARSE = {"xi_scale": [1.0, 1.5, 2.0, 2.5, 3.0]}
+XI_COARSE = {"xi_scale": [1.0, 1.25, 1.5, 1.75, 2.0, 2.5]}
+ACCEL = {"accel": [0.05, 0.1, 0.15, 0.25, 0.5, 1.0]}
+PERIOD = {"filter_period": [0.025, 0.02, 0.0167, 0.0125, 0.01, 0.008, 0.00667]}
 CANDIDATES = (
     Candidate("kinematic", "Eq. 3-1.2, c2d filter, t = kT from 0: the current presets"),
     Candidate(
@@ -118,7 +131,7 @@ CANDIDATES = (
     Candidate(
         "filter-period",
         "pole e^{-h T_f} with the sensor topics' period T_f in the 40 Hz loop",
-        grid={"filter_period": [0.025, 0.02, 0.0167, 0.0125, 0.01, 0.008, 0.00667]},
+        grid=PERIOD,
     ),
     Candidate("xi-scale", "a gain k_xi on the filter output", grid=XI),
     Candidate(
@@ -132,10 +145,22 @@ CANDIDATES = (
         grid={**XI_COARSE, "tau": [0.025, 0.05, 0.1, 0.2, 0.4]},
     ),
     Candidate(
-        "accel",
-        "k_xi, and wheel acceleration limits a on v (2a/0.2 m on Omega)",
+        "drive-accel",
+        "the drive's acceleration limit a on v (2a/0.2 m on Omega), nothing else",
         drive=Drive(accel=1.0),
-        grid={**XI_COARSE, "accel": [0.25, 0.5, 1.0, 2.0, 5.0]},
+        grid={"accel": [0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.5, 0.75, 1.0]},
+    ),
+    Candidate(
+        "accel",
+        "k_xi, and the acceleration limits a",
+        drive=Drive(accel=1.0),
+        grid={**XI_COARSE, **ACCEL},
+    ),
+    Candidate(
+        "accel+filter-period",
+        "acceleration limits a, and the pole e^{-h T_f}",
+        drive=Drive(accel=1.0),
+        grid={**PERIOD, **ACCEL},
     ),
     Candidate(
         "command-10Hz",
@@ -147,14 +172,14 @@ CANDIDATES = (
         "no-reverse+filter-period",
         "v >= 0 and the pole e^{-h T_f}",
         NO_REVERSE,
-        grid={"filter_period": [0.025, 0.02, 0.0167, 0.0125, 0.01, 0.008, 0.00667]},
+        grid=PERIOD,
     ),
     Candidate(
         "no-reverse+accel",
         "k_xi, v >= 0 and acceleration limits",
         NO_REVERSE,
         drive=Drive(accel=1.0),
-        grid={**XI_COARSE, "accel": [0.25, 0.5, 1.0, 2.0, 5.0]},
+        grid={**XI_COARSE, **ACCEL},
     ),
 )
 #: Skid steer of the ROSbot's Gazebo model: Omega' bound = 2 a / track width (0.2 m).
@@ -401,12 +426,14 @@ def main():
     seeds = tuple(range(1, 11))
     for dither in ("zero", "random"):
         study = variation_study(chosen["candidate"], chosen["fit"], seeds, dither)
-        label = f"{DEFAULT} at its fit, {'heading jitter' if dither == 'zero' else 'heading jitter and a random dither origin'}"
+        variation = "heading jitter" if dither == "zero" else "heading jitter, random dither origin"
+        label = f"{DEFAULT} at its fit, {variation}"
         print_variation(study, seeds, label)
-    print(f"\nwrote {OUT / 'calibration_residuals.png'}; total {time.perf_counter() - start:.0f} s")
+    total = time.perf_counter() - start
+    print(f"\nwrote {OUT / 'calibration_residuals.png'}; total {total:.0f} s")
 
 
-DEFAULT = "no-reverse"
+DEFAULT = "drive-accel"
 
 if __name__ == "__main__":
     main()
