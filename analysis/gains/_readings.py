@@ -92,9 +92,8 @@ class ReadingVerdicts:
         ]
         for cid, row in self.verdicts.items():
             lines.append(f"{cid:<10}" + "".join(f"{mark[v]:>{width}}" for v in row))
-        lines.append(
-            f"{'all hold':<10}" + "".join(f"{('yes' if a else 'no'):>{width}}" for a in self.all_hold)
-        )
+        answers = ("yes" if a else "no" for a in self.all_hold)
+        lines.append(f"{'all hold':<10}" + "".join(f"{a:>{width}}" for a in answers))
         return "\n".join(lines)
 
 

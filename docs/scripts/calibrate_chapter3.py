@@ -314,7 +314,8 @@ def _fit_label(fit):
 def print_fits(fits):
     print("## Fit per candidate (least squares over the 11 tabled times to source)\n")
     print(
-        "| candidate | reading | fitted | RMS residual [s] | arrival as thesis (of 11) | trends as thesis (of 12) |"
+        "| candidate | reading | fitted | RMS residual [s] "
+        "| arrival as thesis (of 11) | trends as thesis (of 12) |"
     )
     print("|---|---|---|---|---|---|")
     for fit in fits:

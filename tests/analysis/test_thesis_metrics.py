@@ -19,7 +19,7 @@ def _square_wave_runs():
 
 
 def test_mean_path_of_symmetric_swerves_is_the_straight_line():
-    t, runs = _square_wave_runs()
+    _, runs = _square_wave_runs()
     m = thesis_way_metrics(runs, (0.0, 0.0))
     assert m.mean_path_length == pytest.approx(5.0, abs=1e-12)  # |(3, 4)|
     assert m.mean_arrival_time == 4.0
@@ -30,7 +30,7 @@ def test_mean_path_of_symmetric_swerves_is_the_straight_line():
 
 
 def test_axis_deviation_is_the_larger_coordinate_std():
-    t, runs = _square_wave_runs()
+    _, runs = _square_wave_runs()
     m = thesis_way_metrics(runs, (0.0, 0.0), deviation="axis")
     assert m.consistency == pytest.approx(0.3 * 0.8, abs=1e-12)  # the x part of 0.3 (0.8, -0.6)
 

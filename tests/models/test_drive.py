@@ -10,7 +10,7 @@ from models.drive import KINEMATIC, Drive, drive_interval
 
 
 def _chain(v0, command, drive, T, n):
-    """The drive's velocity at t = T, 2T, ..., nT and the distance travelled, interval by interval."""
+    """The drive's velocity at t = T, 2T, ..., nT and the distance travelled."""
     v, ends, distance = v0, [], 0.0
     for _ in range(n):
         (v, _), (mean, _) = drive_interval(v, 0.0, command, 0.0, drive, T)
@@ -20,7 +20,7 @@ def _chain(v0, command, drive, T, n):
 
 
 def test_validation_names_the_parameter():
-    with pytest.raises(ValueError, match="tau must be >= 0, got -0.1"):
+    with pytest.raises(ValueError, match=r"tau must be >= 0, got -0\.1"):
         Drive(tau=-0.1)
     with pytest.raises(ValueError, match="angular_accel must be > 0"):
         Drive(angular_accel=float("nan"))
@@ -77,6 +77,7 @@ def test_kinematic_drive_follows_the_command_and_broadcasts():
     v0, c = np.array([0.0, 0.5, -1.0]), np.array([1.0, -0.5, 0.25])
     (v, w), (mv, mw) = drive_interval(v0, v0, c, 2 * c, KINEMATIC, 0.025)
     np.testing.assert_array_equal(v, c)
+    np.testing.assert_array_equal(w, 2 * c)
     np.testing.assert_array_equal(mv, c)
     np.testing.assert_array_equal(mw, 2 * c)
     # per-member time constants: 0 (none) beside a lag

@@ -1,4 +1,4 @@
-"""The implementation options of the Chapter 3 calibration: each changes what it claims, only that."""
+"""The implementation options of the Chapter 3 calibration: each changes what it claims."""
 
 import dataclasses
 import math
