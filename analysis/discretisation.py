@@ -128,6 +128,7 @@ def compare_discretisation(
     for T in periods:
         if not T > 0:
             raise ValueError(f"periods must be > 0, got {T!r}")
+    preset = dataclasses.replace(preset, drive=None)  # the controller's sampling, kinematic plant
     runs = {"continuous": run_preset(preset, model="continuous")}
     for T in periods:
         runs[f"zoh T={T:.4g}"] = run_preset(preset, model="zoh", period=T)

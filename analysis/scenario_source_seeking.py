@@ -14,6 +14,7 @@ from analysis.metrics import EnsembleMetrics, ensemble_metrics
 from analysis.scenario import RunOptions, Scenario, ScenarioResult, register
 from analysis.seeking_plots import plot_distances, plot_mean_trajectory, plot_trajectories
 from analysis.seeking_runs import SeekingRuns, run_preset
+from analysis.thesis_metrics import thesis_way_metrics
 from models.presets import Preset, get_preset, list_presets
 
 __all__ = ["SUMMARY_KEYS", "comparison_table", "preset_for", "run"]
@@ -51,7 +52,8 @@ def comparison_table(preset: Preset, metrics: EnsembleMetrics, runs: SeekingRuns
     reported = preset.reported
     lines = [
         f"{preset.name} ({preset.figure}): {preset.description}",
-        f"model {runs.model}, engine {runs.engine}, {len(runs.runs)} runs of "
+        f"model {runs.model}: {runs.preset.model}",
+        f"engine {runs.engine}, {len(runs.runs)} runs of "
         f"{preset.t_final:g} s, {metrics.n_reached} reached 0.1 m",
         "",
         f"{'characteristic':<18} {'hybridkit':>10} {'thesis':>10}  unit",
@@ -60,6 +62,13 @@ def comparison_table(preset: Preset, metrics: EnsembleMetrics, runs: SeekingRuns
         ours = getattr(metrics, key)
         theirs = getattr(reported, key, None) if reported is not None else None
         lines.append(f"{key:<18} {_fmt(ours):>10} {_fmt(theirs):>10}  {_UNITS[key]}")
+    # the thesis-way reading (analysis.thesis_metrics): the mean trajectory of the runs
+    mean = thesis_way_metrics(runs.runs, runs.source)
+    for key, ours, theirs in (
+        ("mean-path length", mean.mean_path_length, getattr(reported, "path_length", None)),
+        ("mean-path consist.", mean.consistency, getattr(reported, "path_consistency", None)),
+    ):
+        lines.append(f"{key:<18} {_fmt(ours):>10} {_fmt(theirs):>10}  m")
     return "\n".join(lines)
 
 

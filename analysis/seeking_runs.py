@@ -103,6 +103,7 @@ def run_preset(
     n_samples = round(preset.t_final / params.T)
     if model == "continuous":
         # all runs as one ODE: the batched flow map costs per call, not per run
+        preset = dataclasses.replace(preset, drive=None)  # Fig. 3-2 is the kinematic loop
         n = len(poses)
         z0 = np.concatenate([np.r_[pose, initial_filter_state(pose, params)] for pose in poses])
         system = replicate(continuous_seeker(params), n)
@@ -111,16 +112,25 @@ def run_preset(
         )
         runs = [(run.t, run.x[:, :3]) for run in split_replicas(arc, n)]
     elif engine == "ensemble":
-        loop = zoh_seeker(params, rng=preset.noise_rng() if params.noise_std else None)
+        loop = zoh_seeker(
+            params, drive=preset.drive, rng=preset.noise_rng() if params.noise_std else None
+        )
         result = simulate_ensemble(
-            loop, poses, zoh_controller_state(poses, params), n_samples=n_samples
+            loop,
+            poses,
+            zoh_controller_state(poses, params, drive=preset.drive),
+            n_samples=n_samples,
         )
         runs = [result.member_history(i) for i in range(len(poses))]
     else:
         runs = []
         for pose in poses:
-            loop = zoh_seeker(params, rng=preset.noise_rng() if params.noise_std else None)
-            z0 = loop.hybrid_initial_state(pose, zoh_controller_state(pose, params))
+            loop = zoh_seeker(
+                params, drive=preset.drive, rng=preset.noise_rng() if params.noise_std else None
+            )
+            z0 = loop.hybrid_initial_state(
+                pose, zoh_controller_state(pose, params, drive=preset.drive)
+            )
             # the samples themselves; the horizon stops just short of the last one
             arc = simulate(
                 loop.hybrid_system(), z0, (0.0, n_samples * params.T - 1e-9), 10 * n_samples

@@ -13,6 +13,12 @@ differ by simulator effects, which a kinematic model does not have.  Here run
 (``noise_std = 0``) and, when switched on, drawn from a second stream of the same
 seed (:meth:`Preset.noise_rng`).  The same seed for every preset gives common
 random numbers across the parameter study.
+
+Which model runs them: the presets' ``drive`` (``[defaults.drive]`` in the
+TOML) is the ROSbot drive calibrated against Appendix A (acceleration limits,
+see docs/source-seeking.md, "Calibration"); ``dataclasses.replace(preset,
+drive=None)`` is the pure kinematic model of Eq. 3-1.2. :attr:`Preset.model`
+names the one a preset uses.
 """
 
 from __future__ import annotations
@@ -25,6 +31,7 @@ from importlib import resources
 import numpy as np
 
 from ._validation import check_nonnegative, check_point, check_positive
+from .drive import Drive
 from .source_seeking import SourceSeekingParameters
 
 try:
@@ -82,6 +89,9 @@ class Preset:
         Seed of the run-to-run variation.
     heading_jitter_std : float
         Standard deviation of the initial-heading perturbation [rad].
+    drive : Drive or None
+        The drive between commands and vehicle in the sampled loop; None is the
+        kinematic model of Eq. 3-1.2.
     reported : ReportedPerformance or None
         The thesis's numbers, None where the figure has no table.
     inferred : tuple of str
@@ -101,6 +111,7 @@ class Preset:
     t_final: float = 300.0
     seed: int = 2020
     heading_jitter_std: float = 0.05
+    drive: Drive | None = None
     reported: ReportedPerformance | None = None
     inferred: tuple[str, ...] = field(default=())
     inference: str = ""
@@ -118,9 +129,37 @@ class Preset:
             "heading_jitter_std",
             check_nonnegative("heading_jitter_std", self.heading_jitter_std),
         )
+        if self.drive is not None and not isinstance(self.drive, Drive):
+            raise TypeError(f"drive must be a Drive or None, got {type(self.drive).__name__}")
         unknown = set(self.inferred) - set(_PARAMETER_KEYS)
         if unknown:
             raise ValueError(f"inferred names unknown parameters {sorted(unknown)}")
+
+    @property
+    def model(self) -> str:
+        """The plant model the preset runs, in words (for every thesis comparison).
+
+        Examples
+        --------
+        >>> get_preset("fig3-7").model
+        'unicycle + ROSbot drive (|dv/dt| <= 0.3 m/s^2, |dOmega/dt| <= 3 rad/s^2)'
+        >>> import dataclasses
+        >>> dataclasses.replace(get_preset("fig3-7"), drive=None).model
+        'kinematic unicycle (Eq. 3-1.2)'
+        """
+        d = self.drive
+        if d is None or d.is_kinematic:
+            return "kinematic unicycle (Eq. 3-1.2)"
+        parts = []
+        if d.tau or d.tau_omega_value:
+            parts.append(f"lag {d.tau:g} s / {d.tau_omega_value:g} s")
+        if math.isfinite(d.accel):
+            parts.append(f"|dv/dt| <= {d.accel:g} m/s^2")
+        if math.isfinite(d.angular_accel):
+            parts.append(f"|dOmega/dt| <= {d.angular_accel:g} rad/s^2")
+        if d.command_rate is not None:
+            parts.append(f"commands read at {d.command_rate:g} Hz")
+        return f"unicycle + ROSbot drive ({', '.join(parts)})"
 
     @property
     def n_steps(self) -> int:
@@ -163,6 +202,7 @@ def _load() -> dict[str, Preset]:
     text = resources.files("models").joinpath("presets", _DATA).read_text(encoding="utf-8")
     data = tomllib.loads(text)
     defaults = data["defaults"]
+    drive = Drive(**defaults["drive"]) if "drive" in defaults else None
     presets = {}
     for name, entry in data["presets"].items():
         unknown = set(entry) - set(_PARAMETER_KEYS) - _ENTRY_KEYS
@@ -184,6 +224,7 @@ def _load() -> dict[str, Preset]:
             t_final=defaults["t_final"],
             seed=defaults["seed"],
             heading_jitter_std=defaults["heading_jitter_std"],
+            drive=drive,
             reported=None if reported is None else ReportedPerformance(**reported),
             inferred=tuple(entry.get("inferred", ())),
             inference=entry.get("inference", ""),
