@@ -255,6 +255,18 @@ def zoh_controller_names(
 ) -> tuple[str, ...]:
     """Names of the ZOH controller's state for these options (see :func:`zoh_seeker`).
 
+    Parameters
+    ----------
+    sensor_rate : float or None
+        As in :func:`zoh_seeker`: with a rate, the held input ``(v, Omega)`` follows.
+    drive : Drive or None
+        As in :func:`zoh_seeker`: with a drive, its velocities ``(v_a, Omega_a)``
+        follow, and with its ``command_rate`` the latched command ``(v_cmd, Omega_cmd)``.
+
+    Returns
+    -------
+    tuple of str
+
     Examples
     --------
     >>> zoh_controller_names(drive=Drive(tau=0.1))

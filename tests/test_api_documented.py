@@ -11,6 +11,7 @@ import hybrid
 MODULES = (
     "hybrid",
     "models.unicycle",
+    "models.drive",
     "models.fields",
     "models.source_seeking",
     "models.seeker",
@@ -18,6 +19,7 @@ MODULES = (
     "models.formation",
     "models.bouncing_ball",
     "analysis.metrics",
+    "analysis.thesis_metrics",
     "analysis.seeking_runs",
     "analysis.seeking_plots",
     "analysis.discretisation",

@@ -118,7 +118,7 @@ def compare_readings(params: GainParameters, *, reading: Reading = "derived") ->
     >>> [c[:2] for c in v.columns][:2]
     [('half-width', 'fixed'), ('half-width', 'oscillating')]
     >>> v.all_hold
-    (False, True, True, True)
+    (False, True, False, True)
     """
     columns, reports = [], []
     for range_reading in RANGE_READINGS:

@@ -75,13 +75,21 @@ def _misalignment(runs, seconds=60.0):
     return float(np.mean(angles))
 
 
-def test_oscillating_sensor_follows_the_gradient_more_directly_than_the_fixed_sensor():
+@pytest.mark.parametrize(
+    ("plant", "bound"),
+    # measured: 0.04 rad kinematic, 0.14 rad with the drive (the fixed sensor: 1.4 and 1.3 rad)
+    [("default", 0.2), ("kinematic", 0.1)],
+)
+def test_oscillating_sensor_follows_the_gradient_more_directly_than_the_fixed_sensor(plant, bound):
     # Section 3-4: fixed-sensor paths loop sinusoidally; oscillating-sensor paths follow the
     # gradient. Over the first 60 s from (3, 3), in the quadratic field.
-    fixed = run_preset(dataclasses.replace(get_preset("figA-2"), n_runs=2, t_final=60.0))
-    oscillating = run_preset(dataclasses.replace(get_preset("figA-13"), n_runs=2, t_final=60.0))
-    assert _misalignment(oscillating) < 0.1  # rad
-    assert _misalignment(fixed) > 3 * _misalignment(oscillating)
+    def short(name):
+        preset = dataclasses.replace(get_preset(name), n_runs=2, t_final=60.0)
+        return preset if plant == "default" else dataclasses.replace(preset, drive=None)
+
+    fixed, oscillating = run_preset(short("figA-2")), run_preset(short("figA-13"))
+    assert _misalignment(oscillating) < bound  # rad
+    assert _misalignment(fixed) > 5 * _misalignment(oscillating)
 
 
 def test_zoh_drift_from_the_continuous_model_shrinks_with_the_period():
