@@ -123,6 +123,7 @@ def run(name: str, options: RunOptions) -> ScenarioResult:
         "seed": preset.seed,
         "heading_jitter_std": preset.heading_jitter_std,
         "model": runs.model,
+        "plant": runs.preset.model,
         "engine": runs.engine,
         "inferred": list(preset.inferred),
     }

@@ -49,6 +49,7 @@ in the sampled loop is no third form.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 from typing import Literal
 
@@ -223,8 +224,10 @@ def filter_pole(params):
     0.99005
     """
     period = params.T if params.filter_period is None else params.filter_period
-    pole = np.exp(np.multiply(params.h, -period))
-    pole = float(pole) if np.ndim(pole) == 0 else pole
+    if np.ndim(params.h) == 0:
+        pole = math.exp(-params.h * period)  # libm's exp: the bits of the reference loops
+    else:
+        pole = np.exp(np.multiply(params.h, -period))
     return pole if params.discrete_filter_sign == "c2d" else -pole
 
 
