@@ -224,7 +224,7 @@ def filter_pole(params):
     0.99005
     """
     period = params.T if params.filter_period is None else params.filter_period
-    if np.ndim(params.h) == 0:
+    if np.ndim(params.h) == 0 and np.ndim(period) == 0:
         pole = math.exp(-params.h * period)  # libm's exp: the bits of the reference loops
     else:
         pole = np.exp(np.multiply(params.h, -period))
