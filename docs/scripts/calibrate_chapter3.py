@@ -349,21 +349,25 @@ def print_trends(fits):
 
 
 def plot_residuals(fits, path):
-    fig, ax = plt.subplots(figsize=(11, 4.5), constrained_layout=True)
-    width = 0.8 / len(fits)
+    fig, ax = plt.subplots(figsize=(12, 4.8), constrained_layout=True)
+    width = 0.85 / len(fits)
     x = np.arange(len(TABLED))
+    colours = plt.cm.tab20(np.linspace(0.0, 1.0, 20))
     for i, fit in enumerate(fits):
+        name = fit["candidate"].name
+        chosen = name == DEFAULT
         ax.bar(
             x + (i - len(fits) / 2) * width,
             [fit["residual"][n] for n in TABLED],
             width,
-            label=f"{fit['candidate'].name} (RMS {fit['rms']:.0f} s)",
+            color="k" if chosen else colours[i % 20],
+            label=f"{name}{' (default)' if chosen else ''}: RMS {fit['rms']:.0f} s",
         )
     ax.axhline(0.0, color="k", lw=0.8)
     ax.set_xticks(x, TABLED, rotation=30)
     ax.set_ylabel("time to source: model − thesis [s]")
     ax.set_title("Residual per tabled figure at each candidate's least-squares fit")
-    ax.legend(fontsize=7, ncols=2)
+    ax.legend(fontsize=7, ncols=3)
     fig.savefig(path, dpi=100)
     plt.close(fig)
 
