@@ -40,6 +40,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+from analysis.metrics import path_consistency
 from analysis.thesis_metrics import thesis_way_metrics
 from hybrid import simulate_ensemble
 from models.drive import Drive
@@ -101,6 +102,21 @@ TRENDS = (
 )
 #: A time difference below this is reported as "same" [s].
 SAME = 2.0
+#: Trends of the path consistency ("worse" = a larger spread), from the tables or the text.
+SPREAD_TRENDS = (
+    ("ω 0.5→1 (fixed)", "figA-2", "figA-3", "worse", "text: 'path reliability decreases'"),
+    ("α 1.8→3.6 (fixed)", "figA-2", "figA-7", "better", "0.201→0.167"),
+    ("α 1.8→0.9 (fixed)", "figA-2", "figA-8", "worse", "0.201→0.764"),
+    ("c 80→160 (fixed)", "figA-2", "figA-4", "worse", "0.201→0.241"),
+    ("h 1→0.5 (fixed)", "figA-2", "figA-6", "worse", "0.201→0.461"),
+    ("h 1→2 (fixed)", "figA-2", "figA-5", "better", "text: 'more consistent'"),
+    ("V_c 0.005→0.05 (fixed)", "figA-2", "figA-10", "worse", "0.201→0.332"),
+    ("b 0.5→1 (fixed)", "figA-2", "figA-9", "worse", "text: 'deterioration of the paths'"),
+    ("R 0.1→0.05 (fixed)", "fig3-7", "figA-11", "worse", "text: 'consistency decays'"),
+    ("ω 10→30 (oscillating)", "figA-14", "figA-12", "better", "0.391→0.297"),
+)
+#: A spread difference below this is reported as "same" [m].
+SAME_SPREAD = 0.02
 
 
 @dataclass(frozen=True)
@@ -279,6 +295,7 @@ def evaluate(candidate):
     cost = (residual**2).sum(axis=-1)
     best = int(np.argmin(cost))
     return {
+        "consistency": consistency_at(candidate, combos[best]),
         "candidate": candidate,
         "fit": dict(zip(candidate.grid, combos[best], strict=True)),
         "rms": float(np.sqrt(cost[best] / len(TABLED))),
@@ -286,6 +303,18 @@ def evaluate(candidate):
         "times": {n: float(t[best]) for n, t in times.items()},
         "reached": {n: int(r[best]) for n, r in reached.items()},
     }
+
+
+def consistency_at(candidate, combo):
+    """Section 3-3 path consistency of every figure at one grid point (histories at 4 Hz)."""
+    out = {}
+    for sensor, names in SIMULATED.items():
+        result = run_batch(candidate, sensor, [combo], names, record=10).history
+        for i, name in enumerate(names):
+            runs = [result.member_history(i * RUNS + r) for r in range(RUNS)]
+            out[name] = path_consistency(runs, (0.0, 0.0))
+    out.update({alias: out[name] for alias, name in SAME_AS.items()})
+    return out
 
 
 def arrival_agreement(fit):
@@ -333,6 +362,25 @@ def print_residuals(fits):
     for name in TABLED:
         cells = [f"{f['residual'][name]:+.0f} ({f['reached'][name]})" for f in fits]
         print(f"| {name} | {thesis_time(name):g} | " + " | ".join(cells) + " |")
+
+
+def print_consistency_trends(fits):
+    print("\n## Trend directions of the path consistency (Section 3-3 reading, seed 2020)\n")
+    print("| change | thesis | " + " | ".join(f["candidate"].name for f in fits) + " |")
+    print("|---|---|" + "---|" * len(fits))
+    for label, a, b, thesis, source in SPREAD_TRENDS:
+        cells = []
+        for f in fits:
+            before, after = f["consistency"][a], f["consistency"][b]
+            d = (
+                "same"
+                if abs(after - before) < SAME_SPREAD
+                else "worse"
+                if after > before
+                else "better"
+            )
+            cells.append(f"{'✓' if d == thesis else '✗'} {before:.2f}→{after:.2f}")
+        print(f"| {label} | {thesis} ({source}) | " + " | ".join(cells) + " |")
 
 
 def print_trends(fits):
@@ -424,6 +472,7 @@ def main():
     print_fits(fits)
     print_residuals(fits)
     print_trends(fits)
+    print_consistency_trends(fits)
     OUT.mkdir(exist_ok=True)
     plot_residuals(fits, OUT / "calibration_residuals.png")
     print(f"\n(fits: {time.perf_counter() - start:.0f} s)")
