@@ -336,6 +336,17 @@ def trend_agreement(fit):
     return sum(direction(fit["times"][a], fit["times"][b]) == d for _, a, b, d, _ in TRENDS)
 
 
+def spread_direction(before, after):
+    if abs(after - before) < SAME_SPREAD:
+        return "same"
+    return "worse" if after > before else "better"
+
+
+def spread_agreement(fit):
+    c = fit["consistency"]
+    return sum(spread_direction(c[a], c[b]) == d for _, a, b, d, _ in SPREAD_TRENDS)
+
+
 def _fit_label(fit):
     return ", ".join(f"{k} = {v:g}" for k, v in fit["fit"].items()) or "—"
 
@@ -344,14 +355,15 @@ def print_fits(fits):
     print("## Fit per candidate (least squares over the 11 tabled times to source)\n")
     print(
         "| candidate | reading | fitted | RMS residual [s] "
-        "| arrival as thesis (of 11) | trends as thesis (of 12) |"
+        "| arrival as thesis (of 11) | time trends as thesis (of 12) "
+        "| spread trends as thesis (of 10) |"
     )
-    print("|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|")
     for fit in fits:
         c = fit["candidate"]
         print(
             f"| {c.name} | {c.description} | {_fit_label(fit)} | {fit['rms']:.1f} "
-            f"| {arrival_agreement(fit)} | {trend_agreement(fit)} |"
+            f"| {arrival_agreement(fit)} | {trend_agreement(fit)} | {spread_agreement(fit)} |"
         )
 
 
@@ -372,13 +384,7 @@ def print_consistency_trends(fits):
         cells = []
         for f in fits:
             before, after = f["consistency"][a], f["consistency"][b]
-            d = (
-                "same"
-                if abs(after - before) < SAME_SPREAD
-                else "worse"
-                if after > before
-                else "better"
-            )
+            d = spread_direction(before, after)
             cells.append(f"{'✓' if d == thesis else '✗'} {before:.2f}→{after:.2f}")
         print(f"| {label} | {thesis} ({source}) | " + " | ".join(cells) + " |")
 
