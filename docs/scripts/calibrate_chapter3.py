@@ -22,7 +22,7 @@ Then, for the chosen default, it reports the thesis-way metrics
 over seeds, and writes docs/figures/calibration_residuals.png.
 
 Run from the repository root: ``PYTHONPATH=. python3 docs/scripts/calibrate_chapter3.py``
-(about a minute and a half on one core of the reference machine; it prints its time).
+(about two minutes of CPU time on one core; it prints its wall-clock time).
 """
 
 from __future__ import annotations
