@@ -27,6 +27,24 @@ at ``-e^{-hT}`` (near ``z = -1``), so it is no high-pass filter with cut-off
 ``2/(1 - e^{-hT})`` (80 for ``h = 1``, ``T = 1/40``) near the Nyquist frequency.
 ``discrete_filter_sign="c2d"`` (default) uses ``+e^{-hT}``;
 ``"thesis-printed"`` reproduces the printed sign.
+
+Three implementation details the thesis leaves open are options too (defaults
+keep the reading above):
+
+* ``filter_period``: the period ``T_f`` in the pole ``e^{-h T_f}`` (default
+  ``T``). A pole computed with the 100 Hz sensor period while the filter runs
+  at 40 Hz (``T_f = 0.01``) lowers the cut-off to ``h T_f / T`` and scales the
+  low-frequency output ``xi ~ T J'/(1 - e^{-h T_f})`` by ``T/T_f``.
+* ``xi_scale``: a gain ``k_xi`` on the filter output before it enters
+  Eq. 3-1.4 (``v = V_c + b k_xi xi``, ``Omega = ... + c k_xi xi sin``).
+* ``dither_t0``: the time origin of the dither, ``sin(omega (t + t0))`` (and
+  the arm angle of Eq. 3-1.7): 0 is the start of the run; a ROS node that uses
+  the wall clock has an arbitrary origin.
+
+Sampling the continuous filter exactly under a held ``J`` gives the c2d filter
+itself (``eta(k+1) = e^{-hT} eta(k) + (1 - e^{-hT}) J(k)``, ``xi = J - eta``
+has transfer function ``(z - 1)/(z - e^{-hT})``), so "the continuous filter"
+in the sampled loop is no third form.
 """
 
 from __future__ import annotations
@@ -58,6 +76,7 @@ __all__ = [
     "discrete_hpf_coefficients",
     "discrete_hpf_step",
     "es_inputs",
+    "filter_pole",
     "initial_filter_state",
     "measure",
     "sensor_angle",
@@ -103,6 +122,13 @@ class SourceSeekingParameters:
         Signal field.  Default: Eq. 3-1.5 with ``f* = 1``, ``q_x = q_y = 1``, source at origin.
     noise_std : float
         Standard deviation of additive Gaussian measurement noise on ``J``, >= 0.  Default 0.
+    dither_t0 : float
+        Time origin of the dither [s]: ``sin(omega (t + dither_t0))``.  Default 0.
+    xi_scale : float
+        Gain on the filter output before the control law, > 0.  Default 1.
+    filter_period : float or None
+        Period [s] used in the discrete filter's pole ``e^{-h filter_period}``, > 0;
+        None (default) uses ``T``.
     discrete_filter_sign : {"c2d", "thesis-printed"}
         Sign of ``e^{-hT} y(n-1)`` in Eq. 3-2.1: ``"c2d"`` (``+``, the ZOH
         discretisation of ``s/(s+h)``) or ``"thesis-printed"`` (``-``).
@@ -134,15 +160,18 @@ class SourceSeekingParameters:
     limits: UnicycleLimits = ROSBOT_LIMITS
     field: SignalField = THESIS_FIELD
     noise_std: float = 0.0
+    dither_t0: float = 0.0
+    xi_scale: float = 1.0
+    filter_period: float | None = None
     discrete_filter_sign: Literal["c2d", "thesis-printed"] = "c2d"
     actuator_lag: ActuatorLag | None = None
 
     def __post_init__(self) -> None:
         if self.sensor not in SENSORS:
-            raise ValueError(f"sensor must be one of {SENSORS}, got {self.sensor!r}")
+            raise ValueError(f"`sensor` must be one of {SENSORS}, got {self.sensor!r}")
         if self.discrete_filter_sign not in FILTER_SIGNS:
             raise ValueError(
-                f"discrete_filter_sign must be one of {FILTER_SIGNS}, "
+                f"`discrete_filter_sign` must be one of {FILTER_SIGNS}, "
                 f"got {self.discrete_filter_sign!r}"
             )
         checks = {
@@ -151,6 +180,8 @@ class SourceSeekingParameters:
             "T": validate.positive,
             "R": validate.nonnegative,
             "noise_std": validate.nonnegative,
+            "xi_scale": validate.positive,
+            "dither_t0": validate.finite,
             "c": validate.finite,
             "alpha": validate.finite,
             "b": validate.finite,
@@ -158,24 +189,47 @@ class SourceSeekingParameters:
         }
         for name, check in checks.items():
             object.__setattr__(self, name, check(name, getattr(self, name)))
+        if self.filter_period is not None:
+            object.__setattr__(
+                self, "filter_period", validate.positive("filter_period", self.filter_period)
+            )
         if not isinstance(self.limits, UnicycleLimits):
-            raise TypeError(f"limits must be a UnicycleLimits, got {type(self.limits).__name__}")
+            raise TypeError(f"`limits` must be a UnicycleLimits, got {type(self.limits).__name__}")
         if not isinstance(self.field, SignalField):
             raise TypeError(
-                "field must have value(x, y), gradient(x, y) and source, "
+                "`field` must have value(x, y), gradient(x, y) and source, "
                 f"got {type(self.field).__name__}"
             )
         if self.actuator_lag is not None and not isinstance(self.actuator_lag, ActuatorLag):
             raise TypeError(
-                "actuator_lag must be an ActuatorLag or None, "
+                "`actuator_lag` must be an ActuatorLag or None, "
                 f"got {type(self.actuator_lag).__name__}"
             )
 
     @property
     def filter_pole(self) -> float:
-        """Coefficient ``p`` of ``y(n-1)`` in Eq. 3-2.1: ``e^{-hT}`` ("c2d") or ``-e^{-hT}``."""
-        pole = math.exp(-self.h * self.T)
-        return pole if self.discrete_filter_sign == "c2d" else -pole
+        """Coefficient ``p`` of ``y(n-1)`` in Eq. 3-2.1: ``e^{-hT}`` ("c2d") or ``-e^{-hT}``
+        (with ``filter_period`` in place of ``T`` when it is set)."""
+        return filter_pole(self)
+
+
+def filter_pole(params):
+    """Pole ``p`` of Eq. 3-2.1 from ``params.h``, ``params.T`` (or ``params.filter_period``)
+    and ``params.discrete_filter_sign``; ``h`` may be an array (one pole per member).
+
+    Examples
+    --------
+    >>> p = SourceSeekingParameters(sensor="fixed", omega=0.5, h=1, c=80, alpha=1.8,
+    ...                             R=0.1, b=0.5, V_c=0.005, filter_period=0.01)
+    >>> round(float(filter_pole(p)), 6)
+    0.99005
+    """
+    period = params.T if params.filter_period is None else params.filter_period
+    if np.ndim(params.h) == 0 and np.ndim(period) == 0:
+        pole = math.exp(-params.h * period)  # libm's exp: the bits of the reference loops
+    else:
+        pole = np.exp(np.multiply(params.h, -period))
+    return pole if params.discrete_filter_sign == "c2d" else -pole
 
 
 def sensor_angle(t, params: SourceSeekingParameters):
@@ -199,7 +253,7 @@ def sensor_angle(t, params: SourceSeekingParameters):
     """
     if params.sensor == "fixed":
         return np.zeros_like(np.asarray(t, dtype=float))
-    return params.alpha * sin(params.omega * operand(t))
+    return params.alpha * sin(params.omega * (operand(t) + params.dither_t0))
 
 
 def _sensor_xy(pose, t, params):
@@ -264,7 +318,8 @@ def es_inputs(xi, t, params: SourceSeekingParameters):
 
     Fixed sensor, Eq. 3-1.4: ``Omega = alpha omega cos(omega t) + c xi sin(omega t)``.
     Oscillating sensor, Eq. 3-1.8: ``Omega = c xi sin(omega t)``.
-    Both: ``v = V_c + b xi`` (Eq. 3-1.4b).
+    Both: ``v = V_c + b xi`` (Eq. 3-1.4b).  ``t`` is shifted by ``params.dither_t0``
+    and ``xi`` multiplied by ``params.xi_scale`` (both neutral by default).
 
     Parameters
     ----------
@@ -279,7 +334,9 @@ def es_inputs(xi, t, params: SourceSeekingParameters):
     v, omega : ndarray, shape (...)
         Floats for one ``xi`` and one ``t``.
     """
-    phase, xi = params.omega * operand(t), operand(xi)
+    phase, xi = params.omega * (operand(t) + params.dither_t0), operand(xi)
+    if not (isinstance(params.xi_scale, float) and params.xi_scale == 1.0):
+        xi = params.xi_scale * xi
     omega = params.c * xi * sin(phase)
     if params.sensor == "fixed":
         omega = omega + params.alpha * params.omega * cos(phase)
