@@ -32,9 +32,11 @@ from ..source_seeking import (
     sensor_position,
 )
 from ..unicycle import saturate, unicycle_arc, unicycle_rates
-from ._geometry import heading_offset, robot_cut_clearance
-from ._haf import HafParameters, ModeInputs, haf_signal, mode_update, ratio_costs
-from ._leader import Z_FLOOR, check_leader
+from ._geometry import heading_offset
+from ._haf import HafParameters
+from ._leader import check_leader
+from ._mode_signal import BACKENDS, mode_signal_function
+from ._options import check_choice
 
 __all__ = ["haf_zoh_controller_state", "haf_zoh_leader", "phi_window_samples"]
 
@@ -69,27 +71,6 @@ def _wrap(angle):
     return np.angle(np.exp(1j * angle))
 
 
-def _mode_quantities(pose, J, phi_f, c, radius, haf, point):
-    """``ModeInputs`` at the centre and ``(z_1, z_2)`` at the barrier's point, batched."""
-
-    def clearance(at, q):
-        return robot_cut_clearance(
-            at, pose[..., :2], c, radius, haf.h, haf.kappa, phi_f, q, haf.rotate
-        )
-
-    at_centre = [clearance(pose[..., :2], q) for q in (1, 2)]
-    c1, c2 = ratio_costs(J, at_centre[0].z, at_centre[1].z, haf)
-    offset = pose[..., :2] - c
-    z = np.sum(offset * offset, axis=-1)
-    inputs = ModeInputs(
-        z, at_centre[0].z, at_centre[1].z, at_centre[0].signed, at_centre[1].signed, c1, c2
-    )
-    if point is None:
-        return inputs, (inputs.z1, inputs.z2)
-    at_point = [clearance(point, q).z for q in (1, 2)]
-    return inputs, tuple(at_point)
-
-
 def haf_zoh_leader(
     seeking: SourceSeekingParameters,
     haf: HafParameters,
@@ -97,6 +78,7 @@ def haf_zoh_leader(
     radius: float,
     *,
     rng: np.random.Generator | None = None,
+    backend: str = "numpy",
 ) -> SampledDataSystem:
     """The 40 Hz HAF leader as a :class:`~hybrid.SampledDataSystem` (module docstring).
 
@@ -117,6 +99,12 @@ def haf_zoh_leader(
         Its radius [m], > 0.
     rng : numpy.random.Generator, optional
         Source of the measurement noise.
+    backend : {"numpy", "numba"}
+        What evaluates the figure, Algorithm 1 and the mode signal at each
+        sample: batched NumPy (default), or a compiled loop over the vehicles
+        (needs the extra ``hybridkit[numba]``; the same arithmetic, equal to the
+        NumPy path within 1e-12 relative: only libm's and NumPy's transcendental
+        functions round differently).
 
     Returns
     -------
@@ -138,6 +126,7 @@ def haf_zoh_leader(
     [0.0, 1.0]
     """
     c, radius = check_leader(seeking, center, radius, continuous=False)
+    check_choice("backend", backend, BACKENDS)
     if seeking.noise_std > 0 and rng is None:
         raise ValueError(
             f"noise_std is {seeking.noise_std} > 0: pass rng=numpy.random.default_rng(seed)"
@@ -147,6 +136,7 @@ def haf_zoh_leader(
     if haf.phi_filter == "first-order":
         names = ("y_prev", "s_prev", "q", "phi_f")
     gain = -np.expm1(-seeking.T / (haf.phi_window / 2.0))  # exact step of the first-order filter
+    mode_signal = mode_signal_function(backend, c, radius, haf)
 
     def controller(xc, pose, t, k):
         J = measure(pose, t, seeking, rng)
@@ -160,10 +150,7 @@ def haf_zoh_leader(
             window = np.concatenate([window[..., 1:], (newest + step)[..., None]], axis=-1)
             phi_f = window.mean(axis=-1)
         point = sensor_position(pose, t, seeking) if haf.evaluate_at == "sensor" else None
-        inputs, (z1, z2) = _mode_quantities(pose, J, phi_f, c, radius, haf, point)
-        q = mode_update(np.rint(xc[..., 2]).astype(int), inputs, haf)
-        z_q = np.maximum(np.where(q == 1, z1, z2), Z_FLOOR)
-        signal = haf_signal(J, z_q, q, haf.rho)
+        q, signal = mode_signal(pose, point, J, np.rint(xc[..., 2]).astype(int), phi_f)
         y = 0.0 * signal if k == 0 else discrete_hpf_step(xc[..., 0], signal, xc[..., 1], seeking)
         v, omega = saturate(*es_inputs(y, t, seeking), seeking.limits)
         memory = np.concatenate([stack_states((y, signal, q.astype(float))), window], axis=-1)

@@ -1,0 +1,6 @@
+"""Collection of the package modules' doctests: a module of an optional extra whose
+dependency is not installed is not imported."""
+
+import importlib.util
+
+collect_ignore = [] if importlib.util.find_spec("numba") else ["models/avoidance/_haf_compiled.py"]

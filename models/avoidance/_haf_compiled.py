@@ -1,0 +1,193 @@
+"""Algorithm 1 and Eq. 4-2.1 at one sample, compiled with numba, one vehicle at a time.
+
+The 40 Hz leader's ``backend="numba"``: what :mod:`._zoh_leader` computes
+with NumPy from ``phi_f`` to the mode signal, written for scalars and compiled.
+Per vehicle the figure of Section 4-2-2 is constructed once (the box's frame,
+the corner ``K``, the turned partition lines; :mod:`._geometry`) and
+``d_1``, ``d_2`` are evaluated at the centre and at the barrier's point; then
+the ratio costs, the mode update ``q+`` and ``J - B(d_q, J)``. The
+formulas and their order of operations are those of :mod:`._geometry`,
+:mod:`._barrier` and :mod:`._haf` (without the nearest points, which the
+leader does not use), so the two backends differ only where libm and NumPy's
+own vectorised transcendental functions round differently.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+
+__all__ = ["mode_and_signal"]
+
+_SQRT2 = math.sqrt(2.0)
+_MAX_TURN = 0.5 * math.pi - 1e-9  # as _geometry._MAX_TURN
+_INF = math.inf
+
+jit = numba.njit(cache=True)
+
+
+@jit
+def _wrap(angle):
+    """``angle`` in ``(-pi, pi]``: the argument of ``exp(i angle)``."""
+    return math.atan2(math.sin(angle), math.cos(angle))
+
+
+@jit
+def _ratio(a, b):
+    return a / b if b > 0 else 0.0
+
+
+@jit
+def _ray_to_circle(kx, ky, dx, dy, cx, cy, kappa):
+    ox, oy = kx - cx, ky - cy
+    along = ox * dx + oy * dy
+    discriminant = along * along - (ox * ox + oy * oy) + kappa * kappa
+    return max(-along + math.sqrt(max(discriminant, 0.0)), 0.0)
+
+
+@jit
+def _segment(px, py, ax, ay, bx, by):
+    """Squared distance to the segment ``[a, b]``."""
+    dx, dy = bx - ax, by - ay
+    s = min(max(_ratio((px - ax) * dx + (py - ay) * dy, dx * dx + dy * dy), 0.0), 1.0)
+    nx, ny = ax + s * dx, ay + s * dy
+    return (px - nx) * (px - nx) + (py - ny) * (py - ny)
+
+
+@jit
+def _union(z_a, signed_a, z_b, signed_b):
+    return (z_a if z_a <= z_b else z_b), min(signed_a, signed_b)
+
+
+@jit
+def _box(px, py, cx, cy, half, ux, uy, nx, ny):
+    """``(z, signed)`` of the virtual box (``_geometry.box_clearance``)."""
+    e1x, e1y = (ux + nx) / _SQRT2, (uy + ny) / _SQRT2
+    e2x, e2y = (nx - ux) / _SQRT2, (ny - uy) / _SQRT2
+    ox, oy = px - cx, py - cy
+    o1 = abs(ox * e1x + oy * e1y) - half
+    o2 = abs(ox * e2x + oy * e2y) - half
+    g1, g2 = max(o1, 0.0), max(o2, 0.0)
+    z = g1 * g1 + g2 * g2
+    return z, (math.sqrt(z) if (o1 > 0 or o2 > 0) else max(o1, o2))
+
+
+@jit
+def _wedge(px, py, cx, cy, kx, ky, fx, fy, bx, by, kappa, side):
+    """``(z, signed)`` of ``W_q n disc(c, kappa)`` (``_geometry._wedge_clearance``)."""
+    n_fx, n_fy = -side * fy, side * fx
+    n_bx, n_by = side * by, -side * bx
+    g_f = (px - kx) * n_fx + (py - ky) * n_fy
+    g_b = (px - kx) * n_bx + (py - ky) * n_by
+    rho = math.hypot(px - cx, py - cy)
+    g_disc = kappa - rho
+    if g_f >= 0 and g_b >= 0 and g_disc >= 0:
+        return 0.0, -min(min(g_f, g_b), g_disc)
+    t_f = _ray_to_circle(kx, ky, fx, fy, cx, cy, kappa)
+    t_b = _ray_to_circle(kx, ky, bx, by, cx, cy, kappa)
+    z_f = _segment(px, py, kx, ky, kx + t_f * fx, ky + t_f * fy)
+    z_b = _segment(px, py, kx, ky, kx + t_b * bx, ky + t_b * by)
+    z, signed = _union(z_f, math.sqrt(z_f), z_b, math.sqrt(z_b))
+    scale = _ratio(kappa, rho)  # the arc: p projected onto the perimeter, if in W
+    rx, ry = cx + scale * (px - cx), cy + scale * (py - cy)
+    on_arc = (rx - kx) * n_fx + (ry - ky) * n_fy >= 0 and (rx - kx) * n_bx + (ry - ky) * n_by >= 0
+    arc = abs(g_disc) if on_arc else _INF
+    return _union(z, signed, arc * arc, arc)
+
+
+@jit
+def _cut(px, py, figure, kappa, q):
+    """``(z, signed)`` of ``R^2 \\ O_q`` (``_geometry.cut_clearance``)."""
+    cx, cy, half, ux, uy, nx, ny, kx, ky, exists, lines, edges = figure
+    z_box, signed_box = _box(px, py, cx, cy, half, ux, uy, nx, ny)
+    if not exists:
+        return _union(z_box, signed_box, _INF, _INF)
+    side = 1.0 if q == 1 else -1.0
+    (fx, fy), (bx, by) = lines[q - 1], edges[q - 1]
+    z_w, signed_w = _wedge(px, py, cx, cy, kx, ky, fx, fy, bx, by, kappa, side)
+    return _union(z_box, signed_box, z_w, signed_w)
+
+
+@jit
+def _figure(cx, cy, radius, h, axis, box_axis, kappa):
+    """The box's frame and corner ``K`` and the lines' and edges' directions
+    (``_geometry._construction``), and whether ``K`` lies within the perimeter."""
+    ux, uy = math.cos(box_axis), math.sin(box_axis)
+    nx, ny = -uy, ux
+    a = _SQRT2 * (radius + h)
+    kx, ky = cx + a * ux, cy + a * uy
+    turn = min(max(_wrap(axis - box_axis), -_MAX_TURN), _MAX_TURN)
+    vx, vy = math.cos(box_axis + turn), math.sin(box_axis + turn)
+    wx, wy = -vy, vx
+    lines = (((vx + wx) / _SQRT2, (vy + wy) / _SQRT2), ((vx - wx) / _SQRT2, (vy - wy) / _SQRT2))
+    edges = (((nx - ux) / _SQRT2, (ny - uy) / _SQRT2), ((-nx - ux) / _SQRT2, (-ny - uy) / _SQRT2))
+    exists = kappa >= math.hypot(kx - cx, ky - cy)
+    return cx, cy, radius + h, ux, uy, nx, ny, kx, ky, exists, lines, edges
+
+
+@jit
+def _barrier(z, J, rho):
+    """``B(z, J)`` of Eq. 4-2.2 (``_barrier.log_barrier``)."""
+    if not z < rho:
+        return (abs(J) + 1.0) * 0.0
+    ratio = math.log(rho / z) if z > 0 else _INF
+    return (abs(J) + 1.0) * ((z - rho) * (z - rho) * ratio)
+
+
+@jit
+def _mode(q, z, z1, z2, signed1, signed2, c1, c2, kappa2, ratio):
+    """Algorithm 1 (``_haf.mode_update``)."""
+    if not z <= kappa2:
+        return 0
+    if signed1 <= 0:
+        return 2
+    if signed2 <= 0:
+        return 1
+    if q == 1:
+        return 2 if c1 >= ratio * c2 else 1
+    if q == 2:
+        return 1 if c2 >= ratio * c1 else 2
+    return 1 if z1 > z2 else 2
+
+
+@jit
+def mode_and_signal(x, y, px, py, J, q, phi_f, constants, q_out, signal_out):
+    """``q+`` and the mode signal of each vehicle, written to ``q_out`` and ``signal_out``.
+
+    Parameters
+    ----------
+    x, y : ndarray, shape (n,)
+        The robots' centres.
+    px, py : ndarray, shape (n,)
+        Where the barrier is evaluated (the sensor, or the centre again).
+    J : ndarray, shape (n,)
+        Measured signal.
+    q : ndarray of int, shape (n,)
+        Current mode.
+    phi_f : ndarray, shape (n,)
+        Filtered heading offset.
+    constants : tuple
+        ``(cx, cy, radius, h, kappa, kappa**2, rho, mu - lambda, z_floor,
+        rotate_lines, printed)``.
+    q_out, signal_out : ndarray, shape (n,)
+        Outputs.
+    """
+    cx, cy, radius, h, kappa, kappa2, rho, ratio, z_floor, rotate_lines, printed = constants
+    for i in range(x.size):
+        bearing = math.atan2(y[i] - cy, x[i] - cx)  # partition_axis with phi = 0
+        axis = bearing - phi_f[i]
+        figure = _figure(cx, cy, radius, h, axis, bearing if rotate_lines else axis, kappa)
+        z1, signed1 = _cut(x[i], y[i], figure, kappa, 1)
+        z2, signed2 = _cut(x[i], y[i], figure, kappa, 2)
+        Ji = J[i]
+        base = -Ji if printed else abs(Ji) + 1.0
+        c1, c2 = base + _barrier(z1, Ji, rho), base + _barrier(z2, Ji, rho)
+        ox, oy = x[i] - cx, y[i] - cy
+        mode = _mode(q[i], ox * ox + oy * oy, z1, z2, signed1, signed2, c1, c2, kappa2, ratio)
+        q_out[i] = mode
+        if mode == 0:
+            signal_out[i] = Ji
+            continue
+        z_q = _cut(px[i], py[i], figure, kappa, mode)[0]
+        signal_out[i] = -(-Ji + _barrier(max(z_q, z_floor), Ji, rho))
