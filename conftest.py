@@ -3,4 +3,5 @@ dependency is not installed is not imported."""
 
 import importlib.util
 
-collect_ignore = [] if importlib.util.find_spec("numba") else ["models/avoidance/_haf_compiled.py"]
+COMPILED = ["models/avoidance/_haf_compiled.py", "models/sensing/_compiled.py"]
+collect_ignore = [] if importlib.util.find_spec("numba") else COMPILED

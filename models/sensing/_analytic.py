@@ -44,7 +44,10 @@ from models.sensing._extraction import Extraction
 from models.sensing._fit import circle_from_segment
 from models.sensing._lidar import Lidar, hit_range, sensor_frame
 
-__all__ = ["VisibleArcs", "analytic_detections", "visible_arcs"]
+__all__ = ["BACKENDS", "VisibleArcs", "analytic_detections", "visible_arcs"]
+
+#: What walks the rays at the ends of an arc (see :func:`analytic_detections`).
+BACKENDS = ("numpy", "numba")
 
 #: Rays examined at each end of an arc: the first hit, and the points peeled off
 #: before the group starts (a grazing ray's point can be metres from the next one,
@@ -59,6 +62,7 @@ def analytic_detections(
     *,
     extraction: Extraction | None = None,
     rng: np.random.Generator | None = None,
+    backend: str = "numpy",
 ) -> np.ndarray:
     """The circles that scanning and extraction would detect, computed per circle.
 
@@ -77,6 +81,10 @@ def analytic_detections(
         Range noise of the rays around both ends of each circle's arc
         (``2 x 16`` standard normals per circle, drawn for the batch at once);
         none without it.
+    backend : {"numpy", "numba"}
+        What walks the rays at the ends of each arc: NumPy over the whole
+        window (default), or a compiled loop that stops at the group's end
+        (needs the extra ``hybridkit[numba]``); the same bits.
 
     Returns
     -------
@@ -91,6 +99,9 @@ def analytic_detections(
     array([[-3.0165, -3.0165,  0.5112]])
     """
     extraction = Extraction() if extraction is None else extraction
+    if backend not in BACKENDS:
+        raise ValueError(f"`backend` must be one of {BACKENDS}, got {backend!r}")
+    group_end = _compiled_group_end() if backend == "numba" else _group_end
     if extraction.segment_fit != "endpoints" or extraction.merge:
         raise ValueError(
             "the analytic model knows only the end points: extraction.segment_fit must be "
@@ -107,8 +118,8 @@ def analytic_detections(
         draws = rng.standard_normal((*dx.shape, 2, 2 * _WINDOW))
         noise = [lidar.noise_mean + lidar.noise_std * draws[..., e, :] for e in (0, 1)]
     ends = [
-        _group_end(lidar, dx, dy, q, k_lo - 1, +1, threshold, proportion, noise[0]),
-        _group_end(lidar, dx, dy, q, k_hi + 1, -1, threshold, proportion, noise[1]),
+        group_end(lidar, dx, dy, q, k_lo - 1, +1, threshold, proportion, noise[0]),
+        group_end(lidar, dx, dy, q, k_hi + 1, -1, threshold, proportion, noise[1]),
     ]
     (start, rho_s, has_start), (stop, rho_e, has_stop) = ends
     found = candidate & has_start & has_stop
@@ -285,6 +296,30 @@ def _group_end(lidar, dx, dy, q, k_outer, direction, threshold, proportion, nois
     ray = np.take_along_axis(k, first[..., None], axis=-1)[..., 0]
     rho = np.take_along_axis(t, first[..., None], axis=-1)[..., 0]
     return ray, np.where(has, rho, np.nan), has
+
+
+def _compiled_group_end():
+    """:func:`_group_end` by the compiled walk of :mod:`models.sensing._compiled`."""
+    try:
+        from models.sensing._compiled import group_ends
+    except ModuleNotFoundError as error:
+        raise ImportError(
+            "backend='numba' needs numba: pip install 'hybridkit[numba]' (or pip install numba)"
+        ) from error
+
+    def group_end(lidar, dx, dy, q, k_outer, direction, threshold, proportion, noise):
+        shape, n = dx.shape, dx.size
+        window = np.zeros((n, 2 * _WINDOW)) if noise is None else noise.reshape(n, -1)
+        _, cos_a, sin_a = lidar._table
+        constants = (cos_a, sin_a, lidar.full_circle, lidar.range_min, lidar.range_max)
+        out = np.empty(n, dtype=np.int64), np.empty(n), np.empty(n, dtype=bool)
+        group_ends(
+            *(np.ascontiguousarray(a).reshape(-1) for a in (dx, dy, q, k_outer)),
+            direction, np.ascontiguousarray(window), constants, threshold, proportion, out,
+        )  # fmt: skip
+        return tuple(a.reshape(shape) for a in out)
+
+    return group_end
 
 
 def _hidden(lidar: Lidar, k_lo, k_hi, distance, candidate):

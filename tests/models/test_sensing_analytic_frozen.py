@@ -9,6 +9,7 @@ deliberate change of results: ``python -m tests.models.test_sensing_analytic_fro
 """
 
 import math
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -26,23 +27,41 @@ LIDARS = {
 EXTRACTIONS = {"default": Extraction(), "no_visibility": Extraction(circles_from_visibles=False)}
 
 
-def _detections(lidar: str, extraction: str, noise: bool) -> np.ndarray:
+def _detections(lidar: str, extraction: str, noise: bool, backend="numpy") -> np.ndarray:
     rng = np.random.default_rng(5)
     poses = np.column_stack([rng.uniform(-6, 6, (600, 2)), rng.uniform(-9, 9, 600)])
     noise_rng = np.random.default_rng(6) if noise else None
     return analytic_detections(
-        LIDARS[lidar], poses, CIRCLES, extraction=EXTRACTIONS[extraction], rng=noise_rng
-    )
+        LIDARS[lidar], poses, CIRCLES, extraction=EXTRACTIONS[extraction], rng=noise_rng,
+        backend=backend,
+    )  # fmt: skip
 
 
 CASES = [(lidar, extraction, noise) for lidar in LIDARS for extraction in EXTRACTIONS
          for noise in (False, True)]  # fmt: skip
 
 
+@pytest.mark.parametrize("backend", ["numpy", "numba"])
 @pytest.mark.parametrize(("lidar", "extraction", "noise"), CASES)
-def test_the_analytic_model_gives_its_frozen_detections_to_the_bit(lidar, extraction, noise):
+def test_the_analytic_model_gives_its_frozen_detections_to_the_bit(
+    lidar, extraction, noise, backend
+):
+    if backend == "numba":
+        pytest.importorskip("numba", reason="the compiled backend is the extra hybridkit[numba]")
     frozen = np.load(FROZEN)[f"{lidar}.{extraction}.{noise}"]
-    np.testing.assert_array_equal(_detections(lidar, extraction, noise), frozen)
+    np.testing.assert_array_equal(_detections(lidar, extraction, noise, backend), frozen)
+
+
+def test_an_unknown_backend_is_refused_by_name():
+    with pytest.raises(ValueError, match=r"`backend` must be one of \('numpy', 'numba'\)"):
+        analytic_detections(LIDARS["rplidar_a2"], [0.0, 0.0, 0.0], CIRCLES, backend="cuda")
+
+
+def test_without_numba_the_compiled_backend_says_how_to_install_it(monkeypatch):
+    monkeypatch.setitem(sys.modules, "numba", None)  # import numba raises ModuleNotFoundError
+    monkeypatch.delitem(sys.modules, "models.sensing._compiled", raising=False)
+    with pytest.raises(ImportError, match=r"hybridkit\[numba\]"):
+        analytic_detections(LIDARS["rplidar_a2"], [0.0, 0.0, 0.0], CIRCLES, backend="numba")
 
 
 def freeze() -> None:
