@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import functools
 import importlib.util
 import json
 import math
@@ -501,6 +502,120 @@ def bench_sensing(quick: bool) -> list[dict]:
     return rows
 
 
+# -- the HAF leader at scale (issue: basin studies) --------------------------------
+#: Fig. 4-13's HAF with the one-state phi filter meant for large batches.
+HAF_SCENARIO = {"center": (3.0, 3.0), "radius": 0.5}
+
+
+def _haf_system(backend: str, sensing: bool):
+    """The 40 Hz HAF leader; with ``sensing``, the controller also runs the analytic scan of
+    the obstacle (RPLIDAR A2, range noise) at the LiDAR's 10 Hz (every 4th sample)."""
+    import dataclasses
+
+    from models.avoidance import HafParameters, haf_zoh_leader
+    from models.sensing import RPLIDAR_A2, analytic_detections
+
+    haf = HafParameters(kappa=3.0, mu=1e4 + 0.5, lam=0.5, phi_filter="first-order")
+    leader = haf_zoh_leader(REFERENCE, haf, **HAF_SCENARIO, backend=backend)
+    if not sensing:
+        return leader, haf
+    circles = np.array([[*HAF_SCENARIO["center"], HAF_SCENARIO["radius"]]])
+    every = round(1.0 / (RPLIDAR_A2.rate * REFERENCE.T))
+    rng = np.random.default_rng(1)
+
+    def controller(xc, pose, t, k):
+        if k % every == 0:
+            analytic_detections(RPLIDAR_A2, pose, circles, rng=rng, backend=backend)
+        return leader.controller(xc, pose, t, k)
+
+    return dataclasses.replace(leader, controller=controller), haf
+
+
+def _haf_starts(n: int) -> np.ndarray:
+    """Starts beyond the obstacle as seen from the source, heading at the source."""
+    rng = np.random.default_rng(15)
+    xy = rng.uniform(4.0, 8.0, (n, 2))
+    return np.column_stack([xy, np.arctan2(-xy[:, 1], -xy[:, 0])])
+
+
+def _haf_ensemble(poses, n_steps: int, workers: int, backend: str, sensing: bool):
+    from models.avoidance import haf_zoh_controller_state
+
+    system, haf = _haf_system(backend, sensing)
+    xc0 = haf_zoh_controller_state(poses, REFERENCE, haf, HAF_SCENARIO["center"])
+    return simulate_ensemble(
+        system, poses, xc0, n_samples=n_steps, record_every=None, workers=workers
+    )
+
+
+def bench_haf_ensemble(quick: bool) -> list[dict]:
+    """The 40 Hz HAF leader on the ensemble engine, with and without the 10 Hz analytic
+    scan, NumPy and compiled backends, 1 and 2 workers; vs the plain seeker and C."""
+    try:
+        import numba  # noqa: F401
+    except ModuleNotFoundError as error:
+        raise Skip("the compiled backend needs numba (pip install 'hybridkit[numba]')") from error
+    steps, numpy_steps = (120, 40) if quick else (1200, 240)
+    rows = []
+    for n in (1000, 100 if quick else 10_000):
+        poses = _haf_starts(n)
+        _haf_ensemble(poses[:8], 8, 1, "numba", True)  # compile (or load) the kernels
+        with _c_reference(poses) as c_run:
+            candidates = {
+                "c": functools.partial(c_run, steps),
+                "seeker": functools.partial(_ensemble, poses, steps, 1),
+            }
+            for sensing in (False, True):
+                for workers in (1, 2):
+                    candidates[("numba", sensing, workers)] = functools.partial(
+                        _haf_ensemble, poses, steps, workers, "numba", sensing
+                    )
+                candidates[("numpy", sensing, 1)] = functools.partial(
+                    _haf_ensemble, poses, numpy_steps, 1, "numpy", sensing
+                )
+            timed = _timed(2, **{str(k): v for k, v in candidates.items()})
+        rate = {k: n * (numpy_steps if "numpy" in k else steps) / v[0] for k, v in timed.items()}
+        for sensing in (False, True):
+            label = "with the 10 Hz analytic scan" if sensing else "without sensing"
+            one, two = rate[str(("numba", sensing, 1))], rate[str(("numba", sensing, 2))]
+            numpy_rate = rate[str(("numpy", sensing, 1))]
+            suffix = "_sensing" if sensing else ""
+            rows += [
+                _record(
+                    f"haf_ensemble_{n}{suffix}",
+                    one,
+                    "traj-steps/s",
+                    rate["seeker"],
+                    f"HAF leader, backend='numba', {label}, {n} x {steps} steps, one core, vs the "
+                    f"plain seeker's ensemble; {one / rate['c']:.2f} of the C reference "
+                    f"({rate['c']:.3g}); NumPy backend {numpy_rate:.3g} ({one / numpy_rate:.1f}x)",
+                    c_reference=rate["c"],
+                    numpy_backend=numpy_rate,
+                ),
+                _record(
+                    f"haf_ensemble_{n}{suffix}_2workers",
+                    two,
+                    "traj-steps/s",
+                    one,
+                    "the same on two processes (workers=2) vs one: the scaling; target >= 1.8",
+                ),
+            ]
+    if not quick:  # the issue's study: 10,000 starts x 300 s on both cores
+        poses = _haf_starts(10_000)
+        full = _timed(1, full=lambda: _haf_ensemble(poses, 12_000, 2, "numba", True))
+        rows.append(
+            _record(
+                "haf_ensemble_10000_starts_300s",
+                full["full"][0],
+                "s",
+                60.0,
+                "10,000 starts x 12,000 steps, backend='numba', 10 Hz analytic scan, workers=2, "
+                "vs the 60 s target",
+            )
+        )
+    return rows
+
+
 BENCHMARKS: dict[str, Callable[[bool], dict | list[dict]]] = {
     "timer40hz": bench_timer40hz,
     "bouncing_ball": bench_bouncing_ball,
@@ -508,6 +623,7 @@ BENCHMARKS: dict[str, Callable[[bool], dict | list[dict]]] = {
     "continuous_loop": bench_continuous_loop,
     "preset": bench_preset,
     "sensing": bench_sensing,
+    "haf_ensemble": bench_haf_ensemble,
 }
 
 
