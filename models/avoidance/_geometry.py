@@ -229,9 +229,10 @@ def partition_lines(center, radius, h, axis, kappa, *, box_axis=None):
     (True, True)
     """
     cx, cy = _xy(center)
-    kx, ky, lines, _ = _construction(cx, cy, radius, h, axis, box_axis)
+    figure = _construction(cx, cy, radius, h, axis, box_axis, kappa)
+    kx, ky = figure.kx, figure.ky
     ends = []
-    for dx, dy in lines:
+    for dx, dy in figure.lines:
         t = _ray_to_circle(kx, ky, dx, dy, cx, cy, kappa)
         ends.append(_stack(kx + t * dx, ky + t * dy))
     return _stack(kx, ky), ends[0], ends[1]
@@ -241,18 +242,35 @@ def partition_lines(center, radius, h, axis, kappa, *, box_axis=None):
 _MAX_TURN = 0.5 * np.pi - 1e-9
 
 
-def _construction(cx, cy, radius, h, axis, box_axis):
-    """Corner ``K``, the directions of the +pi/4 and -pi/4 lines, and of the box
-    edges through ``K`` on the + and - sides."""
+class PartitionFigure(NamedTuple):
+    """The partition figure of one axis: the box (centre, half-side, frame ``u, n``),
+    the corner ``K``, the +pi/4 and -pi/4 lines' and the box edges' directions through
+    ``K`` (+ side first), and whether ``K`` lies within the perimeter ``kappa``."""
+
+    cx: np.ndarray
+    cy: np.ndarray
+    half: np.ndarray
+    frame: tuple
+    kx: np.ndarray
+    ky: np.ndarray
+    lines: list
+    edges: list
+    exists: np.ndarray
+
+
+def _construction(cx, cy, radius, h, axis, box_axis, kappa) -> PartitionFigure:
+    """The figure of Section 4-2-2 for the lines' ``axis`` and the box's ``box_axis``."""
     box_axis = axis if box_axis is None else box_axis
     ux, uy, nx, ny = _frame(box_axis)
-    a = _SQRT2 * (np.asarray(radius, dtype=float) + h)
+    half = np.asarray(radius, dtype=float) + h
+    a = _SQRT2 * half
     kx, ky = cx + a * ux, cy + a * uy
     turn = np.clip(_wrap(np.asarray(axis, dtype=float) - box_axis), -_MAX_TURN, _MAX_TURN)
     vx, vy, wx, wy = _frame(np.asarray(box_axis, dtype=float) + turn)
     lines = [((vx + side * wx) / _SQRT2, (vy + side * wy) / _SQRT2) for side in (1.0, -1.0)]
     edges = [((side * nx - ux) / _SQRT2, (side * ny - uy) / _SQRT2) for side in (1.0, -1.0)]
-    return kx, ky, lines, edges
+    exists = kappa >= np.hypot(kx - cx, ky - cy)  # K inside the disc; else the box alone
+    return PartitionFigure(cx, cy, half, (ux, uy, nx, ny), kx, ky, lines, edges, exists)
 
 
 def _wrap(angle):
@@ -285,11 +303,15 @@ def box_clearance(p, center, radius, h, axis) -> Clearance:
     """
     px, py = _xy(p)
     cx, cy = _xy(center)
-    ux, uy, nx, ny = _frame(axis)
+    return _box_clearance(px, py, cx, cy, np.asarray(radius, dtype=float) + h, _frame(axis))
+
+
+def _box_clearance(px, py, cx, cy, half, frame) -> Clearance:
+    """:func:`box_clearance` for the box of half-side ``half`` and frame ``(u, n)``."""
+    ux, uy, nx, ny = frame
     # the box's own axes are the axis turned by +pi/4 and +3pi/4
     e1x, e1y = (ux + nx) / _SQRT2, (uy + ny) / _SQRT2
     e2x, e2y = (nx - ux) / _SQRT2, (ny - uy) / _SQRT2
-    half = np.asarray(radius, dtype=float) + h
     ox, oy = px - cx, py - cy
     l1, l2 = _dot(ox, oy, e1x, e1y), _dot(ox, oy, e2x, e2y)
     o1, o2 = np.abs(l1) - half, np.abs(l2) - half
@@ -396,16 +418,19 @@ def cut_clearance(p, center, radius, h, axis, kappa, q, *, box_axis=None) -> Cle
     """
     if q not in (1, 2):
         raise ValueError(f"`q` must be 1 or 2, got {q!r}")
-    px, py = _xy(p)
     cx, cy = _xy(center)
-    kx, ky, lines, edges = _construction(cx, cy, radius, h, axis, box_axis)
-    exists = kappa >= np.hypot(kx - cx, ky - cy)  # K inside the disc; else the box alone
+    return figure_clearance(p, _construction(cx, cy, radius, h, axis, box_axis, kappa), kappa, q)
+
+
+def figure_clearance(p, figure: PartitionFigure, kappa, q) -> Clearance:
+    """:func:`cut_clearance` of ``p`` for a constructed figure (one construction serves
+    every point and both modes; :func:`robot_figure`)."""
+    px, py = _xy(p)
+    cx, cy, kx, ky = figure.cx, figure.cy, figure.kx, figure.ky
     side = 1.0 if q == 1 else -1.0
-    wedge = _wedge_clearance(
-        px, py, cx, cy, kx, ky, lines[q - 1], edges[q - 1], kappa, side, exists
-    )
-    box = box_clearance(p, center, radius, h, axis if box_axis is None else box_axis)
-    return _union(box, wedge)
+    line, edge = figure.lines[q - 1], figure.edges[q - 1]
+    wedge = _wedge_clearance(px, py, cx, cy, kx, ky, line, edge, kappa, side, figure.exists)
+    return _union(_box_clearance(px, py, cx, cy, figure.half, figure.frame), wedge)
 
 
 def heading_offset(pose, center):
@@ -464,9 +489,18 @@ def robot_cut_clearance(point, position, center, radius, h, kappa, phi_filtered,
     >>> round(float(c.z), 12)   # ((2.5 - sqrt 2) / sqrt 2)^2
     0.589466094067
     """
+    if q not in (1, 2):
+        raise ValueError(f"`q` must be 1 or 2, got {q!r}")
+    figure = robot_figure(position, center, radius, h, kappa, phi_filtered, rotate)
+    return figure_clearance(point, figure, kappa, q)
+
+
+def robot_figure(position, center, radius, h, kappa, phi_filtered, rotate) -> PartitionFigure:
+    """The figure of :func:`robot_cut_clearance`, for :func:`figure_clearance`."""
     axis = partition_axis(position, center, phi_filtered)
     box_axis = partition_axis(position, center, 0.0) if rotate == "lines" else None
-    return cut_clearance(point, center, radius, h, axis, kappa, q, box_axis=box_axis)
+    cx, cy = _xy(center)
+    return _construction(cx, cy, radius, h, axis, box_axis, kappa)
 
 
 def partition_axis(position, center, phi_filtered):

@@ -136,10 +136,8 @@ def _barrier(z, J, rho):
 
 
 @jit
-def _mode(q, z, z1, z2, signed1, signed2, c1, c2, kappa2, ratio):
-    """Algorithm 1 (``_haf.mode_update``)."""
-    if not z <= kappa2:
-        return 0
+def _mode(q, z1, z2, signed1, signed2, c1, c2, ratio):
+    """Algorithm 1 (``_haf.mode_update``) within the perimeter."""
     if signed1 <= 0:
         return 2
     if signed2 <= 0:
@@ -175,19 +173,19 @@ def mode_and_signal(x, y, px, py, J, q, phi_f, constants, q_out, signal_out):
     """
     cx, cy, radius, h, kappa, kappa2, rho, ratio, z_floor, rotate_lines, printed = constants
     for i in range(x.size):
-        bearing = math.atan2(y[i] - cy, x[i] - cx)  # partition_axis with phi = 0
+        Ji, ox, oy = J[i], x[i] - cx, y[i] - cy
+        z = ox * ox + oy * oy
+        if not z <= kappa2:  # beyond the perimeter: q+ = 0 whatever the clearances
+            q_out[i], signal_out[i] = 0, Ji
+            continue
+        bearing = math.atan2(oy, ox)  # partition_axis with phi = 0
         axis = bearing - phi_f[i]
         figure = _figure(cx, cy, radius, h, axis, bearing if rotate_lines else axis, kappa)
         z1, signed1 = _cut(x[i], y[i], figure, kappa, 1)
         z2, signed2 = _cut(x[i], y[i], figure, kappa, 2)
-        Ji = J[i]
         base = -Ji if printed else abs(Ji) + 1.0
         c1, c2 = base + _barrier(z1, Ji, rho), base + _barrier(z2, Ji, rho)
-        ox, oy = x[i] - cx, y[i] - cy
-        mode = _mode(q[i], ox * ox + oy * oy, z1, z2, signed1, signed2, c1, c2, kappa2, ratio)
+        mode = _mode(q[i], z1, z2, signed1, signed2, c1, c2, ratio)
         q_out[i] = mode
-        if mode == 0:
-            signal_out[i] = Ji
-            continue
         z_q = _cut(px[i], py[i], figure, kappa, mode)[0]
         signal_out[i] = -(-Ji + _barrier(max(z_q, z_floor), Ji, rho))

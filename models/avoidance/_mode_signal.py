@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._geometry import robot_cut_clearance
+from ._geometry import figure_clearance, robot_figure
 from ._haf import HafParameters, ModeInputs, haf_signal, mode_update, ratio_costs
 from ._leader import Z_FLOOR
 
@@ -38,10 +38,10 @@ def mode_signal_function(backend: str, center: np.ndarray, radius: float, haf: H
 def _mode_quantities(pose, J, phi_f, c, radius, haf, point):
     """``ModeInputs`` at the centre and ``(z_1, z_2)`` at the barrier's point, batched."""
 
+    figure = robot_figure(pose[..., :2], c, radius, haf.h, haf.kappa, phi_f, haf.rotate)
+
     def clearance(at, q):
-        return robot_cut_clearance(
-            at, pose[..., :2], c, radius, haf.h, haf.kappa, phi_f, q, haf.rotate
-        )
+        return figure_clearance(at, figure, haf.kappa, q)
 
     at_centre = [clearance(pose[..., :2], q) for q in (1, 2)]
     c1, c2 = ratio_costs(J, at_centre[0].z, at_centre[1].z, haf)
