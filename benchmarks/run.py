@@ -18,6 +18,8 @@ import functools
 import importlib.util
 import json
 import math
+import os
+import resource
 import shutil
 import subprocess
 import sys
@@ -548,61 +550,110 @@ def _haf_ensemble(poses, n_steps: int, workers: int, backend: str, sensing: bool
     )
 
 
+def _cpu_seconds() -> float:
+    """User + system CPU time of this process and of its finished children (the forked
+    workers, the C program)."""
+    return sum(
+        r.ru_utime + r.ru_stime
+        for r in (
+            resource.getrusage(resource.RUSAGE_SELF),
+            resource.getrusage(resource.RUSAGE_CHILDREN),
+        )
+    )
+
+
+def _charged(cpu: dict[str, list[float]], name: str, fn: Callable[[], object]):
+    """``fn`` that also appends the CPU seconds it used to ``cpu[name]``."""
+
+    def run():
+        start = _cpu_seconds()
+        result = fn()
+        cpu.setdefault(name, []).append(_cpu_seconds() - start)
+        return result
+
+    return run
+
+
 def bench_haf_ensemble(quick: bool) -> list[dict]:
     """The 40 Hz HAF leader on the ensemble engine, with and without the 10 Hz analytic
-    scan, NumPy and compiled backends, 1 and 2 workers; vs the plain seeker and C."""
+    scan, NumPy and compiled backends, 1 and 2 workers; vs the plain seeker and C.
+
+    Rates are per wall-clock second (the best of two rounds) and, as ``cpu_rate``, per
+    CPU second (the machine is shared: on a loaded machine the second is the per-core
+    figure, the first depends on what else runs).
+    """
     try:
         import numba  # noqa: F401
     except ModuleNotFoundError as error:
         raise Skip("the compiled backend needs numba (pip install 'hybridkit[numba]')") from error
     steps, numpy_steps = (120, 40) if quick else (1200, 240)
+    load = os.getloadavg()[0]
     rows = []
     for n in (1000, 100 if quick else 10_000):
         poses = _haf_starts(n)
         _haf_ensemble(poses[:8], 8, 1, "numba", True)  # compile (or load) the kernels
+        work = {"c": n * steps, "seeker": n * steps}
+        cpu: dict[str, list[float]] = {}
         with _c_reference(poses) as c_run:
             candidates = {
                 "c": functools.partial(c_run, steps),
                 "seeker": functools.partial(_ensemble, poses, steps, 1),
             }
             for sensing in (False, True):
-                for workers in (1, 2):
-                    candidates[("numba", sensing, workers)] = functools.partial(
-                        _haf_ensemble, poses, steps, workers, "numba", sensing
+                for backend, workers in (("numba", 1), ("numba", 2), ("numpy", 1)):
+                    k = numpy_steps if backend == "numpy" else steps
+                    name = f"{backend}_{workers}{'_sensing' if sensing else ''}"
+                    work[name] = n * k
+                    candidates[name] = functools.partial(
+                        _haf_ensemble, poses, k, workers, backend, sensing
                     )
-                candidates[("numpy", sensing, 1)] = functools.partial(
-                    _haf_ensemble, poses, numpy_steps, 1, "numpy", sensing
-                )
-            timed = _timed(2, **{str(k): v for k, v in candidates.items()})
-        rate = {k: n * (numpy_steps if "numpy" in k else steps) / v[0] for k, v in timed.items()}
-        for sensing in (False, True):
-            label = "with the 10 Hz analytic scan" if sensing else "without sensing"
-            one, two = rate[str(("numba", sensing, 1))], rate[str(("numba", sensing, 2))]
-            numpy_rate = rate[str(("numpy", sensing, 1))]
-            suffix = "_sensing" if sensing else ""
+            timed = _timed(2, **{k: _charged(cpu, k, fn) for k, fn in candidates.items()})
+        rate = {k: work[k] / v[0] for k, v in timed.items()}
+        cpu_rate = {k: work[k] / min(v) for k, v in cpu.items()}
+        for suffix, label in (
+            ("", "without sensing"),
+            ("_sensing", "with the 10 Hz analytic scan"),
+        ):
+            one, two = rate[f"numba_1{suffix}"], rate[f"numba_2{suffix}"]
+            numpy_rate = rate[f"numpy_1{suffix}"]
             rows += [
                 _record(
                     f"haf_ensemble_{n}{suffix}",
                     one,
                     "traj-steps/s",
                     rate["seeker"],
-                    f"HAF leader, backend='numba', {label}, {n} x {steps} steps, one core, vs the "
-                    f"plain seeker's ensemble; {one / rate['c']:.2f} of the C reference "
-                    f"({rate['c']:.3g}); NumPy backend {numpy_rate:.3g} ({one / numpy_rate:.1f}x)",
+                    f"HAF leader, backend='numba', {label}, {n} x {steps} steps, one worker, vs "
+                    f"the plain seeker's ensemble; {one / rate['c']:.2f} of the C reference; "
+                    f"{one / numpy_rate:.1f}x the NumPy backend; per CPU second "
+                    f"{cpu_rate[f'numba_1{suffix}']:.3g} (seeker {cpu_rate['seeker']:.3g}, C "
+                    f"{cpu_rate['c']:.3g}, NumPy backend {cpu_rate[f'numpy_1{suffix}']:.3g}); "
+                    f"load average {load:.1f} on 2 cores",
                     c_reference=rate["c"],
                     numpy_backend=numpy_rate,
+                    cpu_rate=cpu_rate[f"numba_1{suffix}"],
+                    cpu_rate_seeker=cpu_rate["seeker"],
+                    cpu_rate_c=cpu_rate["c"],
+                    cpu_rate_numpy_backend=cpu_rate[f"numpy_1{suffix}"],
+                    load_average=load,
                 ),
                 _record(
                     f"haf_ensemble_{n}{suffix}_2workers",
                     two,
                     "traj-steps/s",
                     one,
-                    "the same on two processes (workers=2) vs one: the scaling; target >= 1.8",
+                    f"the same on two processes (workers=2) vs one: the scaling, target >= 1.8; "
+                    f"per CPU second {cpu_rate[f'numba_2{suffix}']:.3g}; load average "
+                    f"{load:.1f} on 2 cores",
+                    cpu_rate=cpu_rate[f"numba_2{suffix}"],
+                    load_average=load,
                 ),
             ]
     if not quick:  # the issue's study: 10,000 starts x 300 s on both cores
         poses = _haf_starts(10_000)
-        full = _timed(1, full=lambda: _haf_ensemble(poses, 12_000, 2, "numba", True))
+        cpu = {}
+        full = _timed(
+            1, full=_charged(cpu, "full", lambda: _haf_ensemble(poses, 12_000, 2, "numba", True))
+        )
         rows.append(
             _record(
                 "haf_ensemble_10000_starts_300s",
@@ -610,7 +661,9 @@ def bench_haf_ensemble(quick: bool) -> list[dict]:
                 "s",
                 60.0,
                 "10,000 starts x 12,000 steps, backend='numba', 10 Hz analytic scan, workers=2, "
-                "vs the 60 s target",
+                f"vs the 60 s target; {cpu['full'][0]:.0f} CPU seconds; load average "
+                f"{os.getloadavg()[0]:.1f} at the end",
+                cpu_seconds=cpu["full"][0],
             )
         )
     return rows
