@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from models.sensing._analytic import analytic_detections
+from models.sensing._analytic import BACKENDS, analytic_detections
 from models.sensing._detections import perfect_detections
 from models.sensing._extraction import Extraction
 from models.sensing._lidar import RPLIDAR_A2, Lidar
@@ -32,6 +32,9 @@ class Sensing:
         true circles in range (:func:`perfect_detections`).
     extraction : Extraction
         Extraction parameters (not used by ``"perfect"``).
+    backend : {"numpy", "numba"}
+        The analytic model's backend (see :func:`analytic_detections`); the
+        other models ignore it.
 
     Examples
     --------
@@ -45,6 +48,7 @@ class Sensing:
     lidar: Lidar = RPLIDAR_A2
     model: str = "raycast"
     extraction: Extraction = field(default_factory=Extraction)
+    backend: str = "numpy"
 
     def __post_init__(self):
         if not isinstance(self.lidar, Lidar):
@@ -55,6 +59,8 @@ class Sensing:
             raise TypeError(
                 f"`extraction` must be an Extraction, got {type(self.extraction).__name__}"
             )
+        if self.backend not in BACKENDS:
+            raise ValueError(f"`backend` must be one of {BACKENDS}, got {self.backend!r}")
 
     def detect(self, poses, circles, *, rng: np.random.Generator | None = None) -> np.ndarray:
         """Detections ``(..., n_slots, 3)`` in the robot frame (layout: :mod:`models.sensing`).
@@ -72,6 +78,7 @@ class Sensing:
             return self.extraction.extract(self.lidar, self.lidar.scan(poses, circles, rng=rng))
         if self.model == "analytic":
             return analytic_detections(
-                self.lidar, poses, circles, extraction=self.extraction, rng=rng
-            )
+                self.lidar, poses, circles, extraction=self.extraction, rng=rng,
+                backend=self.backend,
+            )  # fmt: skip
         return perfect_detections(self.lidar, poses, circles)

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from models.sensing import Extraction, Lidar, analytic_detections
+from models.sensing import Extraction, Lidar, Sensing, analytic_detections
 
 FROZEN = Path(__file__).with_name("sensing_analytic_frozen.npz")
 CIRCLES = np.array([[0.0, 0.0, 0.5], [3.0, 3.0, 0.3], [-3.0, 2.0, 0.15]])
@@ -55,6 +55,18 @@ def test_the_analytic_model_gives_its_frozen_detections_to_the_bit(
 def test_an_unknown_backend_is_refused_by_name():
     with pytest.raises(ValueError, match=r"`backend` must be one of \('numpy', 'numba'\)"):
         analytic_detections(LIDARS["rplidar_a2"], [0.0, 0.0, 0.0], CIRCLES, backend="cuda")
+    with pytest.raises(ValueError, match=r"`backend` must be one of .*, got 'cuda'"):
+        Sensing(model="analytic", backend="cuda")
+
+
+def test_sensing_passes_its_backend_to_the_analytic_model():
+    pytest.importorskip("numba", reason="the compiled backend is the extra hybridkit[numba]")
+    poses = np.column_stack(
+        [np.linspace(-5, 5, 50), np.linspace(5, -4, 50), np.linspace(-3, 3, 50)]
+    )
+    compiled = Sensing(model="analytic", backend="numba").detect(poses, CIRCLES)
+    np.testing.assert_array_equal(compiled, Sensing(model="analytic").detect(poses, CIRCLES))
+    assert np.isfinite(compiled[..., 2]).sum() > 50
 
 
 def test_without_numba_the_compiled_backend_says_how_to_install_it(monkeypatch):
