@@ -221,13 +221,13 @@ class _Run:
         f, index = self.system.f, held.index
         return lambda t, y: np.asarray(f(held.state(y), t, j), dtype=float)[index]
 
-    def check_maps(self, x, t, j, in_c, in_d) -> None:
-        """The maps that apply at the initial point return states of the right shape, the
-        flow of the discrete components is zero, and ``continuous_flow`` agrees with the
-        flow map (to 1e-9 relative)."""
+    def check_maps(self, x, t, j, in_c) -> None:
+        """The flow map returns states of the right shape at the initial point, the flow
+        of the discrete components is zero, and ``continuous_flow`` agrees with the flow
+        map (to 1e-9 relative). The jump map is not called here: it may draw random
+        numbers (a sampled-data controller's noise), and each of its values is checked
+        where it is used."""
         n = self.n
-        if in_d:
-            _checked(self.system.g(x, t, j), n, "jump_map")
         if not in_c:
             return
         rate = _checked(self.system.f(x, t, j), n, "flow_map")
@@ -367,7 +367,7 @@ class _Run:
         t, j, x = t0, j0, x0
         self.record(t, j, x)
         in_c, in_d = self.classify(x, t, j)
-        self.check_maps(x, t, j, in_c, in_d)
+        self.check_maps(x, t, j, in_c)
         instant_jumps, last_flow = 0, math.inf
         bar = _progress_bar(t0, t_end) if opts.progress else None
         try:

@@ -185,3 +185,22 @@ def test_user_exceptions_propagate_unchanged():
 
     with pytest.raises(Boom, match="from the flow map"):
         simulate(HybridSystem(f, lambda x: x, Everywhere(), Nowhere()), [0.0], (0, 1), 1)
+
+
+def test_the_jump_map_is_called_once_per_jump_and_never_to_check_it():
+    """A jump map may draw random numbers (a controller's measurement noise): calling it
+    ahead of the solution to check its shape would use up the first draws."""
+    calls = []
+
+    def reset(x):
+        calls.append(float(x[0]))
+        return np.zeros(1)
+
+    system = HybridSystem(
+        lambda x: np.ones(1),
+        reset,
+        Inequalities(lambda x: 0.1 - x[0]),
+        Inequalities(lambda x: x[0] - 0.1),
+    )
+    arc = simulate(system, [0.1], (0.0, 0.35), 10)  # starts in D: jumps at once
+    assert arc.n_jumps == len(calls) == 4
