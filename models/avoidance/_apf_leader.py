@@ -15,6 +15,7 @@ import numpy as np
 from hybrid import Everywhere, HybridSystem, Nowhere, SampledDataSystem
 from hybrid.batch import stack_states
 
+from ..sensing import Sensing
 from ..source_seeking import (
     SourceSeekingParameters,
     discrete_hpf_step,
@@ -25,6 +26,7 @@ from ..source_seeking import (
 from ..unicycle import saturate, unicycle_arc, unicycle_rates
 from ._apf import ApfParameters, floored_apf_signal
 from ._leader import Z_FLOOR, check_leader
+from ._sensed import OBSTACLE_NAMES, SensedObstacle, held_obstacle, scan_every
 
 __all__ = ["apf_leader", "apf_zoh_leader"]
 
@@ -93,8 +95,13 @@ def apf_zoh_leader(
     radius: float,
     *,
     rng: np.random.Generator | None = None,
+    sensing: Sensing | None = None,
 ) -> SampledDataSystem:
     """The 40 Hz APF leader: the ZOH loop of Section 3-2 fed the signal of Eq. 4-1.2.
+
+    Without ``sensing`` the potential is that of the true circle; with it, of
+    the latest detection (:mod:`models.avoidance._sensed`), and the signal is
+    the bare measurement while nothing is detected.
 
     Parameters
     ----------
@@ -103,18 +110,22 @@ def apf_zoh_leader(
     apf : ApfParameters
         The APF's parameters.
     center : (float, float)
-        The obstacle's centre (perfect sensing).
+        The obstacle's centre (the true circle, and what the LiDAR sees).
     radius : float
         Its radius [m], > 0.
-    rng : numpy.random.Generator, optional
-        Source of the measurement noise (needed when ``seeking.noise_std > 0``).
+    rng : numpy.random.Generator or hybrid.MemberStreams, optional
+        Source of the measurement noise (needed when ``seeking.noise_std > 0``)
+        and of the LiDAR's range noise (none without it).
+    sensing : models.sensing.Sensing, optional
+        Detect the obstacle at the LiDAR's rate instead of knowing it.
 
     Returns
     -------
     SampledDataSystem
         Plant ``(x, y, theta)``, controller ``(y_prev, s_prev)`` (the filter's
-        last output and input; start them at 0, sample 0 sets them), input
-        ``(v, Omega)``.
+        last output and input; start them at 0, sample 0 sets them) followed,
+        with ``sensing``, by the held detection ``(obstacle_x, obstacle_y,
+        obstacle_r)`` (start it at 0, none: sample 0 scans), input ``(v, Omega)``.
 
     Examples
     --------
@@ -133,11 +144,22 @@ def apf_zoh_leader(
             f"noise_std is {seeking.noise_std} > 0: pass rng=numpy.random.default_rng(seed)"
         )
 
+    sensed = None if sensing is None else SensedObstacle(sensing, [[*c, radius]], rng)
+    every = None if sensing is None else scan_every(sensing, seeking.T)
+    names = ("y_prev", "s_prev") + (() if sensing is None else OBSTACLE_NAMES)
+
     def controller(xc, pose, t, k):
-        signal = _signal(pose, t, measure(pose, t, seeking, rng), c, radius, apf, seeking)
+        J = measure(pose, t, seeking, rng)
+        if sensed is None:
+            signal, held = _signal(pose, t, J, c, radius, apf, seeking), ()
+        else:
+            held = sensed.detect(pose) if k % every == 0 else np.asarray(xc[..., 2:5])
+            center, r, detected = held_obstacle(held, pose)
+            signal = np.where(detected, _signal(pose, t, J, center, r, apf, seeking), J)
+            held = (held[..., 0], held[..., 1], held[..., 2])
         y = 0.0 * signal if k == 0 else discrete_hpf_step(xc[..., 0], signal, xc[..., 1], seeking)
         v, omega = saturate(*es_inputs(y, t, seeking), seeking.limits)
-        return stack_states((y, signal)), stack_states((v, omega))
+        return stack_states((y, signal, *held)), stack_states((v, omega))
 
     return SampledDataSystem(
         plant_flow=lambda pose, u, t: unicycle_rates(pose, u[..., 0], u[..., 1]),
@@ -145,9 +167,9 @@ def apf_zoh_leader(
         controller=controller,
         period=seeking.T,
         n_plant=3,
-        n_controller=2,
+        n_controller=len(names),
         n_input=2,
         plant_names=("x", "y", "theta"),
-        controller_names=("y_prev", "s_prev"),
+        controller_names=names,
         input_names=("v", "Omega"),
     )

@@ -24,6 +24,7 @@ import numpy as np
 from hybrid import SampledDataSystem
 from hybrid.batch import stack_states
 
+from ..sensing import Sensing
 from ..source_seeking import (
     SourceSeekingParameters,
     discrete_hpf_step,
@@ -35,6 +36,7 @@ from ..unicycle import saturate, unicycle_arc, unicycle_rates
 from ._geometry import heading_offset, robot_cut_clearance
 from ._haf import HafParameters, ModeInputs, haf_signal, mode_update, ratio_costs
 from ._leader import Z_FLOOR, check_leader
+from ._sensed import OBSTACLE_NAMES, SensedObstacle, held_obstacle, scan_every
 
 __all__ = ["haf_zoh_controller_state", "haf_zoh_leader", "phi_window_samples"]
 
@@ -97,8 +99,14 @@ def haf_zoh_leader(
     radius: float,
     *,
     rng: np.random.Generator | None = None,
+    sensing: Sensing | None = None,
 ) -> SampledDataSystem:
     """The 40 Hz HAF leader as a :class:`~hybrid.SampledDataSystem` (module docstring).
+
+    Without ``sensing`` the law acts on the true circle; with it, on the
+    latest detection (:mod:`models.avoidance._sensed`): ``z``, ``phi``, the
+    sets and the barrier are those of the detected circle, and while nothing
+    is detected ``z`` is infinite (mode 0).
 
     Runs batched in :func:`hybrid.simulate_ensemble` and, one vehicle, in
     :func:`hybrid.simulate` as it is (its hybrid state then carries
@@ -112,17 +120,20 @@ def haf_zoh_leader(
     haf : HafParameters
         The HAF's parameters.
     center : (float, float)
-        The obstacle's centre (perfect sensing).
+        The obstacle's centre (the true circle, and what the LiDAR sees).
     radius : float
         Its radius [m], > 0.
-    rng : numpy.random.Generator, optional
-        Source of the measurement noise.
+    rng : numpy.random.Generator or hybrid.MemberStreams, optional
+        Source of the measurement noise and of the LiDAR's range noise.
+    sensing : models.sensing.Sensing, optional
+        Detect the obstacle at the LiDAR's rate instead of knowing it.
 
     Returns
     -------
     SampledDataSystem
-        Plant ``(x, y, theta)``, controller ``(y_prev, s_prev, q, phi_1..phi_N)``,
-        input ``(v, Omega)``. Start the controller with :func:`haf_zoh_controller_state`.
+        Plant ``(x, y, theta)``, controller ``(y_prev, s_prev, q, phi_1..phi_N)``
+        (and, with ``sensing``, ``obstacle_x, obstacle_y, obstacle_r``), input
+        ``(v, Omega)``. Start the controller with :func:`haf_zoh_controller_state`.
 
     Examples
     --------
@@ -146,13 +157,21 @@ def haf_zoh_leader(
     names = ("y_prev", "s_prev", "q", *(f"phi_{i}" for i in range(1, n_phi + 1)))
     if haf.phi_filter == "first-order":
         names = ("y_prev", "s_prev", "q", "phi_f")
+    sensed = None if sensing is None else SensedObstacle(sensing, [[*c, radius]], rng)
+    every = None if sensing is None else scan_every(sensing, seeking.T)
+    names += () if sensing is None else OBSTACLE_NAMES
     gain = -np.expm1(-seeking.T / (haf.phi_window / 2.0))  # exact step of the first-order filter
 
     def controller(xc, pose, t, k):
         J = measure(pose, t, seeking, rng)
-        window = np.asarray(xc[..., 3:], dtype=float)
+        window = np.asarray(xc[..., 3 : 3 + n_phi], dtype=float)
+        center, r, detected, held = c, radius, True, ()
+        if sensed is not None:
+            held = sensed.detect(pose) if k % every == 0 else np.asarray(xc[..., 3 + n_phi :])
+            center, r, detected = held_obstacle(held, pose)
         newest = window[..., -1]
-        step = _wrap(heading_offset(pose, c) - newest)  # phi, unwrapped against the newest
+        step = _wrap(heading_offset(pose, center) - newest)  # phi, unwrapped against the newest
+        step = np.where(detected, step, 0.0)  # nothing detected: phi holds
         if haf.phi_filter == "first-order":
             window = (newest + gain * step)[..., None]
             phi_f = window[..., 0]
@@ -160,13 +179,15 @@ def haf_zoh_leader(
             window = np.concatenate([window[..., 1:], (newest + step)[..., None]], axis=-1)
             phi_f = window.mean(axis=-1)
         point = sensor_position(pose, t, seeking) if haf.evaluate_at == "sensor" else None
-        inputs, (z1, z2) = _mode_quantities(pose, J, phi_f, c, radius, haf, point)
+        inputs, (z1, z2) = _mode_quantities(pose, J, phi_f, center, r, haf, point)
+        inputs = inputs._replace(z=np.where(detected, inputs.z, np.inf))
         q = mode_update(np.rint(xc[..., 2]).astype(int), inputs, haf)
         z_q = np.maximum(np.where(q == 1, z1, z2), Z_FLOOR)
         signal = haf_signal(J, z_q, q, haf.rho)
         y = 0.0 * signal if k == 0 else discrete_hpf_step(xc[..., 0], signal, xc[..., 1], seeking)
         v, omega = saturate(*es_inputs(y, t, seeking), seeking.limits)
-        memory = np.concatenate([stack_states((y, signal, q.astype(float))), window], axis=-1)
+        parts = [stack_states((y, signal, q.astype(float))), window]
+        memory = np.concatenate(parts if sensed is None else [*parts, held], axis=-1)
         return memory, stack_states((v, omega))
 
     return SampledDataSystem(
@@ -183,9 +204,17 @@ def haf_zoh_leader(
     )
 
 
-def haf_zoh_controller_state(poses, seeking: SourceSeekingParameters, haf: HafParameters, center):
+def haf_zoh_controller_state(
+    poses,
+    seeking: SourceSeekingParameters,
+    haf: HafParameters,
+    center,
+    *,
+    sensing: Sensing | None = None,
+):
     """Initial controller state of :func:`haf_zoh_leader`: filter at rest, ``q = 0``, the
-    window of ``phi`` filled with ``phi(0)``.
+    window of ``phi`` filled with ``phi(0)`` (of the obstacle at ``center``) and, with
+    ``sensing``, no detection held (zeros: sample 0 scans).
 
     The first sample (``k = 0``) sets ``y(0) = 0`` and ``s_prev`` to the first
     mode signal, so ``y_prev`` and ``s_prev`` given here are placeholders.
@@ -200,14 +229,19 @@ def haf_zoh_controller_state(poses, seeking: SourceSeekingParameters, haf: HafPa
         Likewise.
     center : (float, float)
         The obstacle's centre.
+    sensing : models.sensing.Sensing, optional
+        As given to :func:`haf_zoh_leader`.
 
     Returns
     -------
-    ndarray, shape (..., 3 + phi_window_samples(haf, seeking.T))
+    ndarray, shape (..., 3 + phi_window_samples(haf, seeking.T) [+ 3])
     """
     poses = np.asarray(poses, dtype=float)
     phi = heading_offset(poses, np.asarray(center, dtype=float))
     n_phi = phi_window_samples(haf, seeking.T)
     zero = np.zeros(np.shape(phi))
     window = np.repeat(np.asarray(phi)[..., None], n_phi, axis=-1)
-    return np.concatenate([stack_states((zero, zero, zero)), window], axis=-1)
+    parts = [stack_states((zero, zero, zero)), window]
+    if sensing is not None:
+        parts.append(np.zeros((*np.shape(phi), 3)))
+    return np.concatenate(parts, axis=-1)
