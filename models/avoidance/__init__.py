@@ -2,8 +2,8 @@
 
 The public API is this list; the modules behind it are private. A detected
 obstacle is consumed as its world-frame centre ``(cx, cy)`` and radius ``r``
-(arrays broadcasting over a leading batch axis); sensing is perfect for now
-(the true circle, detected within ``kappa``).
+(arrays broadcasting over a leading batch axis): the true circle, or, for the
+40 Hz leaders given a :class:`models.sensing.Sensing`, the latest detection.
 
 * Geometry (Section 4-2-2): :func:`virtual_box`, :func:`partition_lines`,
   :func:`cut_clearance` (``d_q``), :func:`circle_clearance`,
@@ -18,6 +18,8 @@ obstacle is consumed as its world-frame centre ``(cx, cy)`` and radius ``r``
   :func:`haf_automaton` (Algorithm 1 as a hybrid automaton).
 * Point mass (Poveda et al. 2018): :func:`pointmass_apf`, :func:`pointmass_haf`,
   :func:`pointmass_line_m`.
+* Presets named after the thesis's figures (``models/presets/chapter4.toml``):
+  :class:`AvoidancePreset`, :func:`get_avoidance_preset`, :func:`list_avoidance_presets`.
 * The continuous HAF leader (unicycle + extremum seeking + Algorithm 1):
   :func:`haf_leader`, :func:`haf_leader_initial_state`; at 40 Hz, with the
   moving average of ``phi``, :func:`haf_zoh_leader`, :func:`haf_zoh_controller_state`.
@@ -59,6 +61,9 @@ from ._pointmass import line_m_axis as line_m_axis
 from ._pointmass import pointmass_apf as pointmass_apf
 from ._pointmass import pointmass_haf as pointmass_haf
 from ._pointmass import pointmass_line_m as pointmass_line_m
+from ._presets import AvoidancePreset as AvoidancePreset
+from ._presets import get_avoidance_preset as get_avoidance_preset
+from ._presets import list_avoidance_presets as list_avoidance_presets
 from ._zoh_leader import haf_zoh_controller_state as haf_zoh_controller_state
 from ._zoh_leader import haf_zoh_leader as haf_zoh_leader
 from ._zoh_leader import phi_window_samples as phi_window_samples
@@ -67,6 +72,7 @@ __all__ = [
     "MODE_NAMES",
     "Z_FLOOR",
     "ApfParameters",
+    "AvoidancePreset",
     "Clearance",
     "HafParameters",
     "ModeInputs",
@@ -79,6 +85,7 @@ __all__ = [
     "box_clearance",
     "circle_clearance",
     "cut_clearance",
+    "get_avoidance_preset",
     "haf_automaton",
     "haf_cost",
     "haf_leader",
@@ -88,6 +95,7 @@ __all__ = [
     "haf_zoh_leader",
     "heading_offset",
     "line_m_axis",
+    "list_avoidance_presets",
     "log_barrier",
     "log_barrier_partials",
     "mode_update",
