@@ -34,6 +34,7 @@ import numpy as np
 
 __all__ = [
     "RADIUS",
+    "ROSBOT_FOOTPRINT",
     "EnsembleMetrics",
     "Outcome",
     "RunMetrics",
@@ -42,6 +43,8 @@ __all__ = [
     "distance_to_source",
     "ensemble_metrics",
     "final_distance",
+    "first_contact",
+    "footprint_clearance",
     "path_consistency",
     "path_length",
     "path_length_to_source",
@@ -51,6 +54,8 @@ __all__ = [
 
 #: Arrival radius of Section 3-3 [m].
 RADIUS = 0.1
+#: The ROSbot 2.0's footprint [m]: length along its heading, width across it (235 x 200 mm).
+ROSBOT_FOOTPRINT = (0.235, 0.200)
 
 
 class Outcome(enum.Enum):
@@ -60,7 +65,8 @@ class Outcome(enum.Enum):
     ``TIMEOUT``: did not, but was still making progress at the end of the horizon.
     ``STUCK``: did not, and made no progress toward the source during the final
     window (see :func:`classify_outcome`).
-    ``CRASHED``: reserved for the obstacle scenarios of Chapter 4 (not produced here).
+    ``CRASHED``: the robot's footprint touched an obstacle (Chapter 4;
+    :func:`first_contact`, :func:`footprint_clearance`).
     """
 
     REACHED = "reached"
@@ -556,3 +562,68 @@ def ensemble_metrics(
         n_reached=len(arrived),
         runs=per_run,
     )
+
+
+def footprint_clearance(poses, center, radius, *, footprint=ROSBOT_FOOTPRINT):
+    """Signed distance from the robot's rectangular footprint to a circular obstacle.
+
+    The footprint is the rectangle ``length x width`` centred on the robot's
+    centre ``(x, y)``, its length along the heading ``theta`` (the pose's own
+    orientation at each sample). The value is the rectangle's exact signed
+    distance function at the circle's centre minus the radius: the gap between
+    the two shapes where they are apart, negative where they overlap (then a
+    measure of the depth). Contact is ``clearance <= 0``.
+
+    Parameters
+    ----------
+    poses : array_like, shape (..., 3)
+        ``(x, y, theta)`` of the robot.
+    center : (float, float)
+        The obstacle's centre.
+    radius : float
+        Its radius [m].
+    footprint : (float, float)
+        ``(length, width)`` [m]; default :data:`ROSBOT_FOOTPRINT`.
+
+    Returns
+    -------
+    ndarray, shape (...)
+
+    Examples
+    --------
+    Heading at the obstacle the gap is from the front face (half length
+    0.1175 m); side on, from the side face (half width 0.1 m):
+
+    >>> footprint_clearance([[0.0, 0.0, 0.0], [0.0, 0.0, np.pi / 2]], (1.0, 0.0), 0.5).round(4)
+    array([0.3825, 0.4   ])
+    """
+    poses = np.asarray(poses, dtype=float)
+    if poses.shape[-1] != 3:
+        raise ValueError(f"`poses` must have shape (..., 3) = (x, y, theta), got {poses.shape}")
+    length, width = footprint
+    if not (length > 0 and width > 0):
+        raise ValueError(f"`footprint` must be two lengths > 0, got {footprint!r}")
+    dx, dy = center[0] - poses[..., 0], center[1] - poses[..., 1]
+    c, s = np.cos(poses[..., 2]), np.sin(poses[..., 2])
+    along, across = c * dx + s * dy, -s * dx + c * dy  # the centre in the robot's frame
+    qx, qy = np.abs(along) - length / 2.0, np.abs(across) - width / 2.0
+    outside = np.hypot(np.maximum(qx, 0.0), np.maximum(qy, 0.0))
+    inside = np.minimum(np.maximum(qx, qy), 0.0)
+    return outside + inside - radius
+
+
+def first_contact(clearance) -> int | None:
+    """Index of the first sample whose clearance is <= 0 (contact), or None.
+
+    Parameters
+    ----------
+    clearance : array_like, shape (n,)
+        E.g. :func:`footprint_clearance` along a run.
+
+    Examples
+    --------
+    >>> first_contact([0.3, 0.1, -0.02, 0.4]), first_contact([0.3, 0.2])
+    (2, None)
+    """
+    hits = np.flatnonzero(np.asarray(clearance, dtype=float) <= 0.0)
+    return int(hits[0]) if hits.size else None

@@ -23,6 +23,7 @@ from analysis.seeking._runs import SeekingRuns as SeekingRuns
 from analysis.seeking._runs import resolve_engine as resolve_engine
 from analysis.seeking._runs import run_preset as run_preset
 from analysis.seeking._runs import sample_count as sample_count
+from analysis.seeking._runs import states_at_samples as states_at_samples
 from analysis.seeking._table import SUMMARY_KEYS as SUMMARY_KEYS
 from analysis.seeking._table import comparison_table as comparison_table
 
@@ -42,4 +43,5 @@ __all__ = [
     "resolve_engine",
     "run_preset",
     "sample_count",
+    "states_at_samples",
 ]

@@ -21,7 +21,15 @@ from models.presets import Preset
 from models.seeker import continuous_seeker, zoh_controller_state, zoh_seeker
 from models.source_seeking import initial_filter_state
 
-__all__ = ["ENGINES", "MODELS", "SeekingRuns", "resolve_engine", "run_preset", "sample_count"]
+__all__ = [
+    "ENGINES",
+    "MODELS",
+    "SeekingRuns",
+    "resolve_engine",
+    "run_preset",
+    "sample_count",
+    "states_at_samples",
+]
 
 #: The models :func:`run_preset` runs.
 MODELS = ("zoh", "continuous")
@@ -134,12 +142,29 @@ def sample_count(t_final: float, period: float) -> int:
     return max(1, round(t_final / period))
 
 
-def _at_samples(arc, n_samples: int, period: float):
-    """The arc's states at the sample instants ``0, T, ..., n T`` (n + 1 of them).
+def states_at_samples(arc, n_samples: int, period: float):
+    """A sampled-data arc's states at the sample instants ``0, T, ..., n T`` (n + 1 of them).
 
     The solver takes the sample jumps at ``0 .. (n-1) T`` and stops at the
     horizon ``n T`` before the last one; that end point is sample ``n``. The
-    plant (pose) does not jump, so a pre-jump state is the sample's pose.
+    plant (pose) does not jump, so a pre-jump state is the sample's pose; its
+    controller part is the memory before the sample's update (as the ensemble
+    engine's ``observe`` sees it).
+
+    Parameters
+    ----------
+    arc : HybridArc
+        A :func:`hybrid.simulate` solution of a sampled-data system run to ``n T``.
+    n_samples : int
+        ``n``.
+    period : float
+        ``T`` [s].
+
+    Returns
+    -------
+    t : ndarray, shape (n + 1,)
+    x : ndarray, shape (n + 1, n_state)
+        The hybrid-form states (split them with ``SampledDataSystem.split``).
     """
     before = arc.jump_indices[arc.t[arc.jump_indices] < (n_samples - 0.5) * period]
     indices = np.append(before, len(arc.t) - 1)
@@ -244,7 +269,7 @@ def run_preset(
             loop = zoh_seeker(params, rng=streams)
             z0 = loop.initial_state(pose, zoh_controller_state(pose, params))
             arc = simulate(loop, z0, (0.0, n_samples * params.T), 10 * n_samples)
-            t, at_samples = _at_samples(arc, n_samples, params.T)
+            t, at_samples = states_at_samples(arc, n_samples, params.T)
             runs.append((t, loop.split(at_samples)[0]))
             report(n_samples * params.T)
     return SeekingRuns(preset, model, engine, tuple(runs))

@@ -1,0 +1,298 @@
+"""Running an obstacle-avoidance preset: every run's trajectory and mode, in any model and engine.
+
+The unicycle presets run as Chapter 3's do (:func:`analysis.seeking.run_preset`):
+``model="zoh"``, the 40 Hz leaders of Section 3-2 fed the obstacle by a
+sensing model at the LiDAR's 10 Hz, on the lock-step ensemble engine (all runs
+at once, default) or, run by run, on the event-driven solver; or
+``model="continuous"``, the continuous leaders under :func:`hybrid.simulate`
+(the true circle, no sensing model). The point mass of [19] is continuous
+only. Noise comes from the preset's per-run streams, so run ``i`` is the same
+on either engine and in any batch.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from analysis.seeking import resolve_engine, sample_count, states_at_samples
+from hybrid import simulate, simulate_ensemble
+from models.avoidance import (
+    AvoidancePreset,
+    apf_leader,
+    apf_zoh_leader,
+    haf_leader,
+    haf_leader_initial_state,
+    haf_zoh_controller_state,
+    haf_zoh_leader,
+    pointmass_apf,
+    pointmass_haf,
+)
+from models.seeker import continuous_seeker, zoh_controller_state, zoh_seeker
+from models.sensing import RPLIDAR_A2, Sensing
+from models.source_seeking import initial_filter_state
+
+__all__ = [
+    "DEFAULT_SENSING",
+    "MAX_STEP",
+    "SENSING_MODELS",
+    "AvoidanceRuns",
+    "resolve_sensing",
+    "run_avoidance",
+]
+
+#: The sensing models a 40 Hz leader can be fed (:class:`models.sensing.Sensing`).
+SENSING_MODELS = ("perfect", "analytic", "raycast")
+#: The default: the thesis's scan and circle fit (Eq. 4-2.4) in closed form, with the
+#: RPLIDAR A2's range noise (docs/thesis-mapping.md, "Chapter 4 scenarios").
+DEFAULT_SENSING = "analytic"
+#: Largest ODE step of the continuous automata [s]: their jump sets are bounded (the
+#: perimeter), so a longer step could cross a guard unseen.
+MAX_STEP = 0.05
+
+#: Called with the simulated time [s] just completed, summed over runs.
+Progress = Callable[[float], None]
+
+
+@dataclass(frozen=True)
+class AvoidanceRuns:
+    """Trajectories of a preset's runs: ``runs[i] = (t, poses, q)``.
+
+    Parameters
+    ----------
+    preset : AvoidancePreset
+        The preset that ran.
+    model : str
+        ``"zoh"``, ``"continuous"`` (unicycle) or ``"pointmass"``.
+    engine : str
+        ``"ensemble"`` or ``"simulate"``.
+    sensing : str
+        The sensing model of the 40 Hz leaders, or ``"true circle"``.
+    runs : tuple of (t, poses, q)
+        Sample times (n,) [s], poses ``(x, y, theta)`` (n, 3) (the point mass's
+        ``theta`` is its direction of travel) and the HAF's mode at each sample
+        (n,), or None for a law without modes.
+    """
+
+    preset: AvoidancePreset
+    model: str
+    engine: str
+    sensing: str
+    runs: tuple[tuple[np.ndarray, np.ndarray, np.ndarray | None], ...]
+
+
+def resolve_sensing(preset: AvoidancePreset, model: str, sensing: str | None) -> str:
+    """The sensing model a run uses: ``sensing``, the default, or the true circle.
+
+    Parameters
+    ----------
+    preset : AvoidancePreset
+    model : str
+        ``"zoh"`` or ``"continuous"`` (``"pointmass"`` for the point mass).
+    sensing : str or None
+        One of :data:`SENSING_MODELS`, or None for the default.
+
+    Returns
+    -------
+    str
+        :data:`DEFAULT_SENSING` for a 40 Hz leader, ``"true circle"`` where the
+        law knows the obstacle (continuous leaders, the point mass) or has none
+        (``law == "none"``).
+
+    Raises
+    ------
+    ValueError
+        Naming ``--sensing``: an unknown model, or one given where no sensing is done.
+
+    Examples
+    --------
+    >>> from models.avoidance import get_avoidance_preset
+    >>> resolve_sensing(get_avoidance_preset("figB-3"), "zoh", None)
+    'analytic'
+    """
+    if sensing is not None and sensing not in SENSING_MODELS:
+        raise ValueError(f"--sensing must be one of {SENSING_MODELS}, got {sensing!r}")
+    senses = preset.law != "none" and preset.plant == "unicycle" and model == "zoh"
+    if not senses:
+        if sensing is not None:
+            where = "a law without avoidance" if preset.law == "none" else f"the {model} model"
+            raise ValueError(
+                f"--sensing feeds the 40 Hz leaders (--model zoh); {preset.name} runs "
+                f"{where}, which uses the true circle"
+            )
+        return "true circle"
+    return sensing or DEFAULT_SENSING
+
+
+def _sensing(name: str) -> Sensing | None:
+    return None if name == "true circle" else Sensing(lidar=RPLIDAR_A2, model=name)
+
+
+def _zoh_loop(preset: AvoidancePreset, sensing: Sensing | None, rng):
+    """The 40 Hz loop and its initial controller states, and the mode's index in them."""
+    seeking, center, radius = preset.seeking, preset.obstacle_center, preset.obstacle_radius
+    poses = preset.initial_poses()
+    if preset.law == "none":
+        return zoh_seeker(seeking, rng=rng), zoh_controller_state(poses, seeking), None
+    if preset.law == "apf":
+        loop = apf_zoh_leader(seeking, preset.apf, center, radius, rng=rng, sensing=sensing)
+        return loop, np.zeros((len(poses), loop.n_controller)), None
+    loop = haf_zoh_leader(seeking, preset.haf, center, radius, rng=rng, sensing=sensing)
+    xc0 = haf_zoh_controller_state(poses, seeking, preset.haf, center, sensing=sensing)
+    return loop, xc0, 2
+
+
+def _streams(preset: AvoidancePreset, sensing: Sensing | None):
+    noisy = preset.seeking.noise_std > 0 or (
+        sensing is not None and sensing.model != "perfect" and sensing.lidar.noise_std > 0
+    )
+    return preset.noise_streams() if noisy else None
+
+
+def _ensemble(preset, sensing, n_samples, report):
+    streams = _streams(preset, sensing)
+    loop, xc0, q_index = _zoh_loop(preset, sensing, streams)
+    modes = np.zeros((n_samples + 1, preset.n_runs))
+
+    def observe(k, t, xp, xc, members):
+        if q_index is not None:
+            modes[k, members] = xc[:, q_index]
+        if k:
+            report(len(members) * preset.seeking.T)
+
+    result = simulate_ensemble(
+        loop, preset.initial_poses(), xc0, n_samples=n_samples, observe=observe, streams=streams
+    )
+    runs = []
+    for i in range(preset.n_runs):
+        t, poses = result.member_history(i)
+        runs.append((t, poses, None if q_index is None else _decided(modes[: len(t), i])))
+    return tuple(runs)
+
+
+def _decided(memory: np.ndarray) -> np.ndarray:
+    """The mode decided at each sample, from the memory seen before it (shifted by one)."""
+    return np.append(memory[1:], memory[-1]).astype(int)
+
+
+def _simulated(preset, sensing, n_samples, report):
+    runs = []
+    poses = preset.initial_poses()
+    T = preset.seeking.T
+    for i, pose in enumerate(poses):
+        streams = _streams(preset, sensing)
+        streams = streams.select([i]) if streams is not None else None
+        loop, xc0, q_index = _zoh_loop(preset, sensing, streams)
+        arc = simulate(loop, loop.initial_state(pose, xc0[i]), (0.0, n_samples * T), 10 * n_samples)
+        t, states = states_at_samples(arc, n_samples, T)
+        plant, memory, _, _ = loop.split(states)
+        q = None if q_index is None else _decided(memory[:, q_index])
+        runs.append((t, plant, q))
+        report(n_samples * T)
+    return tuple(runs)
+
+
+def _continuous(preset, report):
+    runs = []
+    seeking, center, radius = preset.seeking, preset.obstacle_center, preset.obstacle_radius
+    for pose in preset.initial_poses():
+        if preset.law == "haf":
+            leader = haf_leader(seeking, preset.haf, center, radius)
+            x0 = haf_leader_initial_state(leader, seeking, pose, center)
+        else:
+            leader = (
+                continuous_seeker(seeking)
+                if preset.law == "none"
+                else apf_leader(seeking, preset.apf, center, radius)
+            )
+            x0 = np.r_[pose, initial_filter_state(pose, seeking)]
+        arc = simulate(leader, x0, (0.0, preset.t_final), 10_000, max_step=MAX_STEP)
+        q = leader.mode_indices(arc).astype(int) if preset.law == "haf" else None
+        runs.append((arc.t, arc.x[:, :3], q))
+        report(preset.t_final)
+    return tuple(runs)
+
+
+def _pointmass(preset, report):
+    field, center, radius = preset.seeking.field, preset.obstacle_center, preset.obstacle_radius
+    runs = []
+    for pose in preset.initial_poses():
+        if preset.law == "haf":
+            automaton = pointmass_haf(field, center, radius, preset.haf)
+            x0 = automaton.initial_state("0", pose[:2])
+        else:
+            automaton = pointmass_apf(field, center, radius, preset.apf)
+            x0 = automaton.initial_state("apf", pose[:2])
+        arc = simulate(automaton.system, x0, (0.0, preset.t_final), 50, max_step=MAX_STEP)
+        step = np.diff(arc.x[:, :2], axis=0, prepend=arc.x[:1, :2])
+        heading = np.arctan2(step[:, 1], step[:, 0])
+        poses = np.column_stack([arc.x[:, :2], heading])
+        q = automaton.mode_indices(arc).astype(int) if preset.law == "haf" else None
+        runs.append((arc.t, poses, q))
+        report(preset.t_final)
+    return tuple(runs)
+
+
+def run_avoidance(
+    preset: AvoidancePreset,
+    *,
+    model: str | None = None,
+    engine: str | None = None,
+    sensing: str | None = None,
+    progress: Progress | None = None,
+) -> AvoidanceRuns:
+    """Simulate every run of an obstacle-avoidance preset.
+
+    Parameters
+    ----------
+    preset : AvoidancePreset
+        The scenario (law, plant, parameters, starts, horizon, seed).
+    model : {"zoh", "continuous"}, optional
+        Unicycle presets: the 40 Hz leaders (default) or the continuous ones.
+        The point mass takes no model.
+    engine : {"ensemble", "simulate"}, optional
+        The 40 Hz model's engine (default ``"ensemble"``); continuous models run
+        under ``"simulate"``.
+    sensing : {"perfect", "analytic", "raycast"}, optional
+        What feeds the 40 Hz leaders the obstacle (default :data:`DEFAULT_SENSING`).
+    progress : callable, optional
+        Called with simulated seconds completed, summed over runs.
+
+    Returns
+    -------
+    AvoidanceRuns
+        The 40 Hz runs at their ``n + 1`` samples; the continuous ones at the
+        solver's points.
+
+    Examples
+    --------
+    >>> import dataclasses
+    >>> from models.avoidance import get_avoidance_preset
+    >>> preset = dataclasses.replace(get_avoidance_preset("figB-5"), n_runs=2, t_final=1.0)
+    >>> runs = run_avoidance(preset, sensing="perfect")
+    >>> [(len(t), int(q[-1])) for t, _, q in runs.runs]
+    [(41, 0), (41, 0)]
+    """
+    report = progress or (lambda seconds: None)
+    if preset.plant == "pointmass":
+        if model is not None or engine not in (None, "simulate"):
+            raise ValueError(
+                f"{preset.name} is the continuous point mass: it takes no --model and "
+                "runs on --engine simulate only"
+            )
+        resolve_sensing(preset, "pointmass", sensing)
+        return AvoidanceRuns(
+            preset, "pointmass", "simulate", "true circle", _pointmass(preset, report)
+        )
+    model = model or "zoh"
+    engine = resolve_engine(model, engine)
+    used = resolve_sensing(preset, model, sensing)
+    if model == "continuous":
+        runs = _continuous(preset, report)
+    else:
+        n_samples = sample_count(preset.t_final, preset.seeking.T)
+        run = _ensemble if engine == "ensemble" else _simulated
+        runs = run(preset, _sensing(used), n_samples, report)
+    return AvoidanceRuns(preset, model, engine, used, runs)
