@@ -65,6 +65,8 @@ class AvoidanceMetrics:
         Mode name to seconds.
     seeking : RunMetrics
         Section 3-3's metrics of the (cut) run.
+    samples : int
+        Samples of the cut run (up to and including the first contact).
     """
 
     outcome: Outcome
@@ -74,6 +76,7 @@ class AvoidanceMetrics:
     mode_switches: int | None
     time_in_mode: dict[str, float] | None
     seeking: RunMetrics
+    samples: int
 
     @property
     def entered_safety_region(self) -> bool | None:
@@ -181,6 +184,7 @@ def avoidance_metrics(preset: AvoidancePreset, t, poses, q=None) -> AvoidanceMet
         mode_switches=None if q is None else mode_switches(q),
         time_in_mode=None if q is None else time_in_mode(t, q),
         seeking=seeking,
+        samples=end,
     )
 
 

@@ -39,6 +39,7 @@ __all__ = [
     "MAX_STEP",
     "SENSING_MODELS",
     "AvoidanceRuns",
+    "resolve_run",
     "resolve_sensing",
     "run_avoidance",
 ]
@@ -276,23 +277,61 @@ def run_avoidance(
     [(41, 0), (41, 0)]
     """
     report = progress or (lambda seconds: None)
-    if preset.plant == "pointmass":
-        if model is not None or engine not in (None, "simulate"):
-            raise ValueError(
-                f"{preset.name} is the continuous point mass: it takes no --model and "
-                "runs on --engine simulate only"
-            )
-        resolve_sensing(preset, "pointmass", sensing)
-        return AvoidanceRuns(
-            preset, "pointmass", "simulate", "true circle", _pointmass(preset, report)
-        )
-    model = model or "zoh"
-    engine = resolve_engine(model, engine)
-    used = resolve_sensing(preset, model, sensing)
-    if model == "continuous":
+    model, engine, used = resolve_run(preset, model, engine, sensing)
+    if model == "pointmass":
+        runs = _pointmass(preset, report)
+    elif model == "continuous":
         runs = _continuous(preset, report)
     else:
         n_samples = sample_count(preset.t_final, preset.seeking.T)
         run = _ensemble if engine == "ensemble" else _simulated
         runs = run(preset, _sensing(used), n_samples, report)
     return AvoidanceRuns(preset, model, engine, used, runs)
+
+
+def resolve_run(
+    preset: AvoidancePreset, model: str | None, engine: str | None, sensing: str | None
+) -> tuple[str, str, str]:
+    """The model, engine and sensing a run of ``preset`` uses, or an error naming the flag.
+
+    Parameters
+    ----------
+    preset : AvoidancePreset
+    model, engine, sensing : str or None
+        As for :func:`run_avoidance`; None for the defaults.
+
+    Returns
+    -------
+    (model, engine, sensing) : tuple of str
+        ``model`` is ``"pointmass"`` for the point mass.
+
+    Raises
+    ------
+    ValueError
+        For a model or engine the preset cannot run, or ``sensing`` where none is done.
+
+    Examples
+    --------
+    >>> from models.avoidance import get_avoidance_preset
+    >>> resolve_run(get_avoidance_preset("figB-5"), None, None, None)
+    ('zoh', 'ensemble', 'analytic')
+    >>> resolve_run(get_avoidance_preset("pointmass-haf"), "zoh", None, None)
+    Traceback (most recent call last):
+    ...
+    ValueError: pointmass-haf is the continuous point mass: it takes no --model ...
+    """
+    if preset.plant == "pointmass":
+        if model is not None or engine not in (None, "simulate"):
+            raise ValueError(
+                f"{preset.name} is the continuous point mass: it takes no --model and "
+                f"runs on --engine simulate only, got --model {model} --engine {engine}"
+            )
+        return "pointmass", "simulate", resolve_sensing(preset, "pointmass", sensing)
+    model = model or "zoh"
+    if model == "continuous" and engine == "ensemble":
+        raise ValueError(
+            "--engine ensemble runs sampled-data models only; with --model continuous "
+            "use --engine simulate"
+        )
+    engine = resolve_engine(model, engine)
+    return model, engine, resolve_sensing(preset, model, sensing)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from analysis.avoidance import DEFAULT_SENSING, SENSING_MODELS
 from analysis.cli._arguments import add_command, count, finite_positive, folder, seed
 from analysis.cli._job import run_job
 from analysis.cli._results import result_files
@@ -72,6 +73,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         default=None,
         help="ZOH model only: lock-step batch (default) or the event-driven solver, run by run",
     )
+    parser.add_argument(
+        "--sensing",
+        choices=SENSING_MODELS,
+        default=None,
+        help="Chapter 4, ZOH model: how the leader detects the obstacle at the LiDAR's 10 Hz: "
+        "the true circle in range, the scan and circle fit in closed form, or every ray cast "
+        f"(default {DEFAULT_SENSING})",
+    )
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     parser.set_defaults(handler=handle)
 
@@ -103,6 +112,7 @@ def handle(args: argparse.Namespace) -> int:
         model=args.model,
         engine=args.engine,
         t_final=args.t_final,
+        sensing=args.sensing,
     )
     workload = scenario.check(options)
     command = args.command_line

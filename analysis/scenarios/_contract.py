@@ -50,6 +50,9 @@ class RunOptions:
         ``"ensemble"`` or ``"simulate"`` (see :func:`analysis.seeking.run_preset`).
     t_final : float or None
         Horizon of each run [s], finite and > 0 (a scenario may require more).
+    sensing : str or None
+        How the Chapter 4 leaders detect the obstacle: ``"perfect"``,
+        ``"analytic"`` or ``"raycast"`` (see :func:`analysis.avoidance.run_avoidance`).
 
     Raises
     ------
@@ -72,6 +75,7 @@ class RunOptions:
     model: str | None = None
     engine: str | None = None
     t_final: float | None = None
+    sensing: str | None = None
 
     def __post_init__(self) -> None:
         if self.runs is not None and self.runs < 1:

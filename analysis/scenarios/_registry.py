@@ -6,7 +6,7 @@ import re
 from collections.abc import Iterable, Mapping
 from types import MappingProxyType
 
-from analysis.scenarios import bouncing_ball, source_seeking
+from analysis.scenarios import avoidance, bouncing_ball, source_seeking
 from analysis.scenarios._contract import Scenario
 
 __all__ = ["SCENARIOS", "natural_key"]
@@ -43,10 +43,12 @@ def _index(scenarios: Iterable[Scenario]) -> Mapping[str, Scenario]:
 
 
 #: Every scenario by name, in natural order (the thesis's: Chapter 3 before
-#: Appendix A, ``figA-2`` before ``figA-10``). A new scenario module is added here.
+#: Chapter 4 and Appendix A, ``figA-2`` before ``figA-10``). A new scenario
+#: module is added here.
 SCENARIOS: Mapping[str, Scenario] = _index(
     [
         *source_seeking.scenarios(),
+        *avoidance.scenarios(),
         bouncing_ball.scenario(),
     ]
 )

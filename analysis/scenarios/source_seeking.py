@@ -133,8 +133,9 @@ def check(name: str, options: RunOptions) -> Workload:
     Raises
     ------
     ValueError
-        Naming the flag: ``--t-final`` shorter than one period, or
-        ``--engine ensemble`` with ``--model continuous``.
+        Naming the flag: ``--t-final`` shorter than one period,
+        ``--engine ensemble`` with ``--model continuous``, or ``--sensing``
+        (Chapter 3 has no obstacle).
 
     Examples
     --------
@@ -143,6 +144,10 @@ def check(name: str, options: RunOptions) -> Workload:
     ...
     ValueError: --t-final must be at least one controller period T = 0.025 s ..., got 1e-09
     """
+    if options.sensing is not None:
+        raise ValueError(
+            f"--sensing applies to the obstacle scenarios of Chapter 4; {name} has no obstacle"
+        )
     preset = preset_for(name, options)
     T = preset.params.T
     if options.t_final is not None and options.t_final < T:

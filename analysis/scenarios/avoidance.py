@@ -1,0 +1,186 @@
+"""The Chapter 4 and Appendix B presets as ``hybridkit run`` scenarios (``figB-3``, ``fig4-13``).
+
+Each run classifies every run (reached, crashed, stuck, timeout) with its
+clearance, safety region and modes, prints the counts beside the thesis's,
+and draws the paths about the obstacle beside ``q`` against ``t`` (or the
+distance to the source for a law without modes).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from functools import partial
+
+from analysis.avoidance import (
+    avoidance_figure,
+    avoidance_metrics,
+    outcome_table,
+    resolve_run,
+    run_avoidance,
+    summary,
+)
+from analysis.scenarios._contract import Progress, RunOptions, Scenario, ScenarioResult, Workload
+from analysis.scenarios.source_seeking import BYTES_PER_SAMPLE
+from analysis.seeking import sample_count
+from models.avoidance import AvoidancePreset, get_avoidance_preset, list_avoidance_presets
+
+__all__ = ["check", "preset_for", "run", "scenarios"]
+
+
+def preset_for(name: str, options: RunOptions) -> AvoidancePreset:
+    """The preset ``name`` with the user's ``--runs``, ``--seed`` and ``--t-final``.
+
+    Examples
+    --------
+    >>> preset_for("figB-3", RunOptions(runs=2, seed=1)).n_runs
+    2
+    """
+    changes = {"n_runs": options.runs, "seed": options.seed, "t_final": options.t_final}
+    changes = {k: v for k, v in changes.items() if v is not None}
+    return dataclasses.replace(get_avoidance_preset(name), **changes)
+
+
+def check(name: str, options: RunOptions) -> Workload:
+    """Refuse options preset ``name`` cannot run with; state the run's workload.
+
+    Raises
+    ------
+    ValueError
+        Naming the flag: ``--t-final`` under one controller period (40 Hz
+        model), a model or engine the preset cannot run (the point mass is
+        continuous), or ``--sensing`` where the law knows the circle.
+
+    Examples
+    --------
+    >>> check("figB-3", RunOptions(runs=2, t_final=10.0)).total
+    20.0
+    >>> check("figB-1", RunOptions(sensing="raycast"))
+    Traceback (most recent call last):
+    ...
+    ValueError: --sensing feeds the 40 Hz leaders (--model zoh); figB-1 runs a law without ...
+    """
+    preset = preset_for(name, options)
+    model, engine, sensing = resolve_run(preset, options.model, options.engine, options.sensing)
+    T = preset.seeking.T
+    if model == "zoh" and options.t_final is not None and options.t_final < T:
+        raise ValueError(
+            f"--t-final must be at least one controller period T = {T:g} s "
+            f"(the metrics need two samples), got {options.t_final:g}"
+        )
+    samples = sample_count(preset.t_final, T) + 1
+    return Workload(
+        total=preset.n_runs * preset.t_final,
+        unit="s",
+        memory=preset.n_runs * samples * BYTES_PER_SAMPLE,
+        memory_basis=(
+            f"{preset.n_runs} runs x {samples} samples x {BYTES_PER_SAMPLE} bytes; "
+            f"{model} model on the {engine} engine, sensing {sensing}"
+        ),
+    )
+
+
+def _parameters(preset: AvoidancePreset, model: str, engine: str, sensing: str) -> dict:
+    seeking = {
+        f.name: getattr(preset.seeking, f.name)
+        for f in dataclasses.fields(preset.seeking)
+        if f.name not in ("limits", "field", "actuator_lag")
+    }
+    return {
+        "figure": preset.figure,
+        "law": preset.law,
+        "plant": preset.plant,
+        "seeking": seeking,
+        "field": repr(preset.seeking.field),
+        "apf": None if preset.apf is None else dataclasses.asdict(preset.apf),
+        "haf": None if preset.haf is None else dataclasses.asdict(preset.haf),
+        "obstacle_center": list(preset.obstacle_center),
+        "obstacle_radius": preset.obstacle_radius,
+        "initial_position": list(preset.initial_position),
+        "start_area": preset.start_area,
+        "n_runs": preset.n_runs,
+        "t_final": preset.t_final,
+        "seed": preset.seed,
+        "heading_jitter_std": preset.heading_jitter_std,
+        "model": model,
+        "engine": engine,
+        "sensing": sensing,
+        "footprint": {"length": 0.235, "width": 0.2, "oriented": "length along the heading"},
+        "inference": preset.inference,
+    }
+
+
+def run(name: str, options: RunOptions, progress: Progress | None = None) -> ScenarioResult:
+    """Run preset ``name``: simulate, classify, plot, and assemble the result.
+
+    Parameters
+    ----------
+    name : str
+        A preset of :func:`models.avoidance.list_avoidance_presets`.
+    options : RunOptions
+        The user's options (checked by :func:`check`).
+    progress : callable, optional
+        Called with simulated seconds completed.
+
+    Returns
+    -------
+    ScenarioResult
+        Records per run, the summary, the thesis's report and ``NAME.png``.
+    """
+    preset = preset_for(name, options)
+    runs = run_avoidance(
+        preset,
+        model=options.model,
+        engine=options.engine,
+        sensing=options.sensing,
+        progress=progress,
+    )
+    metrics = [avoidance_metrics(preset, t, poses, q) for t, poses, q in runs.runs]
+    records = [
+        {
+            "seed": preset.seed,
+            "run": i,
+            "initial_pose": poses[0].tolist(),
+            "outcome": m.outcome.value,
+            "crash_time": m.crash_time,
+            "min_clearance": m.min_clearance,
+            "safety_clearance": m.safety_clearance,
+            "entered_safety_region": m.entered_safety_region,
+            "mode_switches": m.mode_switches,
+            "time_in_mode": m.time_in_mode,
+            "time_to_source": m.seeking.time_to_source,
+            "path_length": m.seeking.path_length,
+            "convergence": m.seeking.convergence,
+            "final_distance": m.seeking.final_distance,
+            "total_path_length": m.seeking.total_path_length,
+        }
+        for i, ((_, poses, _), m) in enumerate(zip(runs.runs, metrics, strict=True))
+    ]
+    context = f"{runs.model} model, {runs.engine} engine, sensing: {runs.sensing}"
+    return ScenarioResult(
+        preset=name,
+        parameters=_parameters(preset, runs.model, runs.engine, runs.sensing),
+        runs=records,
+        summary=summary(preset, metrics),
+        table=outcome_table(preset, metrics, context),
+        thesis=dict(preset.reported),
+        figures={f"{name}.png": avoidance_figure(runs, metrics)},
+    )
+
+
+def scenarios() -> tuple[Scenario, ...]:
+    """One :class:`Scenario` per obstacle-avoidance preset, for the registry.
+
+    Examples
+    --------
+    >>> scenarios()[0].name
+    'figB-1'
+    """
+    return tuple(
+        Scenario(
+            name,
+            get_avoidance_preset(name).description,
+            partial(check, name),
+            partial(run, name),
+        )
+        for name in list_avoidance_presets()
+    )
