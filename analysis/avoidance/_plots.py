@@ -74,7 +74,10 @@ def plot_paths(runs: AvoidanceRuns, metrics: list[AvoidanceMetrics], *, ax: Any 
             Circle(c, haf.kappa, fill=False, edgecolor="tab:green", linestyle=":", label="kappa")
         )
         corner, plus, minus = partition_lines(c, r, haf.h, line_m_axis(preset.source, c), haf.kappa)
-        for end, colour, label in ((plus, "m", "line of O1"), (minus, "tab:orange", "line of O2")):
+        for end, colour, label in (
+            (plus, "m", "line of O1 (phi = 0)"),
+            (minus, "tab:orange", "line of O2 (phi = 0)"),
+        ):
             ax.plot(*np.c_[corner, end], color=colour, linewidth=1.2, label=label)
     for (_, poses, _), m in zip(runs.runs, metrics, strict=True):
         (line,) = ax.plot(poses[: m.samples, 0], poses[: m.samples, 1], linewidth=0.9)

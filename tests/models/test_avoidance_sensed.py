@@ -1,0 +1,109 @@
+"""The 40 Hz leaders fed the obstacle by a sensing model at the LiDAR's rate."""
+
+import numpy as np
+import pytest
+
+from hybrid import MemberStreams, simulate, simulate_ensemble
+from models.avoidance import (
+    ApfParameters,
+    HafParameters,
+    apf_zoh_leader,
+    haf_zoh_controller_state,
+    haf_zoh_leader,
+)
+from models.avoidance._sensed import PerMember, SensedObstacle, scan_every
+from models.sensing import Lidar, Sensing
+from models.source_seeking import SourceSeekingParameters
+
+SEEKING = SourceSeekingParameters(
+    sensor="oscillating", omega=20, h=1, c=80, alpha=1.8, R=0.1, b=0.0, V_c=0.1
+)
+HAF = HafParameters(kappa=3.0, mu=1e4 + 0.5, lam=0.5)
+CENTER, RADIUS = (3.0, 3.0), 0.5
+# on line M inside the perimeter, and beside it
+POSES = np.array([[5.0, 5.0, -3 * np.pi / 4], [4.8, 5.2, -2.3]])
+
+
+def _haf(sensing, n_samples, rng=None, poses=POSES):
+    leader = haf_zoh_leader(SEEKING, HAF, CENTER, RADIUS, sensing=sensing, rng=rng)
+    xc0 = haf_zoh_controller_state(poses, SEEKING, HAF, CENTER, sensing=sensing)
+    memory = []
+
+    def observe(k, t, xp, xc, members):
+        memory.append(xc.copy())
+
+    run = simulate_ensemble(leader, poses, xc0, n_samples=n_samples, observe=observe, streams=rng)
+    return run, np.array(memory)
+
+
+def test_perfect_sensing_gives_the_true_circle_leader():
+    plain, _ = _haf(None, 400)
+    sensed, memory = _haf(Sensing(model="perfect"), 400)
+    np.testing.assert_allclose(sensed.plant, plain.plant, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(memory[1:, :, -3:], [[[*CENTER, RADIUS]] * 2] * 400, atol=1e-12)
+    apf = ApfParameters()
+    runs = [
+        simulate_ensemble(
+            apf_zoh_leader(SEEKING, apf, CENTER, RADIUS, sensing=s),
+            POSES,
+            np.zeros((2, 2 if s is None else 5)),
+            n_samples=400,
+        )
+        for s in (None, Sensing(model="perfect"))
+    ]
+    np.testing.assert_allclose(runs[1].plant, runs[0].plant, rtol=0, atol=1e-9)
+
+
+def test_a_detection_is_taken_every_fourth_sample_and_held_between():
+    assert scan_every(Sensing(), SEEKING.T) == 4  # 10 Hz LiDAR, 40 Hz controller
+    streams = MemberStreams(7)
+    _, memory = _haf(Sensing(model="analytic"), 40, rng=streams)
+    radius = memory[1:, :, -1]  # held after sample k = 0 .. 39
+    changed = np.flatnonzero(np.any(np.diff(radius, axis=0) != 0.0, axis=1)) + 1
+    assert changed.size > 0 and np.all(changed % 4 == 0)
+    # noisy detections of the 0.5 m circle (the fit's bias: a few per cent)
+    assert np.all(np.abs(radius - RADIUS) < 0.05)
+
+
+def test_nothing_detected_means_mode_0_throughout():
+    # a LiDAR that reaches 0.3 m never sees the obstacle; the law acts as in free space
+    blind = Sensing(lidar=Lidar(n_rays=400, range_min=0.15, range_max=0.3), model="analytic")
+    _, seen = _haf(Sensing(model="perfect"), 200)
+    _, unseen = _haf(blind, 200)
+    assert np.any(seen[1:, :, 2] != 0.0)  # q left 0 with the obstacle seen
+    assert np.all(unseen[:, :, 2] == 0.0) and np.all(unseen[:, :, -1] == 0.0)
+
+
+def test_noisy_sensing_of_a_member_does_not_depend_on_the_workers():
+    sensing = Sensing(model="analytic")
+    batch, _ = _haf(sensing, 80, rng=MemberStreams(3))
+    leader = haf_zoh_leader(
+        SEEKING, HAF, CENTER, RADIUS, sensing=sensing, rng=(streams := MemberStreams(3))
+    )
+    xc0 = haf_zoh_controller_state(POSES, SEEKING, HAF, CENTER, sensing=sensing)
+    # two workers: each member alone in its chunk, its stream selected by its batch index
+    alone = simulate_ensemble(leader, POSES, xc0, n_samples=80, streams=streams, workers=2)
+    np.testing.assert_array_equal(alone.plant_final, batch.plant_final)
+    other = _haf(sensing, 80, rng=MemberStreams(4))[0]
+    assert np.abs(other.plant_final[1] - batch.plant_final[1]).max() > 1e-9
+
+
+def test_noise_free_sensing_is_the_same_on_either_engine():
+    sensing = Sensing(model="analytic")
+    batch, _ = _haf(sensing, 80)
+    leader = haf_zoh_leader(SEEKING, HAF, CENTER, RADIUS, sensing=sensing)
+    xc0 = haf_zoh_controller_state(POSES[1], SEEKING, HAF, CENTER, sensing=sensing)
+    arc = simulate(leader, leader.initial_state(POSES[1], xc0), (0.0, 80 * SEEKING.T), 1000)
+    np.testing.assert_allclose(arc.x[-1, :3], batch.plant_final[1], rtol=0, atol=1e-12)
+
+
+def test_per_member_draws_take_one_value_per_member_per_call():
+    a = PerMember(MemberStreams(5).select(range(3)), 3).standard_normal((3, 2, 4))
+    b = PerMember(MemberStreams(5).select([2]), 1).standard_normal((2, 4))
+    assert a.shape == (3, 2, 4)
+    np.testing.assert_array_equal(a[2], b)
+
+
+def test_sensed_obstacle_rejects_a_non_sensing_model():
+    with pytest.raises(TypeError, match=r"`sensing` must be a models\.sensing\.Sensing"):
+        SensedObstacle("analytic", [[3.0, 3.0, 0.5]])
