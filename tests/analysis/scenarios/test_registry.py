@@ -5,11 +5,12 @@ import pytest
 from analysis.scenarios import SCENARIOS, RunOptions, Scenario, natural_key
 from analysis.scenarios._registry import _index
 from analysis.scenarios.source_seeking import BYTES_PER_SAMPLE, check
+from models.avoidance import list_avoidance_presets
 from models.presets import list_presets
 
 
-def test_every_chapter_3_preset_and_the_bouncing_ball_are_registered_in_natural_order():
-    assert set(SCENARIOS) == {*list_presets(), "bouncing-ball"}
+def test_every_chapter_3_and_4_preset_and_the_bouncing_ball_are_registered_in_natural_order():
+    assert set(SCENARIOS) == {*list_presets(), *list_avoidance_presets(), "bouncing-ball"}
     assert list(SCENARIOS) == sorted(SCENARIOS, key=natural_key)
     assert all(SCENARIOS[name].name == name for name in SCENARIOS)
 
