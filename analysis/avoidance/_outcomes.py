@@ -87,6 +87,17 @@ class AvoidanceMetrics:
 def safety_clearance(preset: AvoidancePreset, positions) -> np.ndarray | None:
     """Signed distance [m] of each position to the law's safety region (None for no law).
 
+    Parameters
+    ----------
+    preset : AvoidancePreset
+        Its law, parameters and obstacle.
+    positions : array_like, shape (..., 2)
+        Positions of the robot's centre (or poses; the first two columns are used).
+
+    Returns
+    -------
+    ndarray, shape (...), or None
+
     Examples
     --------
     >>> from models.avoidance import get_avoidance_preset
@@ -107,6 +118,15 @@ def safety_clearance(preset: AvoidancePreset, positions) -> np.ndarray | None:
 def mode_switches(q) -> int:
     """Number of changes of the mode along a run.
 
+    Parameters
+    ----------
+    q : array_like, shape (n,)
+        The mode at each sample.
+
+    Returns
+    -------
+    int
+
     Examples
     --------
     >>> mode_switches([0, 0, 1, 2, 2, 1, 0])
@@ -118,6 +138,18 @@ def mode_switches(q) -> int:
 
 def time_in_mode(t, q) -> dict[str, float]:
     """Seconds spent in each mode: interval ``[t_k, t_k+1)`` counts for ``q_k``.
+
+    Parameters
+    ----------
+    t : array_like, shape (n,)
+        Sample times [s].
+    q : array_like, shape (n,)
+        The mode at each sample.
+
+    Returns
+    -------
+    dict
+        Mode name (:data:`models.avoidance.MODE_NAMES`) to seconds.
 
     Examples
     --------
@@ -190,7 +222,18 @@ def avoidance_metrics(preset: AvoidancePreset, t, poses, q=None) -> AvoidanceMet
 
 def failed(preset: AvoidancePreset, m: AvoidanceMetrics) -> bool:
     """Whether a run fails in the way the thesis counts for ``preset`` (``reported.failure``):
-    ``"crashed"``, ``"crashed or stuck"`` or ``"entered safety region"``."""
+    ``"crashed"``, ``"crashed or stuck"`` or ``"entered safety region"``.
+
+    Parameters
+    ----------
+    preset : AvoidancePreset
+    m : AvoidanceMetrics
+        The run's metrics.
+
+    Returns
+    -------
+    bool
+    """
     failure = preset.reported.get("failure", "crashed")
     if failure == "entered safety region":
         return bool(m.entered_safety_region)
@@ -206,6 +249,12 @@ def _mean(values) -> float | None:
 
 def summary(preset: AvoidancePreset, metrics: list[AvoidanceMetrics]) -> dict:
     """Counts and aggregates over the runs, for ``metrics.json``'s ``summary``.
+
+    Parameters
+    ----------
+    preset : AvoidancePreset
+        For the thesis's kind of failure.
+    metrics : list of AvoidanceMetrics
 
     Returns
     -------

@@ -96,6 +96,12 @@ def plot_paths(runs: AvoidanceRuns, metrics: list[AvoidanceMetrics], *, ax: Any 
 def plot_modes(runs: AvoidanceRuns, *, ax: Any = None) -> Any:
     """The HAF's mode ``q`` against ``t``, one step line per run (Figs. 4-13b, 4-15b).
 
+    Parameters
+    ----------
+    runs : AvoidanceRuns
+        Runs of a HAF preset.
+    ax : matplotlib Axes, optional
+
     Returns
     -------
     matplotlib Axes
@@ -113,6 +119,11 @@ def plot_modes(runs: AvoidanceRuns, *, ax: Any = None) -> Any:
 def plot_distances(runs: AvoidanceRuns, *, ax: Any = None) -> Any:
     """Distance of the robot's centre to the source against ``t``, one line per run.
 
+    Parameters
+    ----------
+    runs : AvoidanceRuns
+    ax : matplotlib Axes, optional
+
     Returns
     -------
     matplotlib Axes
@@ -128,6 +139,12 @@ def plot_distances(runs: AvoidanceRuns, *, ax: Any = None) -> Any:
 
 def avoidance_figure(runs: AvoidanceRuns, metrics: list[AvoidanceMetrics]) -> Any:
     """The paths beside ``q`` against ``t`` (HAF) or the distance to the source.
+
+    Parameters
+    ----------
+    runs : AvoidanceRuns
+    metrics : list of AvoidanceMetrics
+        Of the same runs.
 
     Returns
     -------

@@ -30,6 +30,17 @@ __all__ = ["check", "preset_for", "run", "scenarios"]
 def preset_for(name: str, options: RunOptions) -> AvoidancePreset:
     """The preset ``name`` with the user's ``--runs``, ``--seed`` and ``--t-final``.
 
+    Parameters
+    ----------
+    name : str
+        A preset of :func:`models.avoidance.list_avoidance_presets`.
+    options : RunOptions
+        The user's options; ``None`` fields keep the preset's values.
+
+    Returns
+    -------
+    AvoidancePreset
+
     Examples
     --------
     >>> preset_for("figB-3", RunOptions(runs=2, seed=1)).n_runs
@@ -42,6 +53,19 @@ def preset_for(name: str, options: RunOptions) -> AvoidancePreset:
 
 def check(name: str, options: RunOptions) -> Workload:
     """Refuse options preset ``name`` cannot run with; state the run's workload.
+
+    Parameters
+    ----------
+    name : str
+        A preset of :func:`models.avoidance.list_avoidance_presets`.
+    options : RunOptions
+        The user's options.
+
+    Returns
+    -------
+    Workload
+        Simulated seconds over the runs; memory ``runs x samples x`` the
+        Chapter 3 bytes per sample.
 
     Raises
     ------
