@@ -501,6 +501,71 @@ def bench_sensing(quick: bool) -> list[dict]:
     return rows
 
 
+# -- obstacle avoidance (Chapter 4) ---------------------------------------------------
+def _haf_loop(sensing, n: int):
+    """The HAF of Figs. 4-13 and B-5 (lambda 0.5) from (6, 6), ``n`` jittered headings."""
+    from models.avoidance import HafParameters, haf_zoh_controller_state, haf_zoh_leader
+    from models.sensing import Sensing
+
+    haf = HafParameters(kappa=3.0, mu=1e4 + 0.5, lam=0.5)
+    sensed = None if sensing is None else Sensing(model=sensing)
+    poses = np.tile([6.0, 6.0, -3 * np.pi / 4], (n, 1))
+    poses[:, 2] += np.random.default_rng(1).normal(0.0, 0.05, n)
+    loop = haf_zoh_leader(REFERENCE, haf, (3.0, 3.0), 0.5, sensing=sensed)
+    return loop, poses, haf_zoh_controller_state(poses, REFERENCE, haf, (3.0, 3.0), sensing=sensed)
+
+
+def bench_avoidance(quick: bool) -> list[dict]:
+    """One 300 s HAF run at 40 Hz fed by the LiDAR at 10 Hz (its share spent sensing), and
+    1,000 HAF vehicles on the ensemble engine vs the plain seeker's vehicle-steps per second."""
+    n_steps = 800 if quick else 12_000
+    span = f"{n_steps * REFERENCE.T:g} s"
+
+    def one(sensing):
+        loop, poses, xc0 = _haf_loop(sensing, 1)
+        return lambda: simulate_ensemble(loop, poses, xc0, n_samples=n_steps, record_every=None)
+
+    timed = _timed(1, raycast=one("raycast"), analytic=one("analytic"), true_circle=one(None))
+    ray, ana, true = (timed[k][0] for k in ("raycast", "analytic", "true_circle"))
+    rows = [
+        _record(
+            f"haf_1run_{sensing}",
+            seconds,
+            "s",
+            true,
+            f"one HAF run of {span} at 40 Hz, obstacle from the {sensing} sensing at 10 Hz, vs "
+            f"the same run on the true circle: {100 * (seconds - true) / seconds:.0f} % of the "
+            "time is sensing",
+        )
+        for sensing, seconds in (("raycast", ray), ("analytic", ana))
+    ]
+    n, steps = (100, 200) if quick else (1000, 400)
+    loop, poses, xc0 = _haf_loop("analytic", n)
+    seeker = zoh_seeker(REFERENCE)
+    timed = _timed(
+        1,
+        haf=lambda: simulate_ensemble(loop, poses, xc0, n_samples=steps, record_every=None),
+        seeker=lambda: simulate_ensemble(
+            seeker,
+            poses,
+            zoh_controller_state(poses, REFERENCE),
+            n_samples=steps,
+            record_every=None,
+        ),
+    )
+    rows.append(
+        _record(
+            f"haf_ensemble_{n}",
+            n * steps / timed["haf"][0],
+            "vehicle-steps/s",
+            n * steps / timed["seeker"][0],
+            f"{n} HAF vehicles (moving average of phi, analytic sensing at 10 Hz), {steps} "
+            "samples, ensemble engine, vs the plain seeker of Chapter 3",
+        )
+    )
+    return rows
+
+
 BENCHMARKS: dict[str, Callable[[bool], dict | list[dict]]] = {
     "timer40hz": bench_timer40hz,
     "bouncing_ball": bench_bouncing_ball,
@@ -508,6 +573,7 @@ BENCHMARKS: dict[str, Callable[[bool], dict | list[dict]]] = {
     "continuous_loop": bench_continuous_loop,
     "preset": bench_preset,
     "sensing": bench_sensing,
+    "avoidance": bench_avoidance,
 }
 
 
