@@ -17,6 +17,7 @@ from analysis.avoidance._outcomes import outcome_table as outcome_table
 from analysis.avoidance._outcomes import safety_clearance as safety_clearance
 from analysis.avoidance._outcomes import summary as summary
 from analysis.avoidance._outcomes import time_in_mode as time_in_mode
+from analysis.avoidance._plots import MAX_MODE_RUNS as MAX_MODE_RUNS
 from analysis.avoidance._plots import avoidance_figure as avoidance_figure
 from analysis.avoidance._plots import plot_distances as plot_distances
 from analysis.avoidance._plots import plot_modes as plot_modes
@@ -31,6 +32,7 @@ from analysis.avoidance._runs import run_avoidance as run_avoidance
 
 __all__ = [
     "DEFAULT_SENSING",
+    "MAX_MODE_RUNS",
     "MAX_STEP",
     "SENSING_MODELS",
     "AvoidanceMetrics",

@@ -21,7 +21,10 @@ from analysis.avoidance._runs import AvoidanceRuns
 from analysis.metrics import Outcome, distance_to_source
 from models.avoidance import MODE_NAMES, line_m_axis, partition_lines, virtual_box
 
-__all__ = ["avoidance_figure", "plot_distances", "plot_modes", "plot_paths"]
+__all__ = ["MAX_MODE_RUNS", "avoidance_figure", "plot_distances", "plot_modes", "plot_paths"]
+
+#: Runs drawn in :func:`plot_modes` (the thesis shows one; more overlap into a block).
+MAX_MODE_RUNS = 3
 
 
 def _axes(ax):
@@ -94,7 +97,8 @@ def plot_paths(runs: AvoidanceRuns, metrics: list[AvoidanceMetrics], *, ax: Any 
 
 
 def plot_modes(runs: AvoidanceRuns, *, ax: Any = None) -> Any:
-    """The HAF's mode ``q`` against ``t``, one step line per run (Figs. 4-13b, 4-15b).
+    """The HAF's mode ``q`` against ``t``, one step line for each of the first
+    :data:`MAX_MODE_RUNS` runs (Figs. 4-13b, 4-15b).
 
     Parameters
     ----------
@@ -107,12 +111,16 @@ def plot_modes(runs: AvoidanceRuns, *, ax: Any = None) -> Any:
     matplotlib Axes
     """
     ax = _axes(ax)
-    for t, _, q in runs.runs:
-        ax.step(t, q, where="post", linewidth=0.9, alpha=0.8)
+    shown = runs.runs[:MAX_MODE_RUNS]
+    for i, (t, _, q) in enumerate(shown):
+        ax.step(t, q, where="post", linewidth=0.9, alpha=0.8, label=f"run {i}")
     ax.set_yticks(range(len(MODE_NAMES)), MODE_NAMES)
     ax.set_xlabel("t [s]")
     ax.set_ylabel("q")
-    ax.set_title("hybrid mode q")
+    n = len(runs.runs)
+    ax.set_title("hybrid mode q" + (f" (first {len(shown)} of {n} runs)" if n > len(shown) else ""))
+    if len(shown) > 1:
+        ax.legend(loc="upper right", fontsize="small")
     return ax
 
 
