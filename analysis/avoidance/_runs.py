@@ -70,7 +70,7 @@ class AvoidanceRuns:
     engine : str
         ``"ensemble"`` or ``"simulate"``.
     sensing : str
-        The sensing model of the 40 Hz leaders, or ``"true circle"``.
+        The sensing model of the 40 Hz leaders, ``"true circle"`` or ``"none"``.
     runs : tuple of (t, poses, q)
         Sample times (n,) [s], poses ``(x, y, theta)`` (n, 3) (the point mass's
         ``theta`` is its direction of travel) and the HAF's mode at each sample
@@ -99,8 +99,8 @@ def resolve_sensing(preset: AvoidancePreset, model: str, sensing: str | None) ->
     -------
     str
         :data:`DEFAULT_SENSING` for a 40 Hz leader, ``"true circle"`` where the
-        law knows the obstacle (continuous leaders, the point mass) or has none
-        (``law == "none"``).
+        law knows the obstacle (continuous leaders, the point mass), ``"none"``
+        for a law without avoidance.
 
     Raises
     ------
@@ -121,14 +121,14 @@ def resolve_sensing(preset: AvoidancePreset, model: str, sensing: str | None) ->
             where = "a law without avoidance" if preset.law == "none" else f"the {model} model"
             raise ValueError(
                 f"--sensing feeds the 40 Hz leaders (--model zoh); {preset.name} runs "
-                f"{where}, which uses the true circle"
+                f"{where}, which senses nothing or knows the true circle"
             )
-        return "true circle"
+        return "none" if preset.law == "none" else "true circle"
     return sensing or DEFAULT_SENSING
 
 
 def _sensing(name: str) -> Sensing | None:
-    return None if name == "true circle" else Sensing(lidar=RPLIDAR_A2, model=name)
+    return None if name in ("none", "true circle") else Sensing(lidar=RPLIDAR_A2, model=name)
 
 
 def _zoh_loop(preset: AvoidancePreset, sensing: Sensing | None, rng):

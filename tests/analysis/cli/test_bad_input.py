@@ -66,7 +66,7 @@ CASES = [
     (["run", "bouncing-ball", "--sensing", "perfect"], 2, ["--sensing"]),
     (["run", "fig3-7", "--sensing", "raycast"], 2, ["--sensing", "fig3-7", "no obstacle"]),
     (["run", "figB-3", "--sensing", "lidar"], 2, ["--sensing", "'lidar'"]),
-    (["run", "figB-1", "--sensing", "analytic"], 2, ["--sensing", "figB-1", "true circle"]),
+    (["run", "figB-1", "--sensing", "analytic"], 2, ["--sensing", "figB-1", "without"]),
     (
         ["run", "figB-3", "--model", "continuous", "--sensing", "perfect"],
         2,
