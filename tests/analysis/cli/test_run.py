@@ -78,7 +78,9 @@ def test_list_keeps_the_thesis_order(capsys):
     assert names == sorted(SCENARIOS, key=natural_key)
     assert names.index("figA-2") < names.index("figA-10") < names.index("figA-11")
     assert names.index("fig3-8") < names.index("figA-1")
-    assert len(names) == len(SCENARIOS) == 18
+    assert names.index("fig3-8") < names.index("fig4-12") < names.index("fig4-15")
+    assert names.index("fig4-15") < names.index("figA-1") < names.index("figB-1")
+    assert len(names) == len(SCENARIOS) == 30
 
 
 def test_version_is_the_installed_metadata_or_the_checkouts(capsys):
