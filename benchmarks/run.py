@@ -503,44 +503,64 @@ def bench_sensing(quick: bool) -> list[dict]:
 
 # -- obstacle avoidance (Chapter 4) ---------------------------------------------------
 def _haf_loop(sensing, n: int):
-    """The HAF of Figs. 4-13 and B-5 (lambda 0.5) from (6, 6), ``n`` jittered headings."""
+    """The HAF of Figs. 4-13 and B-5 (lambda 0.5) from (6, 6), ``n`` jittered headings;
+    ``sensing`` a :class:`models.sensing.Sensing` or None (the true circle)."""
     from models.avoidance import HafParameters, haf_zoh_controller_state, haf_zoh_leader
-    from models.sensing import Sensing
 
     haf = HafParameters(kappa=3.0, mu=1e4 + 0.5, lam=0.5)
-    sensed = None if sensing is None else Sensing(model=sensing)
     poses = np.tile([6.0, 6.0, -3 * np.pi / 4], (n, 1))
     poses[:, 2] += np.random.default_rng(1).normal(0.0, 0.05, n)
-    loop = haf_zoh_leader(REFERENCE, haf, (3.0, 3.0), 0.5, sensing=sensed)
-    return loop, poses, haf_zoh_controller_state(poses, REFERENCE, haf, (3.0, 3.0), sensing=sensed)
+    loop = haf_zoh_leader(REFERENCE, haf, (3.0, 3.0), 0.5, sensing=sensing)
+    return loop, poses, haf_zoh_controller_state(poses, REFERENCE, haf, (3.0, 3.0), sensing=sensing)
+
+
+def _timed_sensing(model: str):
+    """A :class:`models.sensing.Sensing` that adds the seconds of each detection to ``spent``."""
+    from dataclasses import dataclass, field
+
+    from models.sensing import Sensing
+
+    @dataclass(frozen=True)
+    class TimedSensing(Sensing):
+        spent: list = field(default_factory=lambda: [0.0])
+
+        def detect(self, poses, circles, *, rng=None):
+            t0 = time.perf_counter()
+            try:
+                return super().detect(poses, circles, rng=rng)
+            finally:
+                self.spent[0] += time.perf_counter() - t0
+
+    return TimedSensing(model=model)
 
 
 def bench_avoidance(quick: bool) -> list[dict]:
     """One 300 s HAF run at 40 Hz fed by the LiDAR at 10 Hz (its share spent sensing), and
     1,000 HAF vehicles on the ensemble engine vs the plain seeker's vehicle-steps per second."""
+    from models.sensing import Sensing
+
     n_steps = 800 if quick else 12_000
     span = f"{n_steps * REFERENCE.T:g} s"
-
-    def one(sensing):
+    rows = []
+    for model in ("raycast", "analytic"):
+        sensing = _timed_sensing(model)
         loop, poses, xc0 = _haf_loop(sensing, 1)
-        return lambda: simulate_ensemble(loop, poses, xc0, n_samples=n_steps, record_every=None)
-
-    timed = _timed(1, raycast=one("raycast"), analytic=one("analytic"), true_circle=one(None))
-    ray, ana, true = (timed[k][0] for k in ("raycast", "analytic", "true_circle"))
-    rows = [
-        _record(
-            f"haf_1run_{sensing}",
-            seconds,
-            "s",
-            true,
-            f"one HAF run of {span} at 40 Hz, obstacle from the {sensing} sensing at 10 Hz, vs "
-            f"the same run on the true circle: {100 * (seconds - true) / seconds:.0f} % of the "
-            "time is sensing",
+        t0 = time.perf_counter()
+        simulate_ensemble(loop, poses, xc0, n_samples=n_steps, record_every=None)
+        total, spent = time.perf_counter() - t0, sensing.spent[0]
+        rows.append(
+            _record(
+                f"haf_1run_{model}",
+                total,
+                "s",
+                total - spent,
+                f"one HAF run of {span} at 40 Hz, the obstacle from {model} sensing at 10 Hz "
+                f"(RPLIDAR A2, 400 rays): {100 * spent / total:.0f} % of the time is sensing "
+                "(baseline: the run without it)",
+            )
         )
-        for sensing, seconds in (("raycast", ray), ("analytic", ana))
-    ]
     n, steps = (100, 200) if quick else (1000, 400)
-    loop, poses, xc0 = _haf_loop("analytic", n)
+    loop, poses, xc0 = _haf_loop(Sensing(model="analytic"), n)
     seeker = zoh_seeker(REFERENCE)
     timed = _timed(
         1,
