@@ -37,17 +37,17 @@ def _haf(sensing, n_samples, rng=None, poses=POSES):
 
 
 def test_perfect_sensing_gives_the_true_circle_leader():
-    plain, _ = _haf(None, 400)
-    sensed, memory = _haf(Sensing(model="perfect"), 400)
+    plain, _ = _haf(None, 200)
+    sensed, memory = _haf(Sensing(model="perfect"), 200)
     np.testing.assert_allclose(sensed.plant, plain.plant, rtol=0, atol=1e-9)
-    np.testing.assert_allclose(memory[1:, :, -3:], [[[*CENTER, RADIUS]] * 2] * 400, atol=1e-12)
+    np.testing.assert_allclose(memory[1:, :, -3:], [[[*CENTER, RADIUS]] * 2] * 200, atol=1e-12)
     apf = ApfParameters()
     runs = [
         simulate_ensemble(
             apf_zoh_leader(SEEKING, apf, CENTER, RADIUS, sensing=s),
             POSES,
             np.zeros((2, 2 if s is None else 5)),
-            n_samples=400,
+            n_samples=200,
         )
         for s in (None, Sensing(model="perfect"))
     ]

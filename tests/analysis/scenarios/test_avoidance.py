@@ -101,11 +101,14 @@ def test_fig4_14_starts_in_the_band_about_m_with_uniform_headings():
 
 @pytest.mark.parametrize("name", ["figB-3", "fig4-13"])
 def test_the_engines_agree_without_noise(name):
-    ensemble = _run(name, runs=1, t_final=15.0, sensing="perfect")
-    simulated = _run(name, runs=1, t_final=15.0, sensing="perfect", engine="simulate")
+    # 14 s: the robot crosses the perimeter at about 13 s, so the HAF switches once
+    ensemble = _run(name, runs=1, t_final=14.0, sensing="perfect")
+    simulated = _run(name, runs=1, t_final=14.0, sensing="perfect", engine="simulate")
     for a, b in zip(ensemble.runs, simulated.runs, strict=True):
         assert a["total_path_length"] == pytest.approx(b["total_path_length"], abs=1e-9)
         assert a["mode_switches"] == b["mode_switches"]
+    if name == "fig4-13":
+        assert ensemble.runs[0]["mode_switches"] >= 1
 
 
 # ---------------------------------------------------------------- full horizons (slow)
