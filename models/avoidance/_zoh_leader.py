@@ -24,6 +24,7 @@ import numpy as np
 from hybrid import SampledDataSystem
 from hybrid.batch import stack_states
 
+from ..sensing import Sensing
 from ..source_seeking import (
     SourceSeekingParameters,
     discrete_hpf_step,
@@ -35,8 +36,9 @@ from ..unicycle import saturate, unicycle_arc, unicycle_rates
 from ._geometry import heading_offset
 from ._haf import HafParameters
 from ._leader import check_leader
-from ._mode_signal import BACKENDS, mode_signal_function
+from ._mode_signal import BACKENDS, mode_signal_function, sensed_mode_signal
 from ._options import check_choice
+from ._sensed import OBSTACLE_NAMES, SensedObstacle, held_obstacle, scan_every
 
 __all__ = ["haf_zoh_controller_state", "haf_zoh_leader", "phi_window_samples"]
 
@@ -79,8 +81,14 @@ def haf_zoh_leader(
     *,
     rng: np.random.Generator | None = None,
     backend: str = "numpy",
+    sensing: Sensing | None = None,
 ) -> SampledDataSystem:
     """The 40 Hz HAF leader as a :class:`~hybrid.SampledDataSystem` (module docstring).
+
+    Without ``sensing`` the law acts on the true circle; with it, on the
+    latest detection (:mod:`models.avoidance._sensed`): ``z``, ``phi``, the
+    sets and the barrier are those of the detected circle, and while nothing
+    is detected ``z`` is infinite (mode 0).
 
     Runs batched in :func:`hybrid.simulate_ensemble` and, one vehicle, in
     :func:`hybrid.simulate` as it is (its hybrid state then carries
@@ -94,23 +102,27 @@ def haf_zoh_leader(
     haf : HafParameters
         The HAF's parameters.
     center : (float, float)
-        The obstacle's centre (perfect sensing).
+        The obstacle's centre (the true circle, and what the LiDAR sees).
     radius : float
         Its radius [m], > 0.
-    rng : numpy.random.Generator, optional
-        Source of the measurement noise.
+    rng : numpy.random.Generator or hybrid.MemberStreams, optional
+        Source of the measurement noise and of the LiDAR's range noise.
     backend : {"numpy", "numba"}
         What evaluates the figure, Algorithm 1 and the mode signal at each
         sample: batched NumPy (default), or a compiled loop over the vehicles
         (needs the extra ``hybridkit[numba]``; the same arithmetic, equal to the
         NumPy path within 1e-12 relative: only libm's and NumPy's transcendental
-        functions round differently).
+        functions round differently). With ``sensing`` only NumPy (the compiled
+        loop knows the obstacle as a constant).
+    sensing : models.sensing.Sensing, optional
+        Detect the obstacle at the LiDAR's rate instead of knowing it.
 
     Returns
     -------
     SampledDataSystem
-        Plant ``(x, y, theta)``, controller ``(y_prev, s_prev, q, phi_1..phi_N)``,
-        input ``(v, Omega)``. Start the controller with :func:`haf_zoh_controller_state`.
+        Plant ``(x, y, theta)``, controller ``(y_prev, s_prev, q, phi_1..phi_N)``
+        (and, with ``sensing``, ``obstacle_x, obstacle_y, obstacle_r``), input
+        ``(v, Omega)``. Start the controller with :func:`haf_zoh_controller_state`.
 
     Examples
     --------
@@ -135,14 +147,28 @@ def haf_zoh_leader(
     names = ("y_prev", "s_prev", "q", *(f"phi_{i}" for i in range(1, n_phi + 1)))
     if haf.phi_filter == "first-order":
         names = ("y_prev", "s_prev", "q", "phi_f")
+    sensed = None if sensing is None else SensedObstacle(sensing, [[*c, radius]], rng)
+    every = None if sensing is None else scan_every(sensing, seeking.T)
+    names += () if sensing is None else OBSTACLE_NAMES
     gain = -np.expm1(-seeking.T / (haf.phi_window / 2.0))  # exact step of the first-order filter
+    if sensing is not None and backend != "numpy":
+        raise ValueError(
+            f"`backend` must be 'numpy' with `sensing` (the compiled loop knows the obstacle "
+            f"as a constant), got {backend!r}"
+        )
     mode_signal = mode_signal_function(backend, c, radius, haf)
 
     def controller(xc, pose, t, k):
         J = measure(pose, t, seeking, rng)
-        window = np.asarray(xc[..., 3:], dtype=float)
+        window = np.asarray(xc[..., 3 : 3 + n_phi], dtype=float)
+        center, r, detected, held = c, radius, True, ()
+        if sensed is not None:
+            held = sensed.detect(pose) if k % every == 0 else np.asarray(xc[..., 3 + n_phi :])
+            center, r, detected = held_obstacle(held, pose)
         newest = window[..., -1]
-        step = _wrap(heading_offset(pose, c) - newest)  # phi, unwrapped against the newest
+        step = _wrap(heading_offset(pose, center) - newest)  # phi, unwrapped against the newest
+        if sensed is not None:
+            step = np.where(detected, step, 0.0)  # nothing detected: phi holds
         if haf.phi_filter == "first-order":
             window = (newest + gain * step)[..., None]
             phi_f = window[..., 0]
@@ -150,10 +176,15 @@ def haf_zoh_leader(
             window = np.concatenate([window[..., 1:], (newest + step)[..., None]], axis=-1)
             phi_f = window.mean(axis=-1)
         point = sensor_position(pose, t, seeking) if haf.evaluate_at == "sensor" else None
-        q, signal = mode_signal(pose, point, J, np.rint(xc[..., 2]).astype(int), phi_f)
+        q_prev = np.rint(xc[..., 2]).astype(int)
+        if sensed is None:
+            q, signal = mode_signal(pose, point, J, q_prev, phi_f)
+        else:
+            q, signal = sensed_mode_signal(pose, point, J, q_prev, phi_f, center, r, detected, haf)
         y = 0.0 * signal if k == 0 else discrete_hpf_step(xc[..., 0], signal, xc[..., 1], seeking)
         v, omega = saturate(*es_inputs(y, t, seeking), seeking.limits)
-        memory = np.concatenate([stack_states((y, signal, q.astype(float))), window], axis=-1)
+        parts = [stack_states((y, signal, q.astype(float))), window]
+        memory = np.concatenate(parts if sensed is None else [*parts, held], axis=-1)
         return memory, stack_states((v, omega))
 
     return SampledDataSystem(
@@ -170,9 +201,17 @@ def haf_zoh_leader(
     )
 
 
-def haf_zoh_controller_state(poses, seeking: SourceSeekingParameters, haf: HafParameters, center):
+def haf_zoh_controller_state(
+    poses,
+    seeking: SourceSeekingParameters,
+    haf: HafParameters,
+    center,
+    *,
+    sensing: Sensing | None = None,
+):
     """Initial controller state of :func:`haf_zoh_leader`: filter at rest, ``q = 0``, the
-    window of ``phi`` filled with ``phi(0)``.
+    window of ``phi`` filled with ``phi(0)`` (of the obstacle at ``center``) and, with
+    ``sensing``, no detection held (zeros: sample 0 scans).
 
     The first sample (``k = 0``) sets ``y(0) = 0`` and ``s_prev`` to the first
     mode signal, so ``y_prev`` and ``s_prev`` given here are placeholders.
@@ -187,14 +226,19 @@ def haf_zoh_controller_state(poses, seeking: SourceSeekingParameters, haf: HafPa
         Likewise.
     center : (float, float)
         The obstacle's centre.
+    sensing : models.sensing.Sensing, optional
+        As given to :func:`haf_zoh_leader`.
 
     Returns
     -------
-    ndarray, shape (..., 3 + phi_window_samples(haf, seeking.T))
+    ndarray, shape (..., 3 + phi_window_samples(haf, seeking.T) [+ 3])
     """
     poses = np.asarray(poses, dtype=float)
     phi = heading_offset(poses, np.asarray(center, dtype=float))
     n_phi = phi_window_samples(haf, seeking.T)
     zero = np.zeros(np.shape(phi))
     window = np.repeat(np.asarray(phi)[..., None], n_phi, axis=-1)
-    return np.concatenate([stack_states((zero, zero, zero)), window], axis=-1)
+    parts = [stack_states((zero, zero, zero)), window]
+    if sensing is not None:
+        parts.append(np.zeros((*np.shape(phi), 3)))
+    return np.concatenate(parts, axis=-1)
