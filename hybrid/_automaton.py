@@ -28,7 +28,6 @@ whose invariant is left with no guard enabled ends the solution with
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Sequence
 from dataclasses import KW_ONLY, dataclass, field
 from typing import Any
@@ -36,11 +35,12 @@ from typing import Any
 import numpy as np
 
 from hybrid._arc import HybridArc
+from hybrid._reducer import INTERSECTION, UNION, Reducer
 from hybrid._sets import Everywhere, HybridSet, as_set
 from hybrid._signature import as_ode_rhs, as_xtj
 from hybrid._system import HybridSystem
 
-__all__ = ["Edge", "HybridAutomaton", "Mode", "plot_modes"]
+__all__ = ["Edge", "HybridAutomaton", "Mode"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -122,43 +122,49 @@ def _signed_margin(s: HybridSet, x: np.ndarray, t: float, j: int) -> float:
     return 1.0 if s.contains(x, t, j) else -1.0
 
 
-class _ModeFlowSet(HybridSet):
-    """``{(x, q) : x in invariant_q}``; the margin is the current invariant's."""
+class _ModeSet(HybridSet):
+    """``{(x, q) : x in the member sets of mode q}``, the members combined by ``reducer``.
 
-    def __init__(self, invariants: list[HybridSet]) -> None:
-        self._inv = invariants
-        self._everywhere = all(s.is_everywhere for s in invariants)
+    The flow set has one member per mode (its invariant, :data:`INTERSECTION`),
+    the jump set the guards of the edges leaving it (:data:`UNION`); ``q`` is
+    constant along a flow, so the margin is that of the current mode's members.
+    """
+
+    def __init__(self, members: list[list[HybridSet]], reducer: Reducer) -> None:
+        self._members, self._reducer = members, reducer
+        self._trivial = all(getattr(s, reducer.trivial) for ms in members for s in ms)
 
     def contains(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> bool:
-        return self._inv[int(x[-1] + 0.5)].contains(x[:-1], t, j)
+        xc = x[:-1]
+        return self._reducer.reduce(s.contains(xc, t, j) for s in self._members[int(x[-1] + 0.5)])
 
     def margin(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> float:
-        return _signed_margin(self._inv[int(x[-1] + 0.5)], x[:-1], t, j)
+        xc, members = x[:-1], self._members[int(x[-1] + 0.5)]
+        if len(members) == 1:
+            return _signed_margin(members[0], xc, t, j)
+        margins = (_signed_margin(s, xc, t, j) for s in members)
+        return self._reducer.extreme(margins, default=self._reducer.empty_margin)
+
+    def components(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> np.ndarray | None:
+        """The inequality components of the current mode's members (``q`` is constant
+        along a flow, so their number is too), for the solver's crossing search."""
+        xc = x[:-1]
+        parts = [
+            c for s in self._members[int(x[-1] + 0.5)] if (c := s.components(xc, t, j)) is not None
+        ]
+        return np.concatenate(parts) if parts else None
+
+    @property
+    def members(self) -> tuple[HybridSet, ...]:
+        return tuple(s for ms in self._members for s in ms)
 
     @property
     def is_everywhere(self) -> bool:
-        return self._everywhere
-
-
-class _ModeJumpSet(HybridSet):
-    """``{(x, q) : x in the guard of some edge leaving q}``; margin the maximum of theirs."""
-
-    def __init__(self, guards: list[list[HybridSet]]) -> None:
-        self._guards = guards
-        self._nowhere = all(g.is_nowhere for gs in guards for g in gs)
-
-    def contains(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> bool:
-        xc = x[:-1]
-        return any(g.contains(xc, t, j) for g in self._guards[int(x[-1] + 0.5)])
-
-    def margin(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> float:
-        xc = x[:-1]
-        guards = self._guards[int(x[-1] + 0.5)]
-        return max((_signed_margin(g, xc, t, j) for g in guards), default=-math.inf)
+        return self._trivial and self._reducer is INTERSECTION
 
     @property
     def is_nowhere(self) -> bool:
-        return self._nowhere
+        return self._trivial and self._reducer is UNION
 
 
 @dataclass(frozen=True, eq=False)
@@ -183,7 +189,8 @@ class HybridAutomaton:
     Attributes
     ----------
     system : HybridSystem
-        The compiled system, for :func:`~hybrid.simulate`.
+        The compiled system (what :func:`~hybrid.simulate` runs when given
+        the automaton).
 
     Examples
     --------
@@ -198,7 +205,7 @@ class HybridAutomaton:
     ...     edges=[Edge("heat", "cool", Inequalities(lambda x: x[0] - 22.0)),
     ...            Edge("cool", "heat", Inequalities(lambda x: 18.0 - x[0]))],
     ...     state_names=["temperature"])
-    >>> arc = simulate(thermostat.system, thermostat.initial_state("heat", [20.0]), (0, 10), 10)
+    >>> arc = simulate(thermostat, thermostat.initial_state("heat", [20.0]), (0, 10), 10)
     >>> thermostat.mode_sequence(arc)
     ('heat', 'cool', 'heat', 'cool')
     >>> np.round(arc.jump_times, 9).tolist()
@@ -280,13 +287,17 @@ class HybridAutomaton:
             HybridSystem(
                 flow_map=flow_map,
                 jump_map=jump_map,
-                flow_set=_ModeFlowSet([m.invariant for m in modes]),
-                jump_set=_ModeJumpSet([[g for g, _, _ in out] for out in outgoing]),
+                flow_set=_ModeSet([[m.invariant] for m in modes], INTERSECTION),
+                jump_set=_ModeSet([[g for g, _, _ in out] for out in outgoing], UNION),
                 state_names=state_names,
                 discrete_states=(-1,),  # q
                 continuous_flow=continuous_flow,
             ),
         )
+
+    def __hybrid_system__(self) -> HybridSystem:
+        """The compiled system, what :func:`~hybrid.simulate` runs for this automaton."""
+        return self.system
 
     @property
     def mode_names(self) -> tuple[str, ...]:
@@ -323,7 +334,14 @@ class HybridAutomaton:
             )
         return np.concatenate((x, [float(q)]))
 
-    def _q(self, arc: HybridArc) -> np.ndarray:
+    def mode_indices(self, arc: HybridArc) -> np.ndarray:
+        """The mode index ``q`` of each sample of ``arc`` (its last component).
+
+        Parameters
+        ----------
+        arc
+            A solution of this automaton.
+        """
         q = np.rint(arc.x[:, -1]).astype(int)
         if len(q) and (q.min() < 0 or q.max() >= len(self.modes)):
             raise ValueError("the arc's last component is not a mode index of this automaton")
@@ -331,53 +349,13 @@ class HybridAutomaton:
 
     def modes_of(self, arc: HybridArc) -> np.ndarray:
         """The mode name at every sample of ``arc``, shape ``(n_points,)``."""
-        return np.array(self.mode_names, dtype=object)[self._q(arc)]
+        return np.array(self.mode_names, dtype=object)[self.mode_indices(arc)]
 
     def mode_sequence(self, arc: HybridArc) -> tuple[str, ...]:
         """The mode of each flow interval ``j = j[0], ..., j[-1]`` of ``arc``, in order.
 
         A self-loop edge (``source == target``) repeats the mode's name.
         """
-        q = self._q(arc)
+        q = self.mode_indices(arc)
         starts = np.concatenate(([0], arc.jump_indices + 1)) if len(arc) else np.array([], int)
         return tuple(self.mode_names[q[i]] for i in starts)
-
-
-def plot_modes(arc: HybridArc, automaton: HybridAutomaton, *, ax: Any = None, **kw: Any) -> Any:
-    """The mode ``q`` versus ``t``, jumps dashed, the modes' names as y tick labels.
-
-    Parameters
-    ----------
-    arc
-        A solution of ``automaton.system``.
-    automaton
-        The automaton, for its modes' names.
-    ax
-        Axes to draw on (default: a new figure's).
-    **kw
-        Passed to matplotlib's ``plot`` for the flows.
-
-    Examples
-    --------
-    >>> import matplotlib
-    >>> matplotlib.use("Agg")
-    >>> import numpy as np
-    >>> from hybrid import Edge, HybridAutomaton, Inequalities, Mode, plot_modes, simulate
-    >>> blink = HybridAutomaton(
-    ...     [Mode("on", lambda x: np.ones(1)), Mode("off", lambda x: np.ones(1))],
-    ...     [Edge("on", "off", Inequalities(lambda x: x[0] - 1.0), lambda x: np.zeros(1)),
-    ...      Edge("off", "on", Inequalities(lambda x: x[0] - 1.0), lambda x: np.zeros(1))])
-    >>> arc = simulate(blink.system, blink.initial_state("on", [0.0]), (0, 3.5), 10)
-    >>> [t.get_text() for t in plot_modes(arc, blink).get_yticklabels()]
-    ['on', 'off']
-    """
-    from hybrid._plot import _axes, _draw
-
-    ax = _axes(ax)
-    q = automaton._q(arc).astype(float)
-    _draw(ax, arc, arc.t, q, "mode", **kw)
-    ax.set_yticks(range(len(automaton.modes)))
-    ax.set_yticklabels(automaton.mode_names)
-    ax.set_xlabel("t")
-    ax.set_ylabel("mode")
-    return ax

@@ -141,7 +141,11 @@ class EnsembleResult:
 
 def _check(system, plant0, controller0, parameters, n_samples, record_every, workers, t0, streams):
     if not isinstance(system, SampledDataSystem):
-        raise TypeError(f"`system` must be a SampledDataSystem, got {type(system).__name__}")
+        raise TypeError(
+            f"`system` must be a SampledDataSystem (its members share the sample instants), "
+            f"got {type(system).__name__}; simulate a HybridSystem, HybridAutomaton or "
+            "composite with simulate(), one initial state at a time"
+        )
     if isinstance(t0, bool) or not isinstance(t0, (int, float, np.integer, np.floating)):
         raise ValueError(f"`t0` must be a finite number, got {t0!r}")
     if not math.isfinite(t0):
@@ -249,9 +253,9 @@ def _run_chunk(system, xp, xc, p, t0, n_samples, record_every, observe, offset, 
         xp = advance(xp, u, t, T)
     final_p[members], final_c[members], final_u[members] = xp, xc, u
     if record_every is not None:  # a chunk whose members all stopped early: hold them
-        for k in range(k + 1, n_samples + 1):
-            if k % record_every == 0 or k == n_samples:
-                times.append(t0 + k * T)
+        for later in range(k + 1, n_samples + 1):
+            if later % record_every == 0 or later == n_samples:
+                times.append(t0 + later * T)
                 history.append(last.copy())
     plant = np.array(history) if record_every is not None else None
     return np.array(times), plant, final_p, final_c, final_u, end_time, cause

@@ -16,10 +16,11 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
+from hybrid._reducer import INTERSECTION, UNION, Reducer
 from hybrid._signature import as_xtj
 
 __all__ = [
@@ -184,6 +185,9 @@ class Inequalities(HybridSet):
     def margin(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> float:
         return self.margin_of(_real_values(self._fn(x, t, j), self, x), x)
 
+    def components(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> np.ndarray:
+        return _real_values(self._fn(x, t, j), self, x)
+
     def margin_of(self, values: np.ndarray, x: np.ndarray) -> float:
         """The margin from the components ``values`` at ``x`` (their minimum)."""
         n = values.shape[0]
@@ -279,24 +283,23 @@ class Nowhere(HybridSet):
 
 @dataclass(frozen=True, eq=False)
 class _Combination(HybridSet):
-    """Two sets joined by a lattice operation: membership by ``join`` (``all``/``any``)
-    of the members', margin by ``reduce`` (``min``/``max``) of theirs."""
+    """Two sets joined by the lattice operation of its :class:`~hybrid._reducer.Reducer`:
+    membership by ``all``/``any`` of the members', margin by ``min``/``max``."""
 
     a: HybridSet
     b: HybridSet
 
-    join: Callable[[Any], bool] = field(init=False, repr=False)
-    reduce: Callable[..., float] = field(init=False, repr=False)
+    RULE: ClassVar[Reducer]
 
     def contains(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> bool:
-        return self.join(s.contains(x, t, j) for s in (self.a, self.b))
+        return self.RULE.reduce(s.contains(x, t, j) for s in (self.a, self.b))
 
     @property
     def has_margin(self) -> bool:
         return self.a.has_margin and self.b.has_margin
 
     def margin(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> float:
-        return self.reduce(self.a.margin(x, t, j), self.b.margin(x, t, j))
+        return self.RULE.extreme(self.a.margin(x, t, j), self.b.margin(x, t, j))
 
     @property
     def event_functions(self) -> tuple[Callable[[Any, float, int], Any], ...]:
@@ -308,12 +311,12 @@ class _Combination(HybridSet):
 
     @property
     def is_everywhere(self) -> bool:
-        return self.join((self.a.is_everywhere, self.b.is_everywhere))
+        return self.RULE.reduce((self.a.is_everywhere, self.b.is_everywhere))
 
     @property
     def is_nowhere(self) -> bool:
         # the empty set is the identity of a union and absorbs an intersection
-        either = any if self.join is all else all
+        either = any if self.RULE is INTERSECTION else all
         return either((self.a.is_nowhere, self.b.is_nowhere))
 
 
@@ -321,16 +324,14 @@ class _Combination(HybridSet):
 class Intersection(_Combination):
     """``a & b``: margin ``min(m_a, m_b)``."""
 
-    join: Callable[[Any], bool] = field(default=all, init=False, repr=False)
-    reduce: Callable[..., float] = field(default=min, init=False, repr=False)
+    RULE: ClassVar[Reducer] = INTERSECTION
 
 
 @dataclass(frozen=True, eq=False)
 class Union(_Combination):
     """``a | b``: margin ``max(m_a, m_b)``."""
 
-    join: Callable[[Any], bool] = field(default=any, init=False, repr=False)
-    reduce: Callable[..., float] = field(default=max, init=False, repr=False)
+    RULE: ClassVar[Reducer] = UNION
 
 
 @dataclass(frozen=True, eq=False)

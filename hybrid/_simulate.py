@@ -1,5 +1,10 @@
 """Event-driven simulation of hybrid systems with the HyEQ Toolbox's semantics.
 
+(Longer than the framework's other modules on purpose: a third of it is the
+restart protocol below and the documentation of :func:`simulate`'s options,
+kept beside the loop that implements them. The steppers, the stop search,
+the options and the failure causes live in modules of their own.)
+
 The restart protocol
 --------------------
 This is the one place it is written down; ``tests/hybrid/test_restart.py``
@@ -58,12 +63,14 @@ import numpy as np
 from scipy.integrate import OdeSolver
 
 from hybrid._arc import FlowPiece, HybridArc
+from hybrid._causes import diagnose_failure, non_finite_cause
 from hybrid._layout import as_index
 from hybrid._locate import Stop, Watch, first_stop
 from hybrid._options import Settings, ZenoGuard, check_options, check_spans
-from hybrid._sets import Inequalities, SetValueError
-from hybrid._signature import as_ode_rhs, as_xtj
-from hybrid._steppers import ClosedFormStepper, Held, ODEStepper
+from hybrid._sets import HybridSet, Inequalities, SetValueError
+from hybrid._signature import as_ode_rhs
+from hybrid._simulable import Simulable, as_hybrid_system
+from hybrid._steppers import ClosedFormStepper, Held, ODEStepper, jacobian
 from hybrid._system import HybridSystem
 from hybrid._termination import TerminationCause
 
@@ -92,14 +99,51 @@ def _checked(value: Any, n: int, name: str) -> np.ndarray:
     return out
 
 
-def _non_finite_cause(x: np.ndarray) -> TerminationCause | None:
-    # x.x is finite iff every entry is (or it overflowed: then look at each); one
-    # dot product is the cheapest test per step for the small states of one arc
-    if math.isfinite(x @ x) or np.all(np.isfinite(x)):
-        return None
-    if np.any(np.isnan(x)):
-        return TerminationCause.STATE_IS_NAN
-    return TerminationCause.STATE_IS_INFINITE
+class _Entering(Watch):
+    """The flow enters the set ``s`` (the jump set D) at jump count ``j``."""
+
+    __slots__ = ("j", "kind", "s")
+
+    def __init__(self, s: HybridSet, j: int) -> None:
+        self.s, self.j = s, j
+        self.kind = "plain" if type(s) is Inequalities else "margin" if s.has_margin else "bool"
+
+    def components(self, x, t):
+        return self.s.components(x, t, self.j)
+
+    def test(self, x, t):
+        if self.kind == "plain":  # one evaluation gives membership, value and components
+            c = self.s.components(x, t, self.j)
+            v = self.s.margin_of(c, x)
+            return v >= 0.0, v, c
+        if self.kind == "margin":  # x in s <=> margin >= 0
+            v = self.s.margin(x, t, self.j)
+            return v >= 0.0, v, None
+        return self.s.contains(x, t, self.j), None, None
+
+
+class _Leaving(Watch):
+    """The flow leaves the set ``s`` (the flow set C) at jump count ``j``: its margin
+    drops below ``floor`` (0, or the start's margin for a start within boundary_tol)."""
+
+    __slots__ = ("floor", "j", "kind", "s")
+
+    def __init__(self, s: HybridSet, j: int, floor: float) -> None:
+        self.s, self.j, self.floor = s, j, floor
+        self.kind = "plain" if type(s) is Inequalities else "margin" if s.has_margin else "bool"
+
+    def components(self, x, t):
+        return self.s.components(x, t, self.j)
+
+    def test(self, x, t):
+        if self.kind == "plain":
+            c = self.s.components(x, t, self.j)
+            v = self.floor - self.s.margin_of(c, x)
+            return v > 0.0, v, c
+        if self.kind == "margin":
+            v = self.floor - self.s.margin(x, t, self.j)
+            return v > 0.0, v, None
+        return not self.s.contains(x, t, self.j), None, None
 
 
 # why a flow ended, besides a TerminationCause
@@ -127,47 +171,40 @@ class _Run:
         discrete = _discrete_indices(system, n)
         # the components the ODE solver integrates (None: all of them)
         self.continuous = as_index([i for i in range(n) if i not in discrete]) if discrete else None
-        self.jac = self._jacobian(settings.jac, n)
+        self.jac = jacobian(settings.jac, n, self.continuous)
         self.ts: list[float] = []
         self.js: list[int] = []
         self.xs: list[np.ndarray] = []
         self.pieces: list[FlowPiece] = []
         self.first_step: float | None = None
         self.message = ""
-
-    # -- set-up ----------------------------------------------------------------
-    def _jacobian(self, jac, n):
-        """``jac`` as a maker of the solver's ``jac`` at jump count ``j`` (or ``None``),
-        restricted to the continuous components."""
-        if jac is None:
-            return None
-        index = self.continuous
-        if not callable(jac):
-            if jac.shape != (n, n):
-                raise ValueError(f"`jac` must have shape ({n}, {n}), got {jac.shape}")
-            rows = _as_array(index, n) if index is not None else None
-            constant = jac if rows is None else jac[np.ix_(rows, rows)]
-            return lambda x, j: lambda t, y: constant  # a callable for every method
-        fn = as_xtj(jac, "jac")
-        if index is None:
-            return lambda x, j: lambda t, y: fn(y, t, j)
-        rows = _as_array(index, n)
-
-        def restricted(x, j):
-            held = Held(index, x.copy())
-            return lambda t, y: np.asarray(fn(held.state(y), t, j), dtype=float)[np.ix_(rows, rows)]
-
-        return restricted
+        self.classified: tuple[Any, dict] = (None, {})  # classify's last point, components
 
     def record(self, t: float, j: int, x: np.ndarray) -> None:
         self.ts.append(t)
         self.js.append(j)
         self.xs.append(np.array(x, dtype=float))
 
-    def starts_in_c(self, x, t, j) -> bool:
-        if self.C.has_margin:
-            return self.C.margin(x, t, j) >= -self.opts.boundary_tol
-        return self.C.contains(x, t, j)
+    def classify(self, x, t, j) -> tuple[bool, bool]:
+        """Rule R1 for a point that starts a flow: whether it is in C (within
+        ``boundary_tol``) and in D. The components of plain ``Inequalities`` sets,
+        computed on the way, are kept for the flow that may start there."""
+        C, D = self.C, self.D
+        c_components = d_components = None
+        if type(C) is Inequalities:
+            c_components = C.components(x, t, j)
+            in_c = C.margin_of(c_components, x) >= -self.opts.boundary_tol
+        elif C.has_margin:
+            in_c = C.margin(x, t, j) >= -self.opts.boundary_tol
+        else:
+            in_c = C.contains(x, t, j)
+        if type(D) is Inequalities:
+            d_components = D.components(x, t, j)
+            in_d = D.margin_of(d_components, x) >= 0.0
+        else:
+            in_d = D.contains(x, t, j)
+        self.classified = (x, {_ENTERED_D: d_components, _LEFT_C: c_components})
+        return in_c, in_d
 
     def continuous_rate(self, x, j, held):
         """The flow map of the continuous components, as the solver's ``(t, y) -> y'``,
@@ -215,37 +252,14 @@ class _Run:
         """The stop conditions of a flow from ``(t, j, x)`` (rule R4), each with why it
         stops the flow: entering D first (unless the flow runs under the flow-priority
         rule), then leaving C."""
-        C, D = self.C, self.D
         watches: list[tuple[str, Watch]] = []
-        if not flow_only and not D.is_nowhere:
-            d_components = lambda x, t: D.components(x, t, j)  # noqa: E731
-            if D.has_margin:  # x in D <=> margin >= 0
-                entered = Watch(
-                    value=lambda x, t: D.margin(x, t, j),
-                    components=d_components,
-                    value_of=D.margin_of if type(D) is Inequalities else None,
-                )
-            else:
-                entered = Watch(stop=lambda x, t: D.contains(x, t, j), components=d_components)
-            watches.append((_ENTERED_D, entered))
-        if C.is_everywhere:
-            return watches
-        c_components = lambda x, t: C.components(x, t, j)  # noqa: E731
-        if C.has_margin:
+        if not flow_only and not self.D.is_nowhere:
+            watches.append((_ENTERED_D, _Entering(self.D, j)))
+        if not self.C.is_everywhere:
             # a start accepted within boundary_tol outside C leaves C when the margin
             # drops below its starting value, so the start itself is not a stop
-            floor = min(0.0, C.margin(x, t, j))
-            left = Watch(
-                value=lambda x, t: floor - C.margin(x, t, j),
-                components=c_components,
-                value_of=(lambda c, x: floor - C.margin_of(c, x))
-                if type(C) is Inequalities
-                else None,
-                strict=True,
-            )
-        else:
-            left = Watch(stop=lambda x, t: not C.contains(x, t, j), components=c_components)
-        watches.append((_LEFT_C, left))
+            floor = min(0.0, self.C.margin(x, t, j)) if self.C.has_margin else 0.0
+            watches.append((_LEFT_C, _Leaving(self.C, j, floor)))
         return watches
 
     # -- flows -----------------------------------------------------------------
@@ -256,7 +270,7 @@ class _Run:
             return ClosedFormStepper(system.flow_solution, t, x, j, t_end, max_step)
         if self.continuous is not None and x[self.continuous].size == 0:
             return ClosedFormStepper(_at_rest, t, x, j, t_end, max_step)
-        held = None if self.continuous is None else Held(self.continuous, x.copy())
+        held = self.held(x)
         options = dict(opts.solver_options)
         if self.jac is not None:
             options["jac"] = self.jac(x, j)
@@ -272,24 +286,22 @@ class _Run:
         records once it knows which of a located bracket's ends the solution goes on
         from; a TerminationCause in ``why`` ends the whole solution.
         """
-        # a NaN or inf rate makes the solver reject steps until it fails; R8 reports
-        # that as the cause instead of one floating-point warning per rejected step
-        with np.errstate(invalid="ignore", over="ignore"):
-            return self._flow(t, j, x, t_end, flow_only, bar)
-
-    def _flow(self, t, j, x, t_end, flow_only, bar) -> _FlowEnd:
         stepper = self.stepper(t, j, x, t_end)
         pairs = self.watches(t, j, x, flow_only)
         reasons, watches = [why for why, _ in pairs], [w for _, w in pairs]
         opts = self.opts
-        components = [w.components(x, t) for w in watches]
+        known = self.classified[1] if self.classified[0] is x else {}
+        components = [
+            c if (c := known.get(why)) is not None else w.components(x, t)
+            for why, w in zip(reasons, watches)
+        ]
         while stepper.t < t_end:
             t_prev, x_prev = stepper.t, stepper.x
             failure = stepper.step()
             if failure is not None:
                 return self.failed(failure, stepper, t_prev, x_prev, j)
             t_new, x_new = stepper.t, stepper.x
-            cause = _non_finite_cause(x_new)
+            cause = non_finite_cause(x_new)
             if cause is not None:
                 return _FlowEnd(cause, t_new, x_new)
             if stepper.step_size:
@@ -315,29 +327,26 @@ class _Run:
 
     def failed(self, failure, stepper, t_prev, x_prev, j) -> _FlowEnd:
         """The cause of a failed solver step (rule R8)."""
-        self.message = failure
         if isinstance(stepper, ClosedFormStepper):
-            return _FlowEnd(TerminationCause.SOLVER_FAILED, t_prev, None)
-        bad = _watched_failure(self, t_prev, x_prev, j)
-        if bad is not None:
-            t_bad, x_bad, rate = bad
-            self.message = f"the flow map returned {rate} at t={t_bad} (x={x_bad.tolist()})"
-            cause = _non_finite_cause(rate) or TerminationCause.STATE_IS_INFINITE
-            return _FlowEnd(cause, t_prev, None)
-        rate = np.asarray(self.system.f(x_prev, t_prev, j), dtype=float)
-        scale = float(np.max(np.abs(x_prev)) / max(np.max(np.abs(rate)), 1e-300))
-        if scale <= 1e3 * np.spacing(max(1.0, abs(t_prev))):
-            self.message = (
-                f"finite escape time: |x| = {np.max(np.abs(x_prev)):.3g} at t={t_prev} grows "
-                f"by itself within {scale:.3g}, below the float resolution of t ({failure})"
+            cause, self.message = TerminationCause.SOLVER_FAILED, failure
+        else:
+            rate = lambda x: self.continuous_rate(x, j, self.held(x))  # noqa: E731
+            cause, self.message = diagnose_failure(
+                failure, rate, self.system.f, t_prev, x_prev, j, self.continuous, self.opts
             )
-            return _FlowEnd(TerminationCause.STATE_IS_INFINITE, t_prev, None)
-        return _FlowEnd(TerminationCause.SOLVER_FAILED, t_prev, None)
+        return _FlowEnd(cause, t_prev, None)
+
+    def held(self, x: np.ndarray) -> Held | None:
+        """The held discrete components of a flow from ``x`` (``None``: there are none)."""
+        return None if self.continuous is None else Held(self.continuous, x.copy())
 
     # -- the solution ------------------------------------------------------------
     def run(self, x0, t0, t_end, j0, j_end) -> HybridArc:
         try:
-            return self._run(x0, t0, t_end, j0, j_end)
+            # a NaN or inf rate makes the solver reject steps until it fails; R8 reports
+            # that as the cause instead of one floating-point warning per rejected step
+            with np.errstate(invalid="ignore", over="ignore"):
+                return self._run(x0, t0, t_end, j0, j_end)
         except SetValueError as error:
             sets = (("flow_set", self.C), ("jump_set", self.D))
             roles = [role for role, s in sets if s.holds(error.owner)]
@@ -348,7 +357,7 @@ class _Run:
         C, D, g = self.C, self.D, self.system.g
         t, j, x = t0, j0, x0
         self.record(t, j, x)
-        in_c, in_d = self.starts_in_c(x, t, j), D.contains(x, t, j)
+        in_c, in_d = self.classify(x, t, j)
         self.check_maps(x, t, j, in_c, in_d)
         instant_jumps, last_flow = 0, math.inf
         bar = _progress_bar(t0, t_end) if opts.progress else None
@@ -365,10 +374,10 @@ class _Run:
                     j += 1
                     self.record(t, j, x)
                     last_flow = 0.0
-                    cause = _non_finite_cause(x)
+                    cause = non_finite_cause(x)
                     if cause is not None:
                         return self.arc(cause)
-                    in_c, in_d = self.starts_in_c(x, t, j), D.contains(x, t, j)
+                    in_c, in_d = self.classify(x, t, j)
                     continue
                 if not in_c:
                     return self.arc(TerminationCause.STATE_NOT_IN_C_UNION_D)
@@ -412,7 +421,7 @@ class _Run:
     def is_instant(self, last_flow: float, t: float) -> bool:
         """Rule R6: whether the flow before a jump did not advance time."""
         zeno = self.opts.zeno
-        tol = max(self.opts.event_tol, 4.0 * np.spacing(abs(t)))
+        tol = max(self.opts.event_tol, 4.0 * math.ulp(t))
         return last_flow <= max(zeno.min_flow * max(1.0, abs(t)), 10.0 * tol)
 
     def arc(self, cause: TerminationCause) -> HybridArc:
@@ -427,38 +436,9 @@ class _Run:
         )
 
 
-def _as_array(index: slice | np.ndarray, n: int) -> np.ndarray:
-    return np.arange(n)[index]
-
-
 def _absolute(interpolant, t0: float):
     """An interpolant of the offset from ``t0`` as a function of the absolute time."""
     return lambda t: interpolant(t - t0)
-
-
-def _watched_failure(run: _Run, t: float, x: np.ndarray, j: int, max_steps: int = 100):
-    """Run the flow from ``(t, x)`` again with its rate watched; return the first
-    non-finite rate as ``(t, x, rate)``, or ``None`` when every rate was finite."""
-    seen: list[tuple[float, np.ndarray, np.ndarray]] = []
-    held = None if run.continuous is None else Held(run.continuous, x.copy())
-    rate = run.continuous_rate(x, j, held)
-
-    def watched(s, y):
-        out = np.asarray(rate(s, y), dtype=float)
-        if not seen and not np.all(np.isfinite(out)):
-            seen.append((float(s), np.array(y, dtype=float), out))
-        return out
-
-    y0 = x if held is None else x[held.index]
-    with np.errstate(all="ignore"):
-        try:
-            solver = run.opts.method(watched, t, y0, math.inf, **run.opts.solver_options)
-            for _ in range(max_steps):
-                if seen or solver.step() is not None or solver.status == "failed":
-                    break
-        except (ValueError, ArithmeticError):  # the solver's own set-up choked on it
-            pass
-    return seen[0] if seen else None
 
 
 def _progress_bar(t0: float, t_end: float):
@@ -471,7 +451,7 @@ _DEFAULT_ZENO = ZenoGuard()
 
 
 def simulate(
-    system: HybridSystem,
+    system: HybridSystem | Simulable,
     x0: Sequence[float] | np.ndarray,
     t_span: tuple[float, float],
     j_span: int | tuple[int, int],
@@ -495,7 +475,9 @@ def simulate(
     Parameters
     ----------
     system
-        The :class:`~hybrid.HybridSystem` ``(C, f, D, g)``.
+        The :class:`~hybrid.HybridSystem` ``(C, f, D, g)``, or what stands for one:
+        a :class:`~hybrid.HybridAutomaton`, :class:`~hybrid.CompositeHybridSystem`,
+        :class:`~hybrid.SampledDataSystem` (any object with ``__hybrid_system__()``).
     x0
         Initial state, 1-D.
     t_span
@@ -563,8 +545,7 @@ def simulate(
     >>> np.round(arc.jump_times, 12).tolist(), arc.termination_cause.name
     ([0.25, 0.5, 0.75, 1.0], 'T_REACHED_END_OF_TSPAN')
     """
-    if not isinstance(system, HybridSystem):
-        raise TypeError(f"`system` must be a HybridSystem, got {type(system).__name__}")
+    system = as_hybrid_system(system)  # the one test of what can be simulated
     settings = check_options(
         priority=priority,
         method=method,

@@ -11,7 +11,7 @@ differ by simulator effects, which a kinematic model does not have.  Here run
 ``delta_i ~ N(0, heading_jitter_std^2)`` (default 0.05 rad), drawn from
 ``numpy.random.SeedSequence(seed)``; measurement noise is off by default
 (``noise_std = 0``) and, when switched on, drawn from a second stream of the same
-seed (:meth:`Preset.noise_rng`).  The same seed for every preset gives common
+seed (:meth:`Preset.noise_streams`).  The same seed for every preset gives common
 random numbers across the parameter study.
 """
 
@@ -24,13 +24,9 @@ from importlib import resources
 
 import numpy as np
 
-from ._validation import check_nonnegative, check_point, check_positive
-from .source_seeking import SourceSeekingParameters
+from hybrid import MemberStreams, validate
 
-try:
-    import tomllib
-except ModuleNotFoundError:  # Python < 3.11
-    import tomli as tomllib
+from .source_seeking import SourceSeekingParameters
 
 __all__ = ["Preset", "ReportedPerformance", "get_preset", "list_presets"]
 
@@ -108,15 +104,14 @@ class Preset:
 
     def __post_init__(self) -> None:
         object.__setattr__(
-            self, "initial_position", check_point("initial_position", self.initial_position)
+            self, "initial_position", validate.point("initial_position", self.initial_position)
         )
-        if isinstance(self.n_runs, bool) or not isinstance(self.n_runs, int) or self.n_runs < 1:
-            raise ValueError(f"n_runs must be an integer >= 1, got {self.n_runs!r}")
-        object.__setattr__(self, "t_final", check_positive("t_final", self.t_final))
+        object.__setattr__(self, "n_runs", validate.count("n_runs", self.n_runs))
+        object.__setattr__(self, "t_final", validate.positive("t_final", self.t_final))
         object.__setattr__(
             self,
             "heading_jitter_std",
-            check_nonnegative("heading_jitter_std", self.heading_jitter_std),
+            validate.nonnegative("heading_jitter_std", self.heading_jitter_std),
         )
         unknown = set(self.inferred) - set(_PARAMETER_KEYS)
         if unknown:
@@ -133,8 +128,9 @@ class Preset:
         (x0, y0), (xs, ys) = self.initial_position, self.params.field.source
         return math.atan2(ys - y0, xs - x0)
 
-    def _streams(self):
-        return [np.random.default_rng(s) for s in np.random.SeedSequence(self.seed).spawn(2)]
+    def _seeds(self) -> list[np.random.SeedSequence]:
+        """Independent seeds of the headings and of the measurement noise."""
+        return np.random.SeedSequence(self.seed).spawn(2)
 
     def initial_poses(self) -> np.ndarray:
         """Initial poses of the runs, shape ``(n_runs, 3)``: same position, jittered heading.
@@ -144,24 +140,31 @@ class Preset:
         >>> get_preset("fig3-7").initial_poses().shape
         (10, 3)
         """
-        jitter = self._streams()[0].normal(0.0, self.heading_jitter_std, size=self.n_runs)
+        rng = np.random.default_rng(self._seeds()[0])
+        jitter = rng.normal(0.0, self.heading_jitter_std, size=self.n_runs)
         poses = np.empty((self.n_runs, 3))
         poses[:, :2] = self.initial_position
         poses[:, 2] = self.nominal_heading + jitter
         return poses
 
-    def noise_rng(self) -> np.random.Generator:
-        """A fresh generator for the ensemble's measurement noise (independent of the headings).
+    def noise_streams(self) -> MemberStreams:
+        """Fresh per-run streams of the measurement noise (independent of the headings):
+        run ``i``'s noise depends only on the preset's seed and ``i``, on either engine.
 
-        Draw ``(n_runs,)`` values per sample, all runs in lock-step.
+        Examples
+        --------
+        >>> a = get_preset("fig3-7").noise_streams().select([3]).normal()
+        >>> b = get_preset("fig3-7").noise_streams().select(range(10)).normal(size=10)[3]
+        >>> bool(a == b)
+        True
         """
-        return self._streams()[1]
+        return MemberStreams(self._seeds()[1])
 
 
 @cache
 def _load() -> dict[str, Preset]:
     text = resources.files("models").joinpath("presets", _DATA).read_text(encoding="utf-8")
-    data = tomllib.loads(text)
+    data = validate.parse_toml(text, _DATA)
     defaults = data["defaults"]
     presets = {}
     for name, entry in data["presets"].items():

@@ -5,17 +5,14 @@ from __future__ import annotations
 import dataclasses
 import math
 import re
-import sys
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
+from hybrid.validate import finite as _require_finite
+from hybrid.validate import parse_toml
 
 __all__ = [
     "PARAMETER_NAMES",
@@ -76,12 +73,16 @@ def parse_value(key: str, value: Any) -> float:
     Raises
     ------
     ValueError
-        If ``value`` is neither a number nor such a string.
+        If ``value`` is neither a number nor such a string, or divides by zero.
 
     Examples
     --------
     >>> parse_value("psi_range", "7/36pi") == 7 / 36 * math.pi
     True
+    >>> parse_value("psi_range", "1/0pi")
+    Traceback (most recent call last):
+    ...
+    ValueError: psi_range divides by zero in '1/0pi'
     """
     if isinstance(value, bool):
         raise ValueError(f"{key} must be a number, got {value!r} of type bool")
@@ -99,6 +100,8 @@ def parse_value(key: str, value: Any) -> float:
                 ) from None
             num = float(match["num"]) if match["num"] else 1.0
             den = float(match["den"]) if match["den"] else 1.0
+            if den == 0.0:
+                raise ValueError(f"{key} divides by zero in {value!r}") from None
             return num / den * math.pi
     raise ValueError(f"{key} must be a number, got {value!r} of type {type(value).__name__}")
 
@@ -156,13 +159,6 @@ class LeaderLimits:
             f"v_L = min(|V_c| + |b|*xi_max, v_max) = min({abs(self.V_c):g} + {xi}, "
             f"{self.v_max:g}) = {self.speed_bound:g} (Eq. 3-1.4b with saturation)"
         )
-
-
-def _require_finite(name: str, value: Any) -> None:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ValueError(f"{name} must be a number, got {value!r} of type {type(value).__name__}")
-    if not math.isfinite(value):
-        raise ValueError(f"{name} must be finite, got {value!r}")
 
 
 @dataclass(frozen=True)
@@ -426,8 +422,5 @@ def load_parameters(source: str | Path) -> GainParameters:
                 f"{str(source)!r} is neither a preset ({', '.join(presets)}) nor a file"
             )
         text, name = path.read_text(encoding="utf-8"), str(path)
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as error:
-        raise ValueError(f"{name}: invalid TOML: {error}") from None
+    data = parse_toml(text, name)
     return GainParameters.from_mapping(data, name=name)

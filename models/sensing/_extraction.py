@@ -33,7 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from models._validation import check_nonnegative, check_positive
+from hybrid import validate
 from models.sensing._fit import circle_from_segment, regression_segment
 from models.sensing._lidar import Lidar
 
@@ -105,35 +105,35 @@ class Extraction:
         for name, low in (("min_group_points", 2), ("max_objects", 1)):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-                raise TypeError(f"{name} must be an integer, got {value!r}")
+                raise TypeError(f"`{name}` must be an integer, got {value!r}")
             if value < low:
-                raise ValueError(f"{name} must be >= {low}, got {value!r}")
+                raise ValueError(f"`{name}` must be >= {low}, got {value!r}")
         set_ = object.__setattr__
         set_(
             self,
             "max_group_distance",
-            check_nonnegative("max_group_distance", self.max_group_distance),
+            validate.nonnegative("max_group_distance", self.max_group_distance),
         )
         if self.distance_proportion is not None:
             set_(
                 self,
                 "distance_proportion",
-                check_nonnegative("distance_proportion", self.distance_proportion),
+                validate.nonnegative("distance_proportion", self.distance_proportion),
             )
         if self.segment_fit not in _FITS:
-            raise ValueError(f"segment_fit must be one of {_FITS}, got {self.segment_fit!r}")
+            raise ValueError(f"`segment_fit` must be one of {_FITS}, got {self.segment_fit!r}")
         set_(
             self,
             "radius_enlargement",
-            check_nonnegative("radius_enlargement", self.radius_enlargement),
+            validate.nonnegative("radius_enlargement", self.radius_enlargement),
         )
-        set_(self, "min_radius", check_nonnegative("min_radius", self.min_radius))
+        set_(self, "min_radius", validate.nonnegative("min_radius", self.min_radius))
         max_radius = float(self.max_radius)
         if max_radius != math.inf:
-            max_radius = check_positive("max_radius", max_radius)
+            max_radius = validate.positive("max_radius", max_radius)
         if not max_radius > self.min_radius:
             raise ValueError(
-                f"max_radius must be > min_radius, got max_radius={max_radius!r} <= "
+                f"`max_radius` must be > min_radius, got max_radius={max_radius!r} <= "
                 f"min_radius={self.min_radius!r}"
             )
         set_(self, "max_radius", max_radius)
@@ -171,10 +171,10 @@ class Extraction:
         ranges = np.asarray(ranges, dtype=float)
         if ranges.ndim < 1 or ranges.shape[-1] != lidar.n_rays:
             raise ValueError(
-                f"ranges must have shape (..., {lidar.n_rays}) for this lidar, got {ranges.shape}"
+                f"`ranges` must have shape (..., {lidar.n_rays}) for this lidar, got {ranges.shape}"
             )
         if np.isnan(ranges).any():
-            raise ValueError("ranges must not contain NaN (no return is inf)")
+            raise ValueError("`ranges` must not contain NaN (no return is inf)")
         out = np.full((*ranges.shape[:-1], self.max_objects, 3), np.nan)
         for index in np.ndindex(ranges.shape[:-1]):
             circles = self._circles_of_one_scan(lidar, ranges[index])

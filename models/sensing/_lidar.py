@@ -22,8 +22,8 @@ from functools import cached_property
 
 import numpy as np
 
+from hybrid import validate
 from models._trig import cos_sin
-from models._validation import check_nonnegative, check_point, check_positive, check_real
 from models.sensing._checks import check_circles, check_poses
 
 __all__ = ["ROSBOT_GAZEBO", "RPLIDAR_A2", "Lidar"]
@@ -74,28 +74,28 @@ class Lidar:
     def __post_init__(self):
         n = self.n_rays
         if isinstance(n, bool) or not isinstance(n, numbers.Integral):
-            raise TypeError(f"n_rays must be an integer, got {n!r} of type {type(n).__name__}")
+            raise TypeError(f"`n_rays` must be an integer, got {n!r} of type {type(n).__name__}")
         if n < 1:
-            raise ValueError(f"n_rays must be >= 1, got {n!r}")
-        range_min = check_nonnegative("range_min", self.range_min)
-        range_max = check_positive("range_max", self.range_max)
+            raise ValueError(f"`n_rays` must be >= 1, got {n!r}")
+        range_min = validate.nonnegative("range_min", self.range_min)
+        range_max = validate.positive("range_max", self.range_max)
         if range_min >= range_max:
             raise ValueError(
-                f"range_min must be < range_max, got range_min={range_min!r} >= "
+                f"`range_min` must be < range_max, got range_min={range_min!r} >= "
                 f"range_max={range_max!r}"
             )
-        fov = check_positive("fov", self.fov)
+        fov = validate.positive("fov", self.fov)
         if fov > _TWO_PI + 1e-12:
-            raise ValueError(f"fov must be in (0, 2 pi], got {fov!r}")
+            raise ValueError(f"`fov` must be in (0, 2 pi], got {fov!r}")
         set_ = object.__setattr__
         set_(self, "n_rays", int(n))
         set_(self, "range_min", range_min)
         set_(self, "range_max", range_max)
         set_(self, "fov", min(fov, _TWO_PI))
-        set_(self, "rate", check_positive("rate", self.rate))
-        set_(self, "noise_mean", check_real("noise_mean", self.noise_mean))
-        set_(self, "noise_std", check_nonnegative("noise_std", self.noise_std))
-        set_(self, "mount", check_point("mount", self.mount))
+        set_(self, "rate", validate.positive("rate", self.rate))
+        set_(self, "noise_mean", validate.finite("noise_mean", self.noise_mean))
+        set_(self, "noise_std", validate.nonnegative("noise_std", self.noise_std))
+        set_(self, "mount", validate.point("mount", self.mount))
 
     @property
     def full_circle(self) -> bool:

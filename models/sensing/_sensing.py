@@ -48,12 +48,12 @@ class Sensing:
 
     def __post_init__(self):
         if not isinstance(self.lidar, Lidar):
-            raise TypeError(f"lidar must be a Lidar, got {type(self.lidar).__name__}")
+            raise TypeError(f"`lidar` must be a Lidar, got {type(self.lidar).__name__}")
         if self.model not in _MODELS:
-            raise ValueError(f"model must be one of {_MODELS}, got {self.model!r}")
+            raise ValueError(f"`model` must be one of {_MODELS}, got {self.model!r}")
         if not isinstance(self.extraction, Extraction):
             raise TypeError(
-                f"extraction must be an Extraction, got {type(self.extraction).__name__}"
+                f"`extraction` must be an Extraction, got {type(self.extraction).__name__}"
             )
 
     def detect(self, poses, circles, *, rng: np.random.Generator | None = None) -> np.ndarray:

@@ -104,7 +104,8 @@ def test_run_variation_is_seeded_heading_jitter():
     assert np.std(jitter) > 0.2 * preset.heading_jitter_std
     # common random numbers across presets; an independent stream for the noise
     np.testing.assert_array_equal(poses, get_preset("fig3-7").initial_poses())
-    a, b = preset.noise_rng().normal(size=5), preset.noise_rng().normal(size=5)
+    a = preset.noise_streams().select(range(5)).normal(size=5)
+    b = preset.noise_streams().select(range(5)).normal(size=5)
     np.testing.assert_array_equal(a, b)
     still = dataclasses.replace(preset, heading_jitter_std=0.0).initial_poses()
     np.testing.assert_array_equal(still[:, 2], preset.nominal_heading)
@@ -112,9 +113,9 @@ def test_run_variation_is_seeded_heading_jitter():
 
 def test_preset_validation():
     preset = get_preset("fig3-7")
-    with pytest.raises(ValueError, match="n_runs must be an integer >= 1, got 0"):
+    with pytest.raises(ValueError, match="`n_runs` must be an integer >= 1, got 0"):
         dataclasses.replace(preset, n_runs=0)
-    with pytest.raises(ValueError, match="t_final must be > 0"):
+    with pytest.raises(ValueError, match="`t_final` must be > 0"):
         dataclasses.replace(preset, t_final=-1.0)
     with pytest.raises(ValueError, match="inferred names unknown parameters"):
         dataclasses.replace(preset, inferred=("gamma",))

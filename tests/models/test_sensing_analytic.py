@@ -93,13 +93,13 @@ def test_with_noise_the_two_agree_in_distribution():
 
 
 def test_analytic_model_refuses_what_it_cannot_know():
-    with pytest.raises(ValueError, match="segment_fit must be 'endpoints'"):
+    with pytest.raises(ValueError, match=r"extraction\.segment_fit must be 'endpoints'"):
         analytic_detections(
             RPLIDAR_A2, [0.0, 0.0, 0.0], CIRCLES, extraction=Extraction(segment_fit="regression")
         )
     with pytest.raises(ValueError, match="merge False"):
         analytic_detections(RPLIDAR_A2, [0.0, 0.0, 0.0], CIRCLES, extraction=Extraction(merge=True))
-    with pytest.raises(ValueError, match="poses must be finite"):
+    with pytest.raises(ValueError, match="`poses` must be finite"):
         analytic_detections(RPLIDAR_A2, [np.nan, 0.0, 0.0], CIRCLES)
 
 
@@ -128,11 +128,11 @@ def test_each_model_is_bit_for_bit_the_same_in_a_batch(model):
 
 
 def test_the_sensing_front_validates_its_options():
-    with pytest.raises(ValueError, match="model must be one of"):
+    with pytest.raises(ValueError, match="`model` must be one of"):
         Sensing(model="sonar")
-    with pytest.raises(TypeError, match="lidar must be a Lidar"):
+    with pytest.raises(TypeError, match="`lidar` must be a Lidar"):
         Sensing(lidar="rplidar")
-    with pytest.raises(TypeError, match="extraction must be an Extraction"):
+    with pytest.raises(TypeError, match="`extraction` must be an Extraction"):
         Sensing(extraction={})
 
 

@@ -77,7 +77,7 @@ def test_followers_get_distance_and_bearing_from_the_layout():
 
 
 def test_layout_errors_name_the_argument():
-    with pytest.raises(ValueError, match=r"detections must have shape \(..., n_slots, 3\)"):
+    with pytest.raises(ValueError, match=r"`detections` must have shape \(..., n_slots, 3\)"):
         nearest_detection([1.0, 2.0, 3.0])
-    with pytest.raises(ValueError, match="poses must be finite"):
+    with pytest.raises(ValueError, match="`poses` must be finite"):
         detections_to_world([[1.0, 2.0, 3.0]], [0.0, np.inf, 0.0])

@@ -171,15 +171,15 @@ def test_a_batch_equals_its_vehicles_one_by_one_bit_for_bit():
 @pytest.mark.parametrize(
     ("kwargs", "message"),
     [
-        ({"range_min": -0.1}, "range_min must be >= 0, got -0.1"),
-        ({"range_min": 8.0, "range_max": 8.0}, "range_min must be < range_max"),
-        ({"range_min": 9.0}, "range_min must be < range_max"),
-        ({"n_rays": 0}, "n_rays must be >= 1, got 0"),
-        ({"fov": 7.0}, r"fov must be in \(0, 2 pi\], got 7.0"),
-        ({"noise_std": -0.01}, "noise_std must be >= 0"),
-        ({"rate": 0.0}, "rate must be > 0"),
-        ({"mount": (0.0,)}, "mount must be a pair"),
-        ({"range_max": math.nan}, "range_max must be finite"),
+        ({"range_min": -0.1}, "`range_min` must be >= 0, got -0.1"),
+        ({"range_min": 8.0, "range_max": 8.0}, "`range_min` must be < range_max"),
+        ({"range_min": 9.0}, "`range_min` must be < range_max"),
+        ({"n_rays": 0}, "`n_rays` must be >= 1, got 0"),
+        ({"fov": 7.0}, r"`fov` must be in \(0, 2 pi\], got 7.0"),
+        ({"noise_std": -0.01}, "`noise_std` must be >= 0"),
+        ({"rate": 0.0}, "`rate` must be > 0"),
+        ({"mount": (0.0,)}, "`mount` must be a pair"),
+        ({"range_max": math.nan}, "`range_max` must be finite"),
     ],
 )
 def test_bad_parameters_are_refused_by_name(kwargs, message):
@@ -188,13 +188,13 @@ def test_bad_parameters_are_refused_by_name(kwargs, message):
 
 
 def test_bad_poses_and_circles_are_refused_by_name():
-    with pytest.raises(ValueError, match=r"poses must be finite, got \[0.0, nan, 0.0\]"):
+    with pytest.raises(ValueError, match=r"`poses` must be finite, got \[0.0, nan, 0.0\]"):
         RPLIDAR_A2.scan([[0.0, 0.0, 0.0], [0.0, np.nan, 0.0]], [[1.0, 1.0, 0.5]])
-    with pytest.raises(ValueError, match=r"poses must have shape \(..., 3\)"):
+    with pytest.raises(ValueError, match=r"`poses` must have shape \(..., 3\)"):
         RPLIDAR_A2.scan([0.0, 0.0], [[1.0, 1.0, 0.5]])
-    with pytest.raises(ValueError, match=r"circles' radii must be > 0, got -0\.5"):
+    with pytest.raises(ValueError, match=r"the radii of `circles` must be > 0, got -0\.5"):
         RPLIDAR_A2.scan([0.0, 0.0, 0.0], [[1.0, 1.0, -0.5]])
-    with pytest.raises(ValueError, match=r"circles must have shape"):
+    with pytest.raises(ValueError, match=r"`circles` must have shape"):
         RPLIDAR_A2.scan([0.0, 0.0, 0.0], [1.0, 1.0, 0.5])
-    with pytest.raises(TypeError, match="n_rays must be an integer"):
+    with pytest.raises(TypeError, match="`n_rays` must be an integer"):
         Lidar(n_rays=400.0)
