@@ -25,8 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from hybrid import HybridSystem, MemberStreams, SampledDataSystem
-from models._validation import check_positive
+from hybrid import HybridSystem, MemberStreams, SampledDataSystem, validate
 from models.formation._continuous import continuous_initial_state, continuous_system
 from models.formation._identify import FollowerView, follower_view
 from models.formation._leaders import LeaderMotion
@@ -136,7 +135,7 @@ class FormationGroup:
         set_ = object.__setattr__
         set_(self, "followers", followers)
         set_(self, "obstacles", obstacles)
-        set_(self, "robot_radius", check_positive("robot_radius", self.robot_radius))
+        set_(self, "robot_radius", validate.positive("robot_radius", self.robot_radius))
 
     # -- layout -------------------------------------------------------------------
     @property

@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from models._validation import check_nonnegative, check_real
+from hybrid import validate
 from models.unicycle import unicycle_arc, unicycle_rates
 
 __all__ = ["LeaderMotion", "straight_line_leader"]
@@ -73,7 +73,7 @@ class LeaderMotion:
         object.__setattr__(self, "state_names", names)
         initial = () if self.initial is None and n == 0 else self.initial
         if initial is not None:
-            initial = tuple(check_real(f"initial[{i}]", v) for i, v in enumerate(initial))
+            initial = tuple(validate.finite(f"initial[{i}]", v) for i, v in enumerate(initial))
             if len(initial) != n:
                 raise ValueError(f"initial has {len(initial)} values for n_states={n}")
         object.__setattr__(self, "initial", initial)
@@ -116,7 +116,7 @@ def straight_line_leader(start: Sequence[float], speed: float) -> LeaderMotion:
     """
     if len(start) != 3:
         raise ValueError(f"start must be a pose (x, y, theta), got {start!r}")
-    speed = check_nonnegative("speed", speed)
+    speed = validate.nonnegative("speed", speed)
     return LeaderMotion(
         pose=lambda xl, t: np.asarray(xl, dtype=float),
         n_states=3,

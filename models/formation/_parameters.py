@@ -6,7 +6,7 @@ import functools
 import math
 from dataclasses import dataclass, field
 
-from models._validation import check_nonnegative, check_positive, check_real
+from hybrid import validate
 from models.formation._tracking import Barrier, LeaderTracking, ObstacleBarrier
 from models.unicycle import UnicycleLimits
 
@@ -137,9 +137,9 @@ class FollowerParameters:
             "z_col_safe",
             "v_col",
         ):
-            set_(self, name, check_positive(name, getattr(self, name)))
-        set_(self, "v_leader", check_nonnegative("v_leader", self.v_leader))
-        set_(self, "hysteresis", check_nonnegative("hysteresis", self.hysteresis))
+            set_(self, name, validate.positive(name, getattr(self, name)))
+        set_(self, "v_leader", validate.nonnegative("v_leader", self.v_leader))
+        set_(self, "hysteresis", validate.nonnegative("hysteresis", self.hysteresis))
         if self.psi_obs_d > math.pi:
             raise ValueError(f"psi_obs_d must be in (0, pi], got {self.psi_obs_d!r}")
         if self.z_obs_safe >= self.z_obs_range:
@@ -165,7 +165,7 @@ class FollowerParameters:
         -------
         LeaderTracking
         """
-        return _tracking_law(self, check_real("z_d", z_d), check_real("psi_d", psi_d))
+        return _tracking_law(self, validate.finite("z_d", z_d), validate.finite("psi_d", psi_d))
 
     @functools.cached_property
     def obstacle_barrier(self) -> ObstacleBarrier:

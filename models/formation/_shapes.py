@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from models._validation import check_positive, check_real
+from hybrid import validate
 
 __all__ = ["SNAKE", "TRIANGLE", "FormationShape"]
 
@@ -47,8 +47,8 @@ class FormationShape:
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name:
             raise ValueError(f"name must be a non-empty string, got {self.name!r}")
-        object.__setattr__(self, "z_d", check_positive("z_d", self.z_d))
-        bearings = tuple(check_real("bearings[i]", b) for b in self.bearings)
+        object.__setattr__(self, "z_d", validate.positive("z_d", self.z_d))
+        bearings = tuple(validate.finite("bearings[i]", b) for b in self.bearings)
         for b in bearings:
             if not -math.pi < b <= math.pi:
                 raise ValueError(f"bearings must be in (-pi, pi], got {b!r}")

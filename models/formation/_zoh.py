@@ -9,8 +9,7 @@ import math
 
 import numpy as np
 
-from hybrid import MemberStreams, SampledDataSystem
-from models._validation import check_positive
+from hybrid import MemberStreams, SampledDataSystem, validate
 from models.formation._control import follower_command
 from models.formation._regions import region_of
 from models.sensing import Sensing
@@ -56,7 +55,7 @@ def zoh_system(
     sensing = Sensing(model="perfect") if sensing is None else sensing
     if not isinstance(sensing, Sensing):
         raise TypeError(f"sensing must be a Sensing, got {type(sensing).__name__}")
-    period = check_positive("period", period)
+    period = validate.positive("period", period)
     every = 1.0 / (sensing.lidar.rate * period)
     if abs(every - round(every)) > 1e-9 or round(every) < 1:
         raise ValueError(
