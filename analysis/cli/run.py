@@ -13,8 +13,9 @@ from analysis.seeking import ENGINES, MODELS
 
 __all__ = ["DEFAULT_SCENARIO", "handle", "register"]
 
-#: What ``hybridkit run`` runs without a scenario: the thesis's best Chapter 3 configuration.
-DEFAULT_SCENARIO = "fig3-8"
+#: What ``hybridkit run`` runs without a scenario: the whole system of Fig. 6-1 (a HAF
+#: leader and a triangle of followers past the obstacle).
+DEFAULT_SCENARIO = "fig6-1"
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:

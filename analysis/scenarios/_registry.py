@@ -6,7 +6,7 @@ import re
 from collections.abc import Iterable, Mapping
 from types import MappingProxyType
 
-from analysis.scenarios import bouncing_ball, source_seeking
+from analysis.scenarios import bouncing_ball, formation, source_seeking
 from analysis.scenarios._contract import Scenario
 
 __all__ = ["SCENARIOS", "natural_key"]
@@ -47,6 +47,7 @@ def _index(scenarios: Iterable[Scenario]) -> Mapping[str, Scenario]:
 SCENARIOS: Mapping[str, Scenario] = _index(
     [
         *source_seeking.scenarios(),
+        *formation.scenarios(),
         bouncing_ball.scenario(),
     ]
 )

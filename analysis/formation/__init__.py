@@ -1,0 +1,43 @@
+"""Chapter 5 and Appendix C in the command line: formation presets, runs, metrics, plots.
+
+* presets (``analysis/presets/chapter5.toml``): :class:`FormationPreset`,
+  :func:`formation_preset`, :func:`formation_presets` (``figC-1`` ... ``figC-8``,
+  ``fig5-7a``, ``fig5-7b``, ``fig5-8``, ``fig6-1``);
+* a run at 40 Hz, each follower on its own LiDAR: :func:`run_formation` →
+  :class:`FormationRun`;
+* metrics (Section 5-4, Eq. 5-4.1): :func:`formation_metrics` →
+  :class:`RunMetrics`, :class:`FollowerMetrics`; :func:`ise_history`,
+  :func:`true_tracking`;
+* the figure of Figs. C-7/C-8: :func:`formation_figure`;
+* the printed table: :func:`formation_table`.
+"""
+
+from analysis.formation._metrics import FollowerMetrics as FollowerMetrics
+from analysis.formation._metrics import RunMetrics as RunMetrics
+from analysis.formation._metrics import formation_metrics as formation_metrics
+from analysis.formation._metrics import ise_history as ise_history
+from analysis.formation._metrics import true_tracking as true_tracking
+from analysis.formation._plots import formation_figure as formation_figure
+from analysis.formation._presets import FormationPreset as FormationPreset
+from analysis.formation._presets import formation_preset as formation_preset
+from analysis.formation._presets import formation_presets as formation_presets
+from analysis.formation._runs import FormationRun as FormationRun
+from analysis.formation._runs import run_formation as run_formation
+from analysis.formation._runs import sample_count as sample_count
+from analysis.formation._table import formation_table as formation_table
+
+__all__ = [
+    "FollowerMetrics",
+    "FormationPreset",
+    "FormationRun",
+    "RunMetrics",
+    "formation_figure",
+    "formation_metrics",
+    "formation_preset",
+    "formation_presets",
+    "formation_table",
+    "ise_history",
+    "run_formation",
+    "sample_count",
+    "true_tracking",
+]

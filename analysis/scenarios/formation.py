@@ -1,0 +1,180 @@
+"""The Chapter 5 / Appendix C formation presets as ``hybridkit run`` scenarios (``fig6-1`` ...).
+
+Before a preset runs, the gain checker (:func:`analysis.gains.check`) reads its
+followers' gains; its verdict goes into ``metrics.json`` (``summary.gain_conditions``)
+and the printed table says which conditions fail. Each run writes the four
+panels of Figs. C-7/C-8 (``NAME.png``, the first run) and one ``runs`` record
+per run: the run's outcome, the leader's ``time_to_source``, per robot
+outcomes, ``min_inter_robot_distance`` and one record per follower (ISE,
+minimum obstacle clearance, leader-lost and leader-mistaken events, time in
+each region).
+"""
+
+from __future__ import annotations
+
+from functools import partial
+
+from analysis.formation import (
+    FormationPreset,
+    formation_figure,
+    formation_metrics,
+    formation_preset,
+    formation_presets,
+    formation_table,
+    run_formation,
+    sample_count,
+)
+from analysis.gains import check as check_gains
+from analysis.scenarios._contract import (
+    Progress,
+    RunOptions,
+    Scenario,
+    ScenarioResult,
+    Workload,
+)
+
+__all__ = ["BYTES_PER_SAMPLE", "check", "preset_for", "run", "scenarios"]
+
+#: Memory per sample of one run: the poses of three robots and the two followers'
+#: held views (9 + 24 float64), with copies for the metrics and the figure (x4).
+BYTES_PER_SAMPLE = 4 * 33 * 8
+_PERIOD = 0.025  # the group's controller period (40 Hz, Section 3-2)
+
+
+def preset_for(name: str, options: RunOptions) -> FormationPreset:
+    """Preset ``name`` with the user's ``--runs``, ``--seed`` and ``--t-final``.
+
+    Examples
+    --------
+    >>> preset_for("fig6-1", RunOptions(runs=3, seed=1)).runs
+    3
+    """
+    changes = {
+        key: value
+        for key, value in (
+            ("runs", options.runs),
+            ("seed", options.seed),
+            ("t_final", options.t_final),
+        )
+        if value is not None
+    }
+    return formation_preset(name).replace(**changes)
+
+
+def check(name: str, options: RunOptions) -> Workload:
+    """Refuse options a formation preset cannot take; state the run's workload.
+
+    Raises
+    ------
+    ValueError
+        ``--model continuous`` (the continuous group needs a leader of given
+        motion; these leaders run their own 40 Hz controllers), ``--engine
+        simulate``, or ``--t-final`` below one period.
+
+    Examples
+    --------
+    >>> check("fig6-1", RunOptions()).total
+    120.0
+    >>> check("fig6-1", RunOptions(model="continuous"))
+    Traceback (most recent call last):
+    ...
+    ValueError: --model continuous is not available for fig6-1: ...
+    """
+    if options.model not in (None, "zoh"):
+        raise ValueError(
+            f"--model {options.model} is not available for {name}: its leader runs its own "
+            "40 Hz controller (Chapter 3's seeker or Chapter 4's HAF), and the continuous group "
+            "needs a leader of given motion; use --model zoh"
+        )
+    if options.engine not in (None, "ensemble"):
+        raise ValueError(
+            f"--engine {options.engine} is not available for {name}: the formation presets run "
+            "on the ensemble engine (use --engine ensemble)"
+        )
+    if options.t_final is not None and options.t_final < _PERIOD:
+        raise ValueError(
+            f"--t-final must be at least one controller period T = {_PERIOD:g} s, "
+            f"got {options.t_final:g}"
+        )
+    preset = preset_for(name, options)
+    samples = sample_count(preset.t_final, _PERIOD) + 1
+    return Workload(
+        total=preset.runs * preset.t_final,
+        unit="s",
+        memory=samples * BYTES_PER_SAMPLE,
+        memory_basis=f"1 run at a time x {samples} samples x {BYTES_PER_SAMPLE} bytes",
+    )
+
+
+def run(name: str, options: RunOptions, progress: Progress | None = None) -> ScenarioResult:
+    """Check the gains, run the preset's runs, compute the metrics, plot the first run.
+
+    Returns
+    -------
+    ScenarioResult
+        ``runs`` records per run, ``summary`` with the gain checker's verdict,
+        the figure ``NAME.png`` (run 0).
+    """
+    preset = preset_for(name, options)
+    report = check_gains(preset.gain_parameters())
+    runs = [run_formation(preset, i, progress=progress) for i in range(preset.runs)]
+    metrics = [formation_metrics(r) for r in runs]
+    records = [
+        {
+            "seed": preset.seed,
+            "run": i,
+            "initial_pose": list(preset.leader_start),
+            "outcome": m.outcome,
+            "time_to_source": m.leader_time_to_source,
+            "robot_outcomes": list(m.robot_outcomes),
+            "leader_min_obstacle_clearance": m.leader_min_obstacle_clearance,
+            "min_inter_robot_distance": m.min_inter_robot_distance,
+            "collisions": list(m.collisions),
+            "end_time": r.end_time,
+            "followers": [f.record() for f in m.followers],
+        }
+        for i, (r, m) in enumerate(zip(runs, metrics, strict=True))
+    ]
+    summary = {
+        "n_runs": len(runs),
+        "n_reached": sum(m.robot_outcomes[0] == "reached" for m in metrics),
+        "n_collision_free": sum(not m.collisions for m in metrics),
+        "min_inter_robot_distance": min(m.min_inter_robot_distance for m in metrics),
+        "max_ise": max(f.ise for m in metrics for f in m.followers),
+        "gain_conditions": {
+            "all_hold": report.all_hold,
+            "failing": list(report.failing),
+            "degenerate": list(report.degenerate),
+            "reading": report.reading,
+            "v_L": report.parameters.v_L_source,
+            "conditions": report.to_dict(),
+        },
+    }
+    parameters = {**preset.parameters(), "model": "zoh", "engine": "ensemble"}
+    return ScenarioResult(
+        preset=name,
+        parameters=parameters,
+        runs=records,
+        summary=summary,
+        table=formation_table(preset, metrics, report),
+        figures={f"{name}.png": formation_figure(runs[0])},
+    )
+
+
+def scenarios() -> tuple[Scenario, ...]:
+    """One :class:`Scenario` per formation preset, for the registry.
+
+    Examples
+    --------
+    >>> [s.name for s in scenarios()][-1]
+    'fig6-1'
+    """
+    return tuple(
+        Scenario(
+            name,
+            formation_preset(name).description,
+            partial(check, name),
+            partial(run, name),
+        )
+        for name in formation_presets()
+    )
