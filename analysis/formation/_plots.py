@@ -1,4 +1,4 @@
-"""The plots of Figs. 5-8, C-7 and C-8: trajectories, ISE, perceived z and psi with avoidance shaded."""
+"""Figs. 5-8, C-7 and C-8: trajectories, ISE, perceived z and psi with avoidance shaded."""
 
 from __future__ import annotations
 

@@ -73,7 +73,7 @@ class FormationRun:
     stopped: bool
 
     def view(self, name: str) -> np.ndarray:
-        """The held view component ``name`` (``"z"``, ``"region"``, ...), shape ``(S, n_followers)``."""
+        """Held view component ``name`` (``"z"``, ``"region"``...), shape ``(S, n_followers)``."""
         return self.views[..., VIEW_NAMES.index(name)]
 
 

@@ -63,6 +63,12 @@ CASES = [
     (["run", "bouncing-ball", "--seed", "1"], 2, ["--seed"]),
     (["run", "bouncing-ball", "--t-final", "5"], 2, ["--t-final"]),
     (["run", "bouncing-ball", "--engine", "simulate"], 2, ["--engine"]),
+    (["run", "fig6-1", "--model", "continuous"], 2, ["--model continuous", "fig6-1", "zoh"]),
+    (["run", "fig6-1", "--engine", "simulate"], 2, ["--engine simulate", "ensemble"]),
+    (["run", "fig6-1", "--t-final", "0.01"], 2, ["--t-final", "0.025", "0.01"]),
+    (["run", "figC-3", "--runs", "0"], 2, ["--runs", "'0'"]),
+    (["run", "fig5-7b", "--seed", "-2"], 2, ["--seed", "'-2'"]),
+    (["run", "--model", "continuous"], 2, ["--model continuous", "fig6-1"]),
     # list
     (["list", "--all"], 2, ["--all"]),
     (["list", "surplus"], 2, ["surplus"]),

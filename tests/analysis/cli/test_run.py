@@ -78,7 +78,8 @@ def test_list_keeps_the_thesis_order(capsys):
     assert names == sorted(SCENARIOS, key=natural_key)
     assert names.index("figA-2") < names.index("figA-10") < names.index("figA-11")
     assert names.index("fig3-8") < names.index("figA-1")
-    assert len(names) == len(SCENARIOS) == 18
+    assert names.index("figA-15") < names.index("figC-1") < names.index("figC-8")
+    assert len(names) == len(SCENARIOS) == 30
 
 
 def test_version_is_the_installed_metadata_or_the_checkouts(capsys):
@@ -118,8 +119,35 @@ def test_ctrl_c_prints_one_line_exits_130_and_writes_nothing(tmp_path, capsys, m
 
 
 def test_the_default_job_runs_from_a_fresh_folder(tmp_path, monkeypatch, capsys):
+    # `hybridkit run` with no scenario is Fig. 6-1: its table, its figure, its metrics
     monkeypatch.chdir(tmp_path)
-    assert main(["run", "--runs", "2", "--t-final", "5", "--quiet"]) == 0
-    assert (tmp_path / "hybridkit-out" / "fig3-8" / "fig3-8.png").is_file()
+    assert main(["run", "--t-final", "2", "--quiet"]) == 0
+    folder = tmp_path / "hybridkit-out" / "fig6-1"
+    assert (folder / "fig6-1.png").is_file()
+    metrics = json.loads((folder / "metrics.json").read_text())
+    assert metrics["preset"] == "fig6-1" and metrics["parameters"]["t_final"] == 2.0
     out = capsys.readouterr().out
-    assert "the thesis prints no table for Figure 3-8" in out
+    for needle in ("time to source", "ISE", "min clearance", "min inter-robot distance"):
+        assert needle in out
+    assert "collisions: none" in out
+    assert "gain conditions (Appendix C): FAIL C-1.1" in out  # Table 5-1's bearing range
+
+
+def test_a_formation_run_records_per_follower_metrics_and_the_gain_verdict(tmp_path):
+    metrics = _run(tmp_path / "c2", "figC-2", "--t-final", "2", "--seed", "4")
+    (record,) = metrics["runs"]
+    assert record["seed"] == 4 and record["outcome"] == "timeout"
+    assert record["robot_outcomes"] == ["timeout"] * 3 and record["collisions"] == []
+    assert [f["follower"] for f in record["followers"]] == [1, 2]
+    for follower in record["followers"]:
+        assert {
+            "ise",
+            "min_obstacle_clearance",
+            "leader_lost_events",
+            "leader_mistaken_events",
+            "region_time",
+        } <= set(follower)
+        assert follower["min_obstacle_clearance"] is None  # no obstacle in Fig. C-2
+    gains = metrics["summary"]["gain_conditions"]
+    assert gains["all_hold"] is True and gains["failing"] == []
+    assert set(gains["conditions"]) >= {"C-1.1", "C-1.2a", "C-2.1"}

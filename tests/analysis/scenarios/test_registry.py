@@ -2,14 +2,15 @@
 
 import pytest
 
+from analysis.formation import formation_presets
 from analysis.scenarios import SCENARIOS, RunOptions, Scenario, natural_key
 from analysis.scenarios._registry import _index
 from analysis.scenarios.source_seeking import BYTES_PER_SAMPLE, check
 from models.presets import list_presets
 
 
-def test_every_chapter_3_preset_and_the_bouncing_ball_are_registered_in_natural_order():
-    assert set(SCENARIOS) == {*list_presets(), "bouncing-ball"}
+def test_every_chapter_3_and_5_preset_and_the_bouncing_ball_are_registered_in_natural_order():
+    assert set(SCENARIOS) == {*list_presets(), *formation_presets(), "bouncing-ball"}
     assert list(SCENARIOS) == sorted(SCENARIOS, key=natural_key)
     assert all(SCENARIOS[name].name == name for name in SCENARIOS)
 

@@ -1,0 +1,33 @@
+"""Fig. 6-1, the whole system at 40 Hz: no robot touches the obstacle or another robot."""
+
+import pytest
+
+from analysis.formation import formation_metrics, formation_preset, run_formation
+
+ROBOT_RADIUS = 0.155
+SEEDS = (1, 2, 3)
+
+
+def _check_no_contact(preset):
+    run = run_formation(preset)
+    m = formation_metrics(run)
+    assert not run.stopped and run.end_time == pytest.approx(preset.t_final)
+    assert m.collisions == ()
+    assert m.min_inter_robot_distance > 2 * ROBOT_RADIUS
+    clearances = [m.leader_min_obstacle_clearance, *(f.min_obstacle_clearance for f in m.followers)]
+    assert min(clearances) > 0.0
+    return m
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_fig6_1_first_40_s_no_contact(seed):
+    # the first 40 s: the formation reaches the obstacle (the leader's HAF turns it away)
+    m = _check_no_contact(formation_preset("fig6-1").replace(seed=seed, t_final=40.0))
+    assert m.leader_min_obstacle_clearance < 2.0  # it did come near the obstacle
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", SEEDS)
+def test_fig6_1_full_horizon_no_contact_and_the_leader_arrives(seed):
+    m = _check_no_contact(formation_preset("fig6-1").replace(seed=seed))
+    assert m.leader_time_to_source == pytest.approx(105.15, abs=0.05)  # noise acts on LiDARs only
