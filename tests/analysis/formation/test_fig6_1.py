@@ -20,10 +20,10 @@ def _check_no_contact(preset):
 
 
 @pytest.mark.parametrize("seed", SEEDS)
-def test_fig6_1_first_40_s_no_contact(seed):
-    # the first 40 s: the formation reaches the obstacle (the leader's HAF turns it away)
-    m = _check_no_contact(formation_preset("fig6-1").replace(seed=seed, t_final=40.0))
-    assert m.leader_min_obstacle_clearance < 2.0  # it did come near the obstacle
+def test_fig6_1_first_20_s_no_contact(seed):
+    # the first 20 s: the leader enters the HAF's kappa = 3 m disc about the obstacle
+    m = _check_no_contact(formation_preset("fig6-1").replace(seed=seed, t_final=20.0))
+    assert m.leader_min_obstacle_clearance < 3.0 - 0.5 - ROBOT_RADIUS
 
 
 @pytest.mark.slow
