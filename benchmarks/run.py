@@ -501,6 +501,41 @@ def bench_sensing(quick: bool) -> list[dict]:
     return rows
 
 
+# -- formation (Chapter 5) -------------------------------------------------------------
+def bench_fig6_1(quick: bool) -> dict:
+    """A fig6-1 run (300 s at 40 Hz; the followers' ray-cast LiDARs at 10 Hz) and the share
+    of it spent sensing (``Sensing.detect``: scans and circle extraction)."""
+    from analysis.formation import formation_preset, run_formation
+    from models.sensing import Sensing
+
+    preset = formation_preset("fig6-1").replace(t_final=20.0 if quick else 300.0)
+    detect, spent = Sensing.detect, [0.0]
+
+    def timed_detect(self, *args, **kwargs):
+        t0 = time.perf_counter()
+        try:
+            return detect(self, *args, **kwargs)
+        finally:
+            spent[0] += time.perf_counter() - t0
+
+    Sensing.detect = timed_detect
+    try:
+        t0 = time.perf_counter()
+        run_formation(preset)
+        total = time.perf_counter() - t0
+    finally:
+        Sensing.detect = detect
+    return _record(
+        "fig6_1",
+        total,
+        "s",
+        None,
+        f"fig6-1, one {preset.t_final:g} s run at 40 Hz (HAF leader, two followers on ray-cast "
+        f"LiDARs at 10 Hz); {100 * spent[0] / total:.0f} % of it sensing",
+        sensing_share=spent[0] / total,
+    )
+
+
 BENCHMARKS: dict[str, Callable[[bool], dict | list[dict]]] = {
     "timer40hz": bench_timer40hz,
     "bouncing_ball": bench_bouncing_ball,
@@ -508,6 +543,7 @@ BENCHMARKS: dict[str, Callable[[bool], dict | list[dict]]] = {
     "continuous_loop": bench_continuous_loop,
     "preset": bench_preset,
     "sensing": bench_sensing,
+    "fig6_1": bench_fig6_1,
 }
 
 
