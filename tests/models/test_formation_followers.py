@@ -236,12 +236,12 @@ def test_forward_reading_drives_into_an_obstacle_ahead():
 @pytest.mark.parametrize(
     ("kwargs", "match"),
     [
-        ({"k_obs": -1.0}, "k_obs must be > 0, got -1.0"),
-        ({"r_thres": 0.0}, "r_thres must be > 0, got 0.0"),
+        ({"k_obs": -1.0}, "`?k_obs`? must be > 0, got -1.0"),
+        ({"r_thres": 0.0}, "`?r_thres`? must be > 0, got 0.0"),
         ({"z_obs_safe": 1.0}, "z_obs_safe must be < z_obs_range"),
         ({"psi_obs_d": 4.0}, r"psi_obs_d must be in \(0, pi\], got 4.0"),
-        ({"hysteresis": -0.1}, "hysteresis must be >= 0, got -0.1"),
-        ({"v_leader": -0.1}, "v_leader must be >= 0, got -0.1"),
+        ({"hysteresis": -0.1}, "`?hysteresis`? must be >= 0, got -0.1"),
+        ({"v_leader": -0.1}, "`?v_leader`? must be >= 0, got -0.1"),
         ({"safe_front_speed": "back"}, "safe_front_speed must be one of"),
         ({"match": "closest"}, "match must be one of"),
         ({"saturation": "none"}, "saturation must be one of"),
@@ -253,7 +253,7 @@ def test_bad_follower_parameters_raise_naming_them(kwargs, match):
 
 
 def test_bad_shapes_and_leaders_raise_naming_the_parameter():
-    with pytest.raises(ValueError, match="z_d must be > 0"):
+    with pytest.raises(ValueError, match="`?z_d`? must be > 0"):
         FormationShape("s", -1.0, (0.0, 0.0), (0, 0))
     with pytest.raises(ValueError, match=r"targets\[0\] \(follower 1\) must be the leader 0"):
         FormationShape("s", 1.0, (0.0, 0.0), (2, 1))
