@@ -265,7 +265,7 @@ def test_bad_shapes_and_leaders_raise_naming_the_parameter():
         FollowerParameters(z_range=2.0).tracking(1.414, 0.0)
     with pytest.raises(ValueError, match="pass the leader's flow"):
         LeaderMotion(lambda xl, t: xl, n_states=3)
-    with pytest.raises(ValueError, match="speed must be >= 0"):
+    with pytest.raises(ValueError, match="`?speed`? must be >= 0"):
         straight_line_leader((0.0, 0.0, 0.0), -1.0)
     leader = straight_line_leader((0.0, 0.0, 0.0), 0.1)
     with pytest.raises(ValueError, match="z_d must be > z_range"):
