@@ -272,7 +272,7 @@ def test_bad_shapes_and_leaders_raise_naming_the_parameter():
         FormationGroup(leader, SNAKE, FollowerParameters(z_range=1.5))
     with pytest.raises(ValueError, match="obstacles must be finite circles"):
         FormationGroup(leader, obstacles=[[3.0, 3.0, -0.5]])
-    with pytest.raises(ValueError, match="robot_radius must be > 0"):
+    with pytest.raises(ValueError, match="`?robot_radius`? must be > 0"):
         FormationGroup(leader, robot_radius=0.0)
     with pytest.raises(ValueError, match="follower_poses must have shape"):
         FormationGroup(leader).zoh_initial_state([[0.0, 0.0, 0.0]])
