@@ -165,7 +165,7 @@ def png(figure: Any) -> bytes:
 
 
 def result_files(result: ScenarioResult, command: Sequence[str]) -> dict[str, bytes]:
-    """Every file of a run: ``metrics.json`` and each figure, as bytes.
+    """Every file of a run: ``metrics.json`` and each figure (PNG) or file, as bytes.
 
     Parameters
     ----------
@@ -180,5 +180,10 @@ def result_files(result: ScenarioResult, command: Sequence[str]) -> dict[str, by
         File name to content, ``metrics.json`` first.
     """
     files = {"metrics.json": encode_json(metrics_document(result, command))}
-    files.update({name: png(figure) for name, figure in result.figures.items()})
+    files.update(
+        {
+            name: figure if isinstance(figure, bytes) else png(figure)
+            for name, figure in result.figures.items()
+        }
+    )
     return files

@@ -73,6 +73,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         default=None,
         help="ZOH model only: lock-step batch (default) or the event-driven solver, run by run",
     )
+    parser.add_argument(
+        "--animate",
+        action="store_true",
+        help="also write an animation of the first run (formation presets: robots, LiDAR hits, "
+        "partition lines, regions, mode; GIF)",
+    )
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     parser.set_defaults(handler=handle)
 
@@ -98,12 +104,16 @@ def handle(args: argparse.Namespace) -> int:
     if args.scenario not in SCENARIOS:
         raise ValueError(f"unknown scenario {args.scenario!r}; choose from {', '.join(SCENARIOS)}")
     scenario = SCENARIOS[args.scenario]
+    if args.animate and not scenario.animates:
+        animated = ", ".join(name for name, s in SCENARIOS.items() if s.animates)
+        raise ValueError(f"--animate is not available for {args.scenario}; it is for {animated}")
     options = RunOptions(
         runs=args.runs,
         seed=args.seed,
         model=args.model,
         engine=args.engine,
         t_final=args.t_final,
+        animate=args.animate,
     )
     workload = scenario.check(options)
     command = args.command_line

@@ -9,9 +9,13 @@
   :class:`RunMetrics`, :class:`FollowerMetrics`; :func:`ise_history`,
   :func:`true_tracking`;
 * the figure of Figs. C-7/C-8: :func:`formation_figure`;
-* the printed table: :func:`formation_table`.
+* the printed table: :func:`formation_table`;
+* an animation of a run (GIF, or MP4 with ffmpeg): :func:`formation_animation`,
+  :func:`animation_formats`.
 """
 
+from analysis.formation._animation import animation_formats as animation_formats
+from analysis.formation._animation import formation_animation as formation_animation
 from analysis.formation._metrics import FollowerMetrics as FollowerMetrics
 from analysis.formation._metrics import RunMetrics as RunMetrics
 from analysis.formation._metrics import formation_metrics as formation_metrics
@@ -31,6 +35,8 @@ __all__ = [
     "FormationPreset",
     "FormationRun",
     "RunMetrics",
+    "animation_formats",
+    "formation_animation",
     "formation_figure",
     "formation_metrics",
     "formation_preset",

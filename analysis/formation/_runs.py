@@ -56,6 +56,12 @@ class FormationRun:
     views : ndarray, shape (S, n_followers, len(VIEW_NAMES))
         Each follower's held view (:data:`~models.formation.VIEW_NAMES`) after
         each sample's update; ``-1`` for a distance where nothing was seen.
+    leader_mode : ndarray, shape (S,)
+        The HAF leader's mode ``q`` of Algorithm 1 after each sample's update
+        (NaN for a leader without HAF).
+    leader_phi : ndarray, shape (S,)
+        Its filtered heading offset ``phi`` (the partition lines' turn; NaN
+        without HAF).
     end_time : float
         When the run stopped.
     stopped : bool
@@ -69,6 +75,8 @@ class FormationRun:
     poses: np.ndarray
     view_t: np.ndarray
     views: np.ndarray
+    leader_mode: np.ndarray
+    leader_phi: np.ndarray
     end_time: float
     stopped: bool
 
@@ -115,19 +123,22 @@ def run_formation(
     system = group.zoh(sensing, rng=np.random.default_rng([preset.seed, index]))
     period = system.period
     n = sample_count(preset.t_final, period)
-    views_at = slice(system.n_controller - len(VIEW_NAMES) * group.shape.n_followers, None)
+    n_leader = system.n_controller - len(VIEW_NAMES) * group.shape.n_followers
     every = max(1, round(1.0 / period))
-    held, reported = [], [0.0]
+    held, leader, reported = [], [], [0.0]
 
     def observe(k, t, xp, xc, members):
         if k > 0:  # the state held after the update at sample k - 1
-            held.append(xc[0, views_at].copy())
+            held.append(xc[0, n_leader:].copy())
+            if preset.obstacle:  # the HAF leader's (y_prev, s_prev, q, phi window)
+                leader.append((xc[0, 2], xc[0, 3:n_leader].mean()))
         if progress is not None and k > 0 and k % every == 0:
             progress(every * period)
             reported[0] += every * period
 
     result = simulate_ensemble(system, xp0[None], xc0[None], n_samples=n, observe=observe)
     views = np.array(held).reshape(len(held), group.shape.n_followers, len(VIEW_NAMES))
+    mode_phi = np.array(leader).reshape(-1, 2) if leader else np.full((len(held), 2), np.nan)
     end_time = float(result.end_time[0])
     if progress is not None:
         progress(n * period - reported[0])  # the rest, also when the run stopped early
@@ -139,6 +150,8 @@ def run_formation(
         poses=group.robot_poses(result.plant[:, 0, :], result.t),
         view_t=result.t[: len(views)],
         views=views,
+        leader_mode=mode_phi[:, 0],
+        leader_phi=mode_phi[:, 1],
         end_time=end_time,
         stopped=end_time < result.t[-1] - 0.5 * period,
     )

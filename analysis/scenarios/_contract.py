@@ -50,6 +50,9 @@ class RunOptions:
         ``"ensemble"`` or ``"simulate"`` (see :func:`analysis.seeking.run_preset`).
     t_final : float or None
         Horizon of each run [s], finite and > 0 (a scenario may require more).
+    animate : bool
+        Also write an animation of a run (``--animate``; scenarios with
+        :attr:`Scenario.animates` only). Default False.
 
     Raises
     ------
@@ -72,6 +75,7 @@ class RunOptions:
     model: str | None = None
     engine: str | None = None
     t_final: float | None = None
+    animate: bool = False
 
     def __post_init__(self) -> None:
         if self.runs is not None and self.runs < 1:
@@ -82,8 +86,8 @@ class RunOptions:
             raise ValueError(f"--t-final must be a finite number > 0 s, got {self.t_final}")
 
     def given(self) -> dict[str, Any]:
-        """The options the user set (not None), by field name."""
-        return {k: v for k, v in vars(self).items() if v is not None}
+        """The options the user set (not None, and ``animate`` if asked), by field name."""
+        return {k: v for k, v in vars(self).items() if v is not None and v is not False}
 
 
 @dataclass(frozen=True)
@@ -134,9 +138,10 @@ class ScenarioResult:
     thesis : Mapping[str, Any] or None
         The values the thesis reports for the same configuration; default None
         (none reported).
-    figures : Mapping[str, matplotlib.figure.Figure]
-        File name (``"fig3-7.png"``) to figure; the command line writes them
-        beside ``metrics.json``. Default empty.
+    figures : Mapping[str, matplotlib.figure.Figure or bytes]
+        File name (``"fig3-7.png"``) to figure, written as PNG, or to a file's
+        content (an animation, ``"fig6-1.gif"``), written as it is; the command
+        line writes them beside ``metrics.json``. Default empty.
     """
 
     preset: str
@@ -163,9 +168,13 @@ class Scenario:
         flag) and states the cost of the run; does no simulation.
     run : Callable[[RunOptions, Progress or None], ScenarioResult]
         Runs the scenario with the user's options, reporting progress (None: none).
+    animates : bool
+        It can write an animation (``RunOptions.animate``); default False, and
+        the command line refuses ``--animate`` for it.
     """
 
     name: str
     description: str
     check: Callable[[RunOptions], Workload]
     run: Callable[[RunOptions, Progress | None], ScenarioResult]
+    animates: bool = False

@@ -3,7 +3,8 @@
 Before a preset runs, the gain checker (:func:`analysis.gains.check`) reads its
 followers' gains; its verdict goes into ``metrics.json`` (``summary.gain_conditions``)
 and the printed table says which conditions fail. Each run writes the four
-panels of Figs. C-7/C-8 (``NAME.png``, the first run) and one ``runs`` record
+panels of Figs. C-7/C-8 (``NAME.png``, the first run; with ``--animate`` also
+``NAME.gif``, an animation of it) and one ``runs`` record
 per run: the run's outcome, the leader's ``time_to_source``, per robot
 outcomes, ``min_inter_robot_distance`` and one record per follower (ISE,
 minimum obstacle clearance, leader-lost and leader-mistaken events, time in
@@ -16,6 +17,7 @@ from functools import partial
 
 from analysis.formation import (
     FormationPreset,
+    formation_animation,
     formation_figure,
     formation_metrics,
     formation_preset,
@@ -113,7 +115,7 @@ def run(name: str, options: RunOptions, progress: Progress | None = None) -> Sce
     -------
     ScenarioResult
         ``runs`` records per run, ``summary`` with the gain checker's verdict,
-        the figure ``NAME.png`` (run 0).
+        the figure ``NAME.png`` (run 0) and, if asked, its animation ``NAME.gif``.
     """
     preset = preset_for(name, options)
     report = check_gains(preset.gain_parameters())
@@ -151,13 +153,16 @@ def run(name: str, options: RunOptions, progress: Progress | None = None) -> Sce
         },
     }
     parameters = {**preset.parameters(), "model": "zoh", "engine": "ensemble"}
+    figures = {f"{name}.png": formation_figure(runs[0])}
+    if options.animate:
+        figures[f"{name}.gif"] = formation_animation(runs[0])
     return ScenarioResult(
         preset=name,
         parameters=parameters,
         runs=records,
         summary=summary,
         table=formation_table(preset, metrics, report),
-        figures={f"{name}.png": formation_figure(runs[0])},
+        figures=figures,
     )
 
 
@@ -175,6 +180,7 @@ def scenarios() -> tuple[Scenario, ...]:
             formation_preset(name).description,
             partial(check, name),
             partial(run, name),
+            animates=True,
         )
         for name in formation_presets()
     )

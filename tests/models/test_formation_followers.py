@@ -253,7 +253,7 @@ def test_bad_follower_parameters_raise_naming_them(kwargs, match):
 
 
 def test_bad_shapes_and_leaders_raise_naming_the_parameter():
-    with pytest.raises(ValueError, match="`?z_d`? must be > 0"):
+    with pytest.raises(ValueError, match=r"`?z_d`? must be > 0"):
         FormationShape("s", -1.0, (0.0, 0.0), (0, 0))
     with pytest.raises(ValueError, match=r"targets\[0\] \(follower 1\) must be the leader 0"):
         FormationShape("s", 1.0, (0.0, 0.0), (2, 1))
@@ -265,14 +265,14 @@ def test_bad_shapes_and_leaders_raise_naming_the_parameter():
         FollowerParameters(z_range=2.0).tracking(1.414, 0.0)
     with pytest.raises(ValueError, match="pass the leader's flow"):
         LeaderMotion(lambda xl, t: xl, n_states=3)
-    with pytest.raises(ValueError, match="`?speed`? must be >= 0"):
+    with pytest.raises(ValueError, match=r"`?speed`? must be >= 0"):
         straight_line_leader((0.0, 0.0, 0.0), -1.0)
     leader = straight_line_leader((0.0, 0.0, 0.0), 0.1)
     with pytest.raises(ValueError, match="z_d must be > z_range"):
         FormationGroup(leader, SNAKE, FollowerParameters(z_range=1.5))
     with pytest.raises(ValueError, match="obstacles must be finite circles"):
         FormationGroup(leader, obstacles=[[3.0, 3.0, -0.5]])
-    with pytest.raises(ValueError, match="`?robot_radius`? must be > 0"):
+    with pytest.raises(ValueError, match=r"`?robot_radius`? must be > 0"):
         FormationGroup(leader, robot_radius=0.0)
     with pytest.raises(ValueError, match="follower_poses must have shape"):
         FormationGroup(leader).zoh_initial_state([[0.0, 0.0, 0.0]])

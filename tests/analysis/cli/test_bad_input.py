@@ -69,6 +69,8 @@ CASES = [
     (["run", "figC-3", "--runs", "0"], 2, ["--runs", "'0'"]),
     (["run", "fig5-7b", "--seed", "-2"], 2, ["--seed", "'-2'"]),
     (["run", "--model", "continuous"], 2, ["--model continuous", "fig6-1"]),
+    (["run", "fig3-7", "--animate"], 2, ["--animate", "fig3-7", "fig6-1"]),
+    (["run", "bouncing-ball", "--animate"], 2, ["--animate", "bouncing-ball"]),
     # list
     (["list", "--all"], 2, ["--all"]),
     (["list", "surplus"], 2, ["surplus"]),

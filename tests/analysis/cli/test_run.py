@@ -151,3 +151,10 @@ def test_a_formation_run_records_per_follower_metrics_and_the_gain_verdict(tmp_p
     gains = metrics["summary"]["gain_conditions"]
     assert gains["all_hold"] is True and gains["failing"] == []
     assert set(gains["conditions"]) >= {"C-1.1", "C-1.2a", "C-2.1"}
+
+
+def test_animate_writes_a_gif_of_the_run_beside_the_figure(tmp_path):
+    metrics = _run(tmp_path / "a", "fig6-1", "--t-final", "3", "--animate", "--quiet")
+    assert metrics["figures"] == ["fig6-1.png", "fig6-1.gif"]
+    assert (tmp_path / "a" / "fig6-1.gif").read_bytes()[:6] == b"GIF89a"
+    jsonschema.validate(metrics, SCHEMA)

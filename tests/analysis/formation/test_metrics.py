@@ -27,6 +27,8 @@ def _run(preset_name, poses, views=None):
         poses=np.asarray(poses, float),
         view_t=t[:-1],
         views=views,
+        leader_mode=np.full(k - 1, np.nan),
+        leader_phi=np.full(k - 1, np.nan),
         end_time=float(t[-1]),
         stopped=False,
     )

@@ -1,0 +1,41 @@
+"""The animation of a formation run: one frame per requested interval, refused options."""
+
+import io
+
+import pytest
+from PIL import Image
+
+from analysis.formation import (
+    animation_formats,
+    formation_animation,
+    formation_preset,
+    run_formation,
+)
+
+
+@pytest.fixture(scope="module")
+def run():
+    return run_formation(formation_preset("fig6-1").replace(t_final=2.0))
+
+
+def test_one_frame_per_interval(run):
+    # 80 held views at 40 Hz; a frame every 0.5 s is every 20th: 4 frames
+    image = Image.open(io.BytesIO(formation_animation(run, frame_every=0.5)))
+    assert image.format == "GIF" and image.n_frames == 4
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"frame_every": 0.0}, "frame_every > 0"),
+        ({"fps": 0}, "fps >= 1"),
+        ({"fmt": "avi"}, "fmt must be one of"),
+    ],
+)
+def test_bad_options_are_refused_naming_them(run, kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        formation_animation(run, **kwargs)
+
+
+def test_gif_is_always_available():
+    assert animation_formats()[0] == "gif"
