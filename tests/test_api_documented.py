@@ -14,6 +14,7 @@ MODULES = (
     "hybrid.batch",
     "hybrid.validate",
     "models.unicycle",
+    "models.drive",
     "models.fields",
     "models.source_seeking",
     "models.seeker",

@@ -227,6 +227,7 @@ def run(name: str, options: RunOptions, progress: Progress | None = None) -> Sce
         "seed": preset.seed,
         "heading_jitter_std": preset.heading_jitter_std,
         "model": runs.model,
+        "plant": runs.preset.model,
         "engine": runs.engine,
         "inferred": list(preset.inferred),
     }

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from analysis.metrics import EnsembleMetrics
 from analysis.seeking._runs import SeekingRuns
+from analysis.seeking._thesis_metrics import thesis_way_metrics
 from models.presets import Preset
 
 __all__ = ["SUMMARY_KEYS", "comparison_table"]
@@ -44,7 +45,8 @@ def comparison_table(preset: Preset, metrics: EnsembleMetrics, runs: SeekingRuns
     reported = preset.reported
     lines = [
         f"{preset.name} ({preset.figure}): {preset.description}",
-        f"model {runs.model}, engine {runs.engine}, {len(runs.runs)} runs of "
+        f"model {runs.model}: {runs.preset.model}",
+        f"engine {runs.engine}, {len(runs.runs)} runs of "
         f"{preset.t_final:g} s, {metrics.n_reached} reached 0.1 m",
         "",
         f"{'characteristic':<18} {'hybridkit':>10} {'thesis':>10}  unit",
@@ -53,6 +55,13 @@ def comparison_table(preset: Preset, metrics: EnsembleMetrics, runs: SeekingRuns
         ours = getattr(metrics, key)
         theirs = getattr(reported, key, None) if reported is not None else None
         lines.append(f"{key:<18} {_fmt(ours):>10} {_fmt(theirs):>10}  {_UNITS[key]}")
+    # the thesis-way reading (analysis.seeking.thesis_way_metrics): the mean trajectory of the runs
+    mean = thesis_way_metrics(runs.runs, runs.source)
+    for key, ours, theirs in (
+        ("mean-path length", mean.mean_path_length, getattr(reported, "path_length", None)),
+        ("mean-path consist.", mean.consistency, getattr(reported, "path_consistency", None)),
+    ):
+        lines.append(f"{key:<18} {_fmt(ours):>10} {_fmt(theirs):>10}  m")
     if reported is None:
         lines.append(f"(the thesis prints no table for {preset.figure})")
     return "\n".join(lines)

@@ -68,9 +68,9 @@ def region_automaton(
     ('FREE', 'TF', 'TB', 'FREE')
     """
     if not isinstance(params, FollowerParameters):
-        raise TypeError(f"params must be FollowerParameters, got {type(params).__name__}")
+        raise TypeError(f"`params` must be FollowerParameters, got {type(params).__name__}")
     if not isinstance(target, LeaderMotion):
-        raise TypeError(f"target must be a LeaderMotion, got {type(target).__name__}")
+        raise TypeError(f"`target` must be a LeaderMotion, got {type(target).__name__}")
     law = params.tracking(z_d, psi_d)  # validates z_d, psi_d
     del law
     obstacles = np.asarray(obstacles, dtype=float).reshape(-1, 3)

@@ -125,7 +125,7 @@ def continuous_system(group) -> HybridSystem:
 def continuous_initial_state(group, xl, poses, t0: float) -> np.ndarray:
     """The state of :meth:`FormationGroup.continuous_initial_state` from checked parts."""
     if poses.ndim != 2:
-        raise ValueError(f"follower_poses must have shape (n_followers, 3), got {poses.shape}")
+        raise ValueError(f"`follower_poses` must have shape (n_followers, 3), got {poses.shape}")
     x = np.concatenate([xl, poses.reshape(-1)])
     all_poses = group.robot_poses(x, t0)
     regions, colliding = [], []

@@ -101,7 +101,7 @@ class FormationGroup:
     def __post_init__(self) -> None:
         if not isinstance(self.leader, (LeaderMotion, SampledDataSystem)):
             raise TypeError(
-                f"leader must be a LeaderMotion or a SampledDataSystem, got "
+                f"`leader` must be a LeaderMotion or a SampledDataSystem, got "
                 f"{type(self.leader).__name__}"
             )
         if isinstance(self.leader, SampledDataSystem) and (
@@ -113,7 +113,7 @@ class FormationGroup:
                 f"n_parameters={self.leader.n_parameters}"
             )
         if not isinstance(self.shape, FormationShape):
-            raise TypeError(f"shape must be a FormationShape, got {type(self.shape).__name__}")
+            raise TypeError(f"`shape` must be a FormationShape, got {type(self.shape).__name__}")
         followers = self.followers
         if isinstance(followers, FollowerParameters):
             followers = (followers,) * self.shape.n_followers
@@ -122,7 +122,7 @@ class FormationGroup:
             isinstance(p, FollowerParameters) for p in followers
         ):
             raise ValueError(
-                f"followers must be one FollowerParameters or {self.shape.n_followers} of them, "
+                f"`followers` must be one FollowerParameters or {self.shape.n_followers} of them, "
                 f"got {self.followers!r}"
             )
         for p in followers:
@@ -130,7 +130,8 @@ class FormationGroup:
         obstacles = np.asarray(self.obstacles, dtype=float).reshape(-1, 3)
         if not np.isfinite(obstacles).all() or (obstacles[:, 2] <= 0).any():
             raise ValueError(
-                f"obstacles must be finite circles (cx, cy, r) with r > 0, got {obstacles.tolist()}"
+                "`obstacles` must be finite circles (cx, cy, r) with r > 0, "
+                f"got {obstacles.tolist()}"
             )
         set_ = object.__setattr__
         set_(self, "followers", followers)
@@ -341,14 +342,16 @@ class FormationGroup:
         poses = np.asarray(follower_poses, dtype=float)
         m = self.shape.n_followers
         if poses.ndim < 2 or poses.shape[-2:] != (m, 3):
-            raise ValueError(f"follower_poses must have shape (..., {m}, 3), got {poses.shape}")
+            raise ValueError(f"`follower_poses` must have shape (..., {m}, 3), got {poses.shape}")
         if leader_state is None:
             if isinstance(self.leader, SampledDataSystem) or self.leader.initial is None:
                 raise ValueError("pass leader_state: the leader has no default initial state")
             leader_state = self.leader.initial
         xl = np.asarray(leader_state, dtype=float)
         if xl.shape[-1:] != (self.n_leader,):
-            raise ValueError(f"leader_state must have shape (..., {self.n_leader}), got {xl.shape}")
+            raise ValueError(
+                f"`leader_state` must have shape (..., {self.n_leader}), got {xl.shape}"
+            )
         return np.broadcast_to(xl, (*poses.shape[:-2], self.n_leader)), poses
 
     # -- the continuous-time model -------------------------------------------------

@@ -110,7 +110,7 @@ def follower_view(
     """
     d = np.asarray(detections, dtype=float)
     if d.ndim < 2 or d.shape[-1] != 3:
-        raise ValueError(f"detections must have shape (..., n_slots, 3), got {d.shape}")
+        raise ValueError(f"`detections` must have shape (..., n_slots, 3), got {d.shape}")
     z_all, psi_all = range_bearing(d[..., :2])
     r = d[..., 2]
     seen = np.isfinite(r)
@@ -137,7 +137,7 @@ def follower_view(
     if truth is not None:
         truth = np.asarray(truth, dtype=float)
         if truth.ndim < 2 or truth.shape[-1] != 2:
-            raise ValueError(f"truth must have shape (..., n_robots, 2), got {truth.shape}")
+            raise ValueError(f"`truth` must have shape (..., n_robots, 2), got {truth.shape}")
         chosen = np.stack([_pick(d[..., 0], slot), _pick(d[..., 1], slot)], axis=-1)
         gaps = np.linalg.norm(chosen[..., None, :] - truth, axis=-1)
         target_error = gaps[..., 0]

@@ -57,10 +57,10 @@ class LeaderMotion:
 
     def __post_init__(self) -> None:
         if not callable(self.pose):
-            raise TypeError(f"pose must be callable, got {self.pose!r}")
+            raise TypeError(f"`pose` must be callable, got {self.pose!r}")
         n = self.n_states
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 0:
-            raise ValueError(f"n_states must be an integer >= 0, got {n!r}")
+            raise ValueError(f"`n_states` must be an integer >= 0, got {n!r}")
         if n > 0 and not callable(self.flow):
             raise ValueError(f"n_states is {n} > 0: pass the leader's flow(xl, t)")
         names = (
@@ -115,7 +115,7 @@ def straight_line_leader(start: Sequence[float], speed: float) -> LeaderMotion:
     [-0.0707, -0.0707, 0.0]
     """
     if len(start) != 3:
-        raise ValueError(f"start must be a pose (x, y, theta), got {start!r}")
+        raise ValueError(f"`start` must be a pose (x, y, theta), got {start!r}")
     speed = validate.nonnegative("speed", speed)
     return LeaderMotion(
         pose=lambda xl, t: np.asarray(xl, dtype=float),

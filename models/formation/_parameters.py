@@ -86,7 +86,7 @@ class FollowerParameters:
     >>> FollowerParameters(z_obs_safe=2.0)
     Traceback (most recent call last):
     ...
-    ValueError: z_obs_safe must be < z_obs_range, got z_obs_safe=2.0 >= z_obs_range=1.0
+    ValueError: `z_obs_safe` must be < z_obs_range, got z_obs_safe=2.0 >= z_obs_range=1.0
     """
 
     z_range: float = 1.0
@@ -141,17 +141,17 @@ class FollowerParameters:
         set_(self, "v_leader", validate.nonnegative("v_leader", self.v_leader))
         set_(self, "hysteresis", validate.nonnegative("hysteresis", self.hysteresis))
         if self.psi_obs_d > math.pi:
-            raise ValueError(f"psi_obs_d must be in (0, pi], got {self.psi_obs_d!r}")
+            raise ValueError(f"`psi_obs_d` must be in (0, pi], got {self.psi_obs_d!r}")
         if self.z_obs_safe >= self.z_obs_range:
             raise ValueError(
-                f"z_obs_safe must be < z_obs_range, got z_obs_safe={self.z_obs_safe!r} >= "
+                f"`z_obs_safe` must be < z_obs_range, got z_obs_safe={self.z_obs_safe!r} >= "
                 f"z_obs_range={self.z_obs_range!r}"
             )
         if not isinstance(self.limits, UnicycleLimits):
-            raise TypeError(f"limits must be a UnicycleLimits, got {type(self.limits).__name__}")
+            raise TypeError(f"`limits` must be a UnicycleLimits, got {type(self.limits).__name__}")
         for name, allowed in _CHOICES.items():
             if getattr(self, name) not in allowed:
-                raise ValueError(f"{name} must be one of {allowed}, got {getattr(self, name)!r}")
+                raise ValueError(f"`{name}` must be one of {allowed}, got {getattr(self, name)!r}")
 
     def tracking(self, z_d: float, psi_d: float) -> LeaderTracking:
         """The tracking law (5-2.5) for a desired ``(z_d, psi_d)``, bounds from the ranges.
@@ -178,7 +178,7 @@ def _tracking_law(p: FollowerParameters, z_d: float, psi_d: float) -> LeaderTrac
     """The law of :meth:`FollowerParameters.tracking`, built once per ``(params, z_d, psi_d)``."""
     if not z_d > p.z_range:
         raise ValueError(
-            f"z_d must be > z_range = {p.z_range!r} (z_min = z_d - z_range > 0), got z_d={z_d!r}"
+            f"`z_d` must be > z_range = {p.z_range!r} (z_min = z_d - z_range > 0), got z_d={z_d!r}"
         )
     return LeaderTracking(
         Barrier(z_d, z_d - p.z_range, z_d + p.z_range, p.beta_z),

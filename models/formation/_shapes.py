@@ -46,12 +46,12 @@ class FormationShape:
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name:
-            raise ValueError(f"name must be a non-empty string, got {self.name!r}")
+            raise ValueError(f"`name` must be a non-empty string, got {self.name!r}")
         object.__setattr__(self, "z_d", validate.positive("z_d", self.z_d))
         bearings = tuple(validate.finite("bearings[i]", b) for b in self.bearings)
         for b in bearings:
             if not -math.pi < b <= math.pi:
-                raise ValueError(f"bearings must be in (-pi, pi], got {b!r}")
+                raise ValueError(f"`bearings` must be in (-pi, pi], got {b!r}")
         targets = tuple(self.targets)
         if len(targets) != len(bearings) or not bearings:
             raise ValueError(

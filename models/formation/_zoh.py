@@ -54,7 +54,7 @@ def zoh_system(
     """The :class:`~hybrid.SampledDataSystem` of :meth:`FormationGroup.zoh`."""
     sensing = Sensing(model="perfect") if sensing is None else sensing
     if not isinstance(sensing, Sensing):
-        raise TypeError(f"sensing must be a Sensing, got {type(sensing).__name__}")
+        raise TypeError(f"`sensing` must be a Sensing, got {type(sensing).__name__}")
     period = validate.positive("period", period)
     every = 1.0 / (sensing.lidar.rate * period)
     if abs(every - round(every)) > 1e-9 or round(every) < 1:

@@ -236,15 +236,15 @@ def test_forward_reading_drives_into_an_obstacle_ahead():
 @pytest.mark.parametrize(
     ("kwargs", "match"),
     [
-        ({"k_obs": -1.0}, "`?k_obs`? must be > 0, got -1.0"),
-        ({"r_thres": 0.0}, "`?r_thres`? must be > 0, got 0.0"),
-        ({"z_obs_safe": 1.0}, "z_obs_safe must be < z_obs_range"),
-        ({"psi_obs_d": 4.0}, r"psi_obs_d must be in \(0, pi\], got 4.0"),
-        ({"hysteresis": -0.1}, "`?hysteresis`? must be >= 0, got -0.1"),
-        ({"v_leader": -0.1}, "`?v_leader`? must be >= 0, got -0.1"),
-        ({"safe_front_speed": "back"}, "safe_front_speed must be one of"),
-        ({"match": "closest"}, "match must be one of"),
-        ({"saturation": "none"}, "saturation must be one of"),
+        ({"k_obs": -1.0}, "`k_obs` must be > 0, got -1.0"),
+        ({"r_thres": 0.0}, "`r_thres` must be > 0, got 0.0"),
+        ({"z_obs_safe": 1.0}, "`z_obs_safe` must be < z_obs_range"),
+        ({"psi_obs_d": 4.0}, r"`psi_obs_d` must be in \(0, pi\], got 4.0"),
+        ({"hysteresis": -0.1}, "`hysteresis` must be >= 0, got -0.1"),
+        ({"v_leader": -0.1}, "`v_leader` must be >= 0, got -0.1"),
+        ({"safe_front_speed": "back"}, "`safe_front_speed` must be one of"),
+        ({"match": "closest"}, "`match` must be one of"),
+        ({"saturation": "none"}, "`saturation` must be one of"),
     ],
 )
 def test_bad_follower_parameters_raise_naming_them(kwargs, match):
@@ -253,28 +253,28 @@ def test_bad_follower_parameters_raise_naming_them(kwargs, match):
 
 
 def test_bad_shapes_and_leaders_raise_naming_the_parameter():
-    with pytest.raises(ValueError, match=r"`?z_d`? must be > 0"):
+    with pytest.raises(ValueError, match="`z_d` must be > 0"):
         FormationShape("s", -1.0, (0.0, 0.0), (0, 0))
     with pytest.raises(ValueError, match=r"targets\[0\] \(follower 1\) must be the leader 0"):
         FormationShape("s", 1.0, (0.0, 0.0), (2, 1))
-    with pytest.raises(ValueError, match="bearings must be in"):
+    with pytest.raises(ValueError, match="`bearings` must be in"):
         FormationShape("s", 1.0, (4.0, 0.0), (0, 0))
     with pytest.raises(ValueError, match="one entry per follower"):
         FormationShape("s", 1.0, (0.0,), (0, 0))
-    with pytest.raises(ValueError, match="z_d must be > z_range"):
+    with pytest.raises(ValueError, match="`z_d` must be > z_range"):
         FollowerParameters(z_range=2.0).tracking(1.414, 0.0)
     with pytest.raises(ValueError, match="pass the leader's flow"):
         LeaderMotion(lambda xl, t: xl, n_states=3)
-    with pytest.raises(ValueError, match=r"`?speed`? must be >= 0"):
+    with pytest.raises(ValueError, match="`speed` must be >= 0"):
         straight_line_leader((0.0, 0.0, 0.0), -1.0)
     leader = straight_line_leader((0.0, 0.0, 0.0), 0.1)
-    with pytest.raises(ValueError, match="z_d must be > z_range"):
+    with pytest.raises(ValueError, match="`z_d` must be > z_range"):
         FormationGroup(leader, SNAKE, FollowerParameters(z_range=1.5))
-    with pytest.raises(ValueError, match="obstacles must be finite circles"):
+    with pytest.raises(ValueError, match="`obstacles` must be finite circles"):
         FormationGroup(leader, obstacles=[[3.0, 3.0, -0.5]])
-    with pytest.raises(ValueError, match=r"`?robot_radius`? must be > 0"):
+    with pytest.raises(ValueError, match="`robot_radius` must be > 0"):
         FormationGroup(leader, robot_radius=0.0)
-    with pytest.raises(ValueError, match="follower_poses must have shape"):
+    with pytest.raises(ValueError, match="`follower_poses` must have shape"):
         FormationGroup(leader).zoh_initial_state([[0.0, 0.0, 0.0]])
 
 

@@ -74,8 +74,8 @@ def _load_bench():
         ({"omega": -20.0}, r"`omega` must be > 0, got -20.0"),
         ({"noise_std": -1.0}, r"`noise_std` must be >= 0"),
         ({"c": math.inf}, r"`c` must be finite"),
-        ({"sensor": "rotating"}, r"sensor must be one of .*, got 'rotating'"),
-        ({"discrete_filter_sign": "minus"}, r"discrete_filter_sign must be one of"),
+        ({"sensor": "rotating"}, r"`sensor` must be one of .*, got 'rotating'"),
+        ({"discrete_filter_sign": "minus"}, r"`discrete_filter_sign` must be one of"),
     ],
 )
 def test_bad_parameters_raise_clear_errors(change, message):
@@ -86,9 +86,9 @@ def test_bad_parameters_raise_clear_errors(change, message):
 def test_bad_parameter_types():
     with pytest.raises(TypeError, match=r"`alpha` must be a real number, got '1\.8' of type str"):
         dataclasses.replace(BENCH_PARAMS, alpha="1.8")
-    with pytest.raises(TypeError, match="field must have value"):
+    with pytest.raises(TypeError, match="`field` must have value"):
         dataclasses.replace(BENCH_PARAMS, field=None)
-    with pytest.raises(TypeError, match="actuator_lag must be an ActuatorLag"):
+    with pytest.raises(TypeError, match="`actuator_lag` must be an ActuatorLag"):
         dataclasses.replace(BENCH_PARAMS, actuator_lag=0.1)
 
 
