@@ -86,8 +86,8 @@ def formation_animation(
 
     preset, group = run.preset, run.group
     lidar = Lidar()
-    step = max(1, round(frame_every / (run.t[1] - run.t[0])))
-    frames = range(0, len(run.view_t), step)
+    step = max(1, round(frame_every / group.leader.period))
+    frames = range(0, len(run.t), step)
     fig = Figure(figsize=(7, 7), dpi=80, layout="constrained")
     ax = fig.subplots()
     lo = min(run.poses[..., :2].min(), preset.source[0]) - 1.0
@@ -114,7 +114,10 @@ def formation_animation(
         for i, h in enumerate(hits, start=1):
             circles, _ = group.scene(poses, i)
             h.set_data(*_hits(lidar, poses[i], circles).T)
-        text = [f"t = {run.view_t[k]:6.1f} s"]
+        text = [f"t = {run.t[k]:6.1f} s"]
+        if k >= len(run.view_t):  # the instant a run stopped: no view held after it
+            label.set_text("\n".join([*text, "stopped"]))
+            return (*paths, *bodies, *headings, *hits, lines, label)
         if np.isfinite(run.leader_phi[k]):
             cx, cy, r = group.obstacles[0]
             axis = partition_axis(poses[0, :2], (cx, cy), run.leader_phi[k])

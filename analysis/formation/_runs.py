@@ -47,10 +47,9 @@ class FormationRun:
     group : FormationGroup
         The group that ran.
     t : ndarray, shape (K,)
-        Sample times.
+        Sample times, up to where the run stopped.
     poses : ndarray, shape (K, 3, 3)
-        Poses of the leader and followers 1, 2 at those times (a stopped run
-        repeats its last poses).
+        Poses of the leader and followers 1, 2 at those times.
     view_t : ndarray, shape (S,)
         Times of the held views: the view in force on ``[view_t[k], view_t[k] + T)``.
     views : ndarray, shape (S, n_followers, len(VIEW_NAMES))
@@ -142,16 +141,18 @@ def run_formation(
     end_time = float(result.end_time[0])
     if progress is not None:
         progress(n * period - reported[0])  # the rest, also when the run stopped early
+    kept = result.t <= end_time + 0.5 * period  # a stopped run's history ends where it stopped
+    t = result.t[kept]
     return FormationRun(
         preset=preset,
         index=index,
         group=group,
-        t=result.t,
-        poses=group.robot_poses(result.plant[:, 0, :], result.t),
+        t=t,
+        poses=group.robot_poses(result.plant[kept, 0, :], t),
         view_t=result.t[: len(views)],
         views=views,
         leader_mode=mode_phi[:, 0],
         leader_phi=mode_phi[:, 1],
         end_time=end_time,
-        stopped=end_time < result.t[-1] - 0.5 * period,
+        stopped=len(t) < len(result.t),
     )

@@ -19,9 +19,17 @@ def run():
 
 
 def test_one_frame_per_interval(run):
-    # 80 held views at 40 Hz; a frame every 0.5 s is every 20th: 4 frames
+    # 81 samples at 40 Hz; a frame every 0.5 s is every 20th: 5 frames (0, 0.5, ..., 2 s)
     image = Image.open(io.BytesIO(formation_animation(run, frame_every=0.5)))
-    assert image.format == "GIF" and image.n_frames == 4
+    assert image.format == "GIF" and image.n_frames == 5
+
+
+def test_a_run_stopped_at_once_still_animates():
+    preset = formation_preset("fig6-1").replace(
+        t_final=1.0, follower_starts=((3.0, 3.2, 0.0), (7.4142, 6.0, 0.0))
+    )
+    gif = formation_animation(run_formation(preset))
+    assert Image.open(io.BytesIO(gif)).n_frames == 1
 
 
 @pytest.mark.parametrize(
