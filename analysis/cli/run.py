@@ -14,8 +14,9 @@ from analysis.seeking import ENGINES, MODELS
 
 __all__ = ["DEFAULT_SCENARIO", "handle", "register"]
 
-#: What ``hybridkit run`` runs without a scenario: the thesis's best Chapter 3 configuration.
-DEFAULT_SCENARIO = "fig3-8"
+#: What ``hybridkit run`` runs without a scenario: the whole system of Fig. 6-1 (a HAF
+#: leader and a triangle of followers past the obstacle).
+DEFAULT_SCENARIO = "fig6-1"
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -81,6 +82,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "the true circle in range, the scan and circle fit in closed form, or every ray cast "
         f"(default {DEFAULT_SENSING})",
     )
+    parser.add_argument(
+        "--animate",
+        action="store_true",
+        help="also write an animation of the first run (formation presets: robots, LiDAR hits, "
+        "partition lines, regions, mode; GIF)",
+    )
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     parser.set_defaults(handler=handle)
 
@@ -106,6 +113,9 @@ def handle(args: argparse.Namespace) -> int:
     if args.scenario not in SCENARIOS:
         raise ValueError(f"unknown scenario {args.scenario!r}; choose from {', '.join(SCENARIOS)}")
     scenario = SCENARIOS[args.scenario]
+    if args.animate and not scenario.animates:
+        animated = ", ".join(name for name, s in SCENARIOS.items() if s.animates)
+        raise ValueError(f"--animate is not available for {args.scenario}; it is for {animated}")
     options = RunOptions(
         runs=args.runs,
         seed=args.seed,
@@ -113,6 +123,7 @@ def handle(args: argparse.Namespace) -> int:
         engine=args.engine,
         t_final=args.t_final,
         sensing=args.sensing,
+        animate=args.animate,
     )
     workload = scenario.check(options)
     command = args.command_line

@@ -2,6 +2,7 @@
 
 import pytest
 
+from analysis.formation import formation_presets
 from analysis.scenarios import SCENARIOS, RunOptions, Scenario, natural_key
 from analysis.scenarios._registry import _index
 from analysis.scenarios.source_seeking import BYTES_PER_SAMPLE, check
@@ -9,8 +10,13 @@ from models.avoidance import list_avoidance_presets
 from models.presets import list_presets
 
 
-def test_every_chapter_3_and_4_preset_and_the_bouncing_ball_are_registered_in_natural_order():
-    assert set(SCENARIOS) == {*list_presets(), *list_avoidance_presets(), "bouncing-ball"}
+def test_every_chapter_3_to_5_preset_and_the_bouncing_ball_are_registered_in_natural_order():
+    assert set(SCENARIOS) == {
+        *list_presets(),
+        *list_avoidance_presets(),
+        *formation_presets(),
+        "bouncing-ball",
+    }
     assert list(SCENARIOS) == sorted(SCENARIOS, key=natural_key)
     assert all(SCENARIOS[name].name == name for name in SCENARIOS)
 
