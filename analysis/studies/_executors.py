@@ -1,0 +1,183 @@
+"""Where chunks run: this process, local processes, or a Dask cluster.
+
+An executor maps :func:`~analysis.studies._chunks.run_chunk` over chunk
+indices and yields ``(index, table)`` as each finishes, in any order; the
+study writes each table as it arrives. A chunk's table depends only on the
+configuration and its index, so every executor gives the same tables.
+
+* :class:`LocalExecutor` (default): ``workers`` forked processes (or this
+  process, with one worker).
+* :class:`DaskExecutor`: a ``distributed`` scheduler at ``tcp://HOST:PORT``,
+  or ``"local"`` for a ``LocalCluster`` of ``workers`` processes started for
+  the run. Dask is an optional dependency (``pip install "hybridkit[dask]"``),
+  imported only here, only when asked for.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+from collections.abc import Iterator, Mapping, Sequence
+from typing import Any
+
+import pandas as pd
+
+from analysis.studies._chunks import run_chunk
+from analysis.studies._config import StudyConfig
+from analysis.studies._models import BasinModel
+
+__all__ = ["DaskExecutor", "LocalExecutor", "executor_for"]
+
+Results = Iterator[tuple[int, pd.DataFrame]]
+
+_JOB: tuple | None = None  # what forked workers run, set just before the fork
+
+
+def _run_forked(index: int) -> tuple[int, pd.DataFrame]:
+    config, models = _JOB
+    return index, run_chunk(config, index, models)
+
+
+class LocalExecutor:
+    """Chunks on ``workers`` local processes (forked: the models need no pickling).
+
+    Parameters
+    ----------
+    workers : int
+        Processes, >= 1; with 1 the chunks run in this process, in order.
+
+    Examples
+    --------
+    >>> LocalExecutor(2).workers
+    2
+    """
+
+    def __init__(self, workers: int = 1) -> None:
+        if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+            raise ValueError(f"--workers must be an integer >= 1, got {workers!r}")
+        self.workers = workers
+
+    def __enter__(self) -> LocalExecutor:
+        return self
+
+    def __exit__(self, *exc_info: Any) -> None:
+        pass
+
+    def map(
+        self,
+        config: StudyConfig,
+        indices: Sequence[int],
+        models: Mapping[str, BasinModel] | None = None,
+    ) -> Results:
+        """Run the chunks; yield ``(index, table)`` as each finishes."""
+        global _JOB
+        if self.workers == 1 or len(indices) <= 1:
+            for index in indices:
+                yield index, run_chunk(config, index, models)
+            return
+        _JOB = (config, models)
+        try:
+            context = multiprocessing.get_context("fork")
+            with context.Pool(min(self.workers, len(indices))) as pool:
+                yield from pool.imap_unordered(_run_forked, indices)
+        finally:
+            _JOB = None
+
+
+class DaskExecutor:
+    """Chunks on a Dask ``distributed`` cluster.
+
+    Parameters
+    ----------
+    address : str
+        ``tcp://HOST:PORT`` of a running scheduler, or ``"local"``: a
+        ``LocalCluster`` of ``workers`` single-threaded processes, started
+        when the executor is entered and stopped when it is left.
+    workers : int
+        Workers of a ``"local"`` cluster, >= 1.
+
+    Raises
+    ------
+    ValueError
+        If Dask is not installed (the message names the extra to install),
+        or the address is not ``local`` or ``tcp://HOST:PORT``.
+    """
+
+    def __init__(self, address: str, workers: int = 1) -> None:
+        if address != "local" and not (
+            address.startswith("tcp://") and address[6:].rpartition(":")[2].isdigit()
+        ):
+            raise ValueError(
+                f"--scheduler must be tcp://HOST:PORT or local, got {address!r}"
+            )
+        if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+            raise ValueError(f"--workers must be an integer >= 1, got {workers!r}")
+        try:
+            import distributed
+        except ImportError:
+            raise ValueError(
+                f"--scheduler {address} needs Dask's distributed scheduler, which is not "
+                'installed: pip install "hybridkit[dask]"'
+            ) from None
+        self._distributed = distributed
+        self.address, self.workers = address, workers
+        self._client = self._cluster = None
+
+    def __enter__(self) -> DaskExecutor:
+        distributed = self._distributed
+        try:
+            if self.address == "local":
+                self._cluster = distributed.LocalCluster(
+                    n_workers=self.workers,
+                    threads_per_worker=1,
+                    processes=True,
+                    dashboard_address=None,
+                )
+                self._client = distributed.Client(self._cluster)
+            else:
+                self._client = distributed.Client(self.address, timeout="10s")
+        except (OSError, TimeoutError) as error:
+            self.__exit__()
+            raise ValueError(
+                f"--scheduler {self.address}: could not connect ({error})"
+            ) from None
+        return self
+
+    def __exit__(self, *exc_info: Any) -> None:
+        if self._client is not None:
+            self._client.close()
+        if self._cluster is not None:
+            self._cluster.close()
+        self._client = self._cluster = None
+
+    def map(
+        self,
+        config: StudyConfig,
+        indices: Sequence[int],
+        models: Mapping[str, BasinModel] | None = None,
+    ) -> Results:
+        """Submit the chunks; yield ``(index, table)`` as each finishes."""
+        if self._client is None:
+            raise RuntimeError("DaskExecutor.map needs the cluster: use the executor in `with`")
+        futures = {
+            self._client.submit(run_chunk, config, index, models, pure=False): index
+            for index in indices
+        }
+        try:
+            for future, table in self._distributed.as_completed(futures, with_results=True):
+                yield futures[future], table
+        finally:
+            for future in futures:
+                future.cancel()
+
+
+def executor_for(scheduler: str | None, workers: int) -> LocalExecutor | DaskExecutor:
+    """The executor of ``--scheduler`` (None: local processes) and ``--workers``.
+
+    Examples
+    --------
+    >>> type(executor_for(None, 2)).__name__
+    'LocalExecutor'
+    """
+    if scheduler is None:
+        return LocalExecutor(workers)
+    return DaskExecutor(scheduler, workers)

@@ -1,0 +1,127 @@
+"""Running a study: every check first, then the pending chunks, each stored as it finishes."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from pathlib import Path
+
+import pandas as pd
+
+from analysis.studies._config import StudyConfig
+from analysis.studies._executors import DaskExecutor, LocalExecutor
+from analysis.studies._models import BasinModel, get_basin_model
+from analysis.studies._store import StudyFolder
+
+__all__ = ["check_study", "run_study"]
+
+#: Called after each stored chunk with ``(chunks, members)`` just finished.
+ChunkProgress = Callable[[int, int], None]
+
+
+def check_study(config: StudyConfig, models: Mapping[str, BasinModel] | None = None) -> BasinModel:
+    """Refuse a configuration its model cannot run; return the model. Runs nothing.
+
+    Parameters
+    ----------
+    config : StudyConfig
+        The study.
+    models : Mapping[str, BasinModel], optional
+        Where ``config.model`` is looked up; default :func:`analysis.studies.basin_models`.
+
+    Returns
+    -------
+    BasinModel
+
+    Raises
+    ------
+    ValueError
+        For an unknown model, a swept parameter the model does not have, noise
+        for a model without noise, or a horizon shorter than one controller
+        period.
+
+    Examples
+    --------
+    >>> check_study(StudyConfig("fig3-8", region=(0, 1, 0, 1), sweep=(("mu", (2.0,)),)))
+    Traceback (most recent call last):
+    ...
+    ValueError: fig3-8 has no parameter 'mu' to sweep; it has omega, h, c, alpha, R, b, V_c
+    """
+    model = get_basin_model(config.model, models)
+    for name, _ in config.sweep:
+        if name not in model.parameters:
+            raise ValueError(
+                f"{model.name} has no parameter {name!r} to sweep; "
+                f"it has {', '.join(model.parameters)}"
+            )
+    if not model.noisy and max(config.noise) > 0:
+        raise ValueError(
+            f"{model.name} takes no measurement noise (a continuous model), "
+            f"got noise {max(config.noise):g}"
+        )
+    if model.engine == "ensemble":
+        period = model.build({"noise_std": 0.0}, None).period
+        if config.t_final < period:
+            raise ValueError(
+                f"t_final must be at least one controller period ({period:g} s), "
+                f"got {config.t_final:g}"
+            )
+    return model
+
+
+def run_study(
+    config: StudyConfig,
+    out: str | Path,
+    *,
+    resume: bool = False,
+    executor: LocalExecutor | DaskExecutor | None = None,
+    progress: ChunkProgress | None = None,
+    models: Mapping[str, BasinModel] | None = None,
+) -> pd.DataFrame:
+    """Run ``config`` into the study folder ``out``; return the table of every member.
+
+    The configuration and the folder are checked before anything runs or is
+    written (:func:`check_study`, :class:`~analysis.studies._store.StudyFolder`);
+    then the pending chunks run on ``executor`` and each is stored as it
+    finishes. A run killed at any moment and resumed (``resume=True``) gives
+    the same table as an uninterrupted one.
+
+    Parameters
+    ----------
+    config : StudyConfig
+        The study.
+    out : str or pathlib.Path
+        Its folder (created if needed).
+    resume : bool
+        Continue the study ``out`` holds, skipping its finished chunks.
+    executor : LocalExecutor or DaskExecutor, optional
+        Where the chunks run (entered here); default one local process.
+    progress : callable, optional
+        ``progress(chunks, members)`` after each stored chunk.
+    models : Mapping[str, BasinModel], optional
+        Where ``config.model`` is looked up; default :func:`analysis.studies.basin_models`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per member in member order (the columns of
+        :func:`analysis.studies.run_chunk`).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> config = StudyConfig("fig3-8", region=(-1.0, 1.0, -1.0, 1.0), grid=(2, 2),
+    ...                      t_final=40.0, chunk_size=2)
+    >>> table = run_study(config, Path(tempfile.mkdtemp()) / "basin")
+    >>> table["outcome"].tolist()
+    ['reached', 'reached', 'reached', 'reached']
+    """
+    check_study(config, models)
+    folder = StudyFolder(out, config, resume=resume)
+    executor = executor or LocalExecutor(1)
+    with executor, folder:
+        pending = folder.pending()
+        for index, table in executor.map(config, pending, models):
+            folder.write(index, table)
+            if progress is not None:
+                progress(1, len(table))
+        return folder.table()
