@@ -163,7 +163,7 @@ def _simulate(model, members, values, config):
     starts = members[["x0", "y0", "theta0"]].to_numpy()
     rows = {key: [] for key in RESULT_COLUMNS if key != "final_distance"}
     for x0 in model.initial(system, starts, values):
-        arc = simulate(system, x0, (0.0, config.t_final), model.j_max)
+        arc = simulate(system, x0, (0.0, config.t_final), model.j_max, max_step=model.max_step)
         t, xy = arc.t, arc.x[:, :2]
         arrival = time_to_source(t, xy, model.source)
         gap = math.nan

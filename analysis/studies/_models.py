@@ -7,9 +7,24 @@ every model. Sampled-data loops (the 40 Hz implementations) run a chunk as
 one batch of the lock-step ensemble engine; continuous ones run member by
 member under :func:`hybrid.simulate`.
 
-Registered here (:func:`basin_models`): every Chapter 3 preset of
-:mod:`models.presets` (the 40 Hz seeker, no obstacle: ``min_clearance``
-and ``mode_switches`` are NaN), under the preset's name.
+Registered here (:func:`basin_models`):
+
+* every Chapter 3 preset of :mod:`models.presets` (the 40 Hz seeker, no
+  obstacle: ``min_clearance`` and ``mode_switches`` are NaN), under the
+  preset's name;
+* ``fig4-12`` (APF) and ``fig4-13`` (HAF): the 40 Hz leaders of
+  :mod:`models.avoidance` with the oscillating sensor and the tables of
+  Figs. 4-12 and 4-13 (omega 20, h 1, c 80, alpha 1.8, R 0.1, b 0, V_c 0.1;
+  rho 0.75, h 0.5; kappa 3, mu - lambda = 1e4 with lambda 0.5, N 2500 at
+  100 Hz), the obstacle of radius 0.5 at (3, 3), the ROSbot's footprint
+  (0.235 m x 0.200 m), starts around (6, 6) on line M, 200 s; the same with
+  the barrier at the robot's centre, ``fig4-12-centre`` and ``fig4-13-centre``;
+* ``fig4-14``: ``fig4-13`` from random starts in Fig. 4-14's green region
+  (taken as the square 5 <= x, y <= 7 about line M) with headings uniform
+  in ``[-pi, pi)``;
+* ``pointmass-apf`` and ``pointmass-haf``: the point masses of Poveda et al.
+  (:func:`models.avoidance.pointmass_line_m`), continuous, under
+  ``simulate`` (``max_step`` 0.05 s), 10 s, stuck window 5 s.
 """
 
 from __future__ import annotations
@@ -24,8 +39,17 @@ from typing import Any
 import numpy as np
 
 from hybrid import MemberStreams
+from models.avoidance import (
+    ApfParameters,
+    HafParameters,
+    apf_zoh_leader,
+    haf_zoh_controller_state,
+    haf_zoh_leader,
+    pointmass_line_m,
+)
 from models.presets import get_preset, list_presets
 from models.seeker import zoh_controller_state, zoh_seeker
+from models.source_seeking import SourceSeekingParameters
 
 __all__ = ["ENGINES", "BasinModel", "Obstacle", "basin_models", "get_basin_model"]
 
@@ -94,6 +118,10 @@ class BasinModel:
         Jump budget of one ``simulate`` run (``"simulate"`` only).
     stuck_window : float
         Final window [s] of the stuck test (:func:`analysis.metrics.classify_outcome`).
+    sampling : {"grid", "random"}
+        The sampling a study uses unless told otherwise.
+    max_step : float
+        Largest ODE step of a ``simulate`` run [s] (bounded jump sets need one).
     line_m : bool
         Whether the model has a line M (an obstacle between starts and source).
     """
@@ -114,7 +142,8 @@ class BasinModel:
     noisy: bool = True
     j_max: int = 10_000
     stuck_window: float = 30.0
-    reported: str = ""
+    sampling: str = "grid"
+    max_step: float = float("inf")
     line_m: bool = field(default=False)
 
     def __post_init__(self) -> None:
@@ -148,6 +177,96 @@ def _seeker(name: str) -> BasinModel:
     )
 
 
+#: The oscillating seeker of Figs. 4-12 and 4-13.
+LEADER = SourceSeekingParameters(
+    sensor="oscillating", omega=20.0, h=1.0, c=80.0, alpha=1.8, R=0.1, b=0.0, V_c=0.1
+)
+#: The obstacle of Section 4-3 and the ROSbot's footprint (length, width) [m].
+OBSTACLE = Obstacle((3.0, 3.0), 0.5)
+ROSBOT = (0.235, 0.200)
+_SEEKING = ("omega", "c", "alpha", "b", "V_c")
+
+
+def _leader(name: str, law: str, evaluate_at: str, **changes) -> BasinModel:
+    center, radius = OBSTACLE.center, OBSTACLE.radius
+    if law == "apf":
+        default = ApfParameters(rho=0.75, h=0.5, evaluate_at=evaluate_at)
+        swept = ("rho",)
+    else:
+        default = HafParameters(kappa=3.0, mu=1e4 + 0.5, lam=0.5, evaluate_at=evaluate_at)
+        swept = ("rho", "kappa", "mu")
+
+    def split(values: Values):
+        seeking = {k: v for k, v in values.items() if k in (*_SEEKING, "noise_std")}
+        own = {k: v for k, v in values.items() if k in swept}
+        return dataclasses.replace(LEADER, **seeking), dataclasses.replace(default, **own)
+
+    def build(values: Values, streams: MemberStreams | None):
+        seeking, params = split(values)
+        make = apf_zoh_leader if law == "apf" else haf_zoh_leader
+        return make(seeking, params, center, radius, rng=streams)
+
+    def initial(system, starts: np.ndarray, values: Values):
+        if law == "apf":
+            return starts, np.zeros((len(starts), 2))
+        seeking, params = split(values)
+        return starts, haf_zoh_controller_state(starts, seeking, params, center)
+
+    label = "APF (Fig. 4-12)" if law == "apf" else "HAF (Fig. 4-13)"
+    where = "at the sensor" if evaluate_at == "sensor" else "at the robot's centre"
+    parameters = {k: getattr(LEADER, k) for k in _SEEKING}
+    parameters.update({k: getattr(default, k) for k in swept})
+    fields = {
+        "name": name,
+        "description": f"{label}, 40 Hz leader, barrier {where}, obstacle at (3, 3)",
+        "engine": "ensemble",
+        "source": LEADER.field.source,
+        "region": (4.5, 7.5, 4.5, 7.5),
+        "t_final": 200.0,
+        "parameters": MappingProxyType(parameters),
+        "build": build,
+        "initial": initial,
+        "mode_index": 2 if law == "haf" else None,
+        "obstacle": OBSTACLE,
+        "footprint": ROSBOT,
+        "line_m": True,
+    }
+    fields.update(changes)
+    return BasinModel(**fields)
+
+
+def _pointmass(law: str) -> BasinModel:
+    layout = pointmass_line_m()
+    automaton = layout.apf if law == "apf" else layout.haf
+    mode = "apf" if law == "apf" else "0"
+
+    def build(values: Values, streams: MemberStreams | None):
+        return automaton
+
+    def initial(system, starts: np.ndarray, values: Values):
+        return np.array([system.initial_state(mode, start[:2]) for start in starts])
+
+    return BasinModel(
+        name=f"pointmass-{law}",
+        description=f"point mass of Poveda et al. under the {law.upper()}, obstacle at (3, 3)",
+        engine="simulate",
+        source=layout.source,
+        region=(4.5, 7.5, 4.5, 7.5),
+        t_final=10.0,
+        parameters=MappingProxyType({}),
+        build=build,
+        initial=initial,
+        heading=False,
+        mode_index=2 if law == "haf" else None,
+        obstacle=Obstacle(layout.center, layout.radius),
+        noisy=False,
+        j_max=100,
+        stuck_window=5.0,
+        max_step=0.05,
+        line_m=True,
+    )
+
+
 @cache
 def basin_models() -> Mapping[str, BasinModel]:
     """Every registered basin model by name (the Chapter 3 presets, in the thesis's order).
@@ -161,7 +280,24 @@ def basin_models() -> Mapping[str, BasinModel]:
     >>> basin_models()["fig3-8"].engine
     'ensemble'
     """
-    models = [_seeker(name) for name in list_presets()]
+    models = [
+        *(_seeker(name) for name in list_presets()),
+        _leader("fig4-12", "apf", "sensor"),
+        _leader("fig4-12-centre", "apf", "centre"),
+        _leader("fig4-13", "haf", "sensor"),
+        _leader("fig4-13-centre", "haf", "centre"),
+        _leader(
+            "fig4-14",
+            "haf",
+            "sensor",
+            region=(5.0, 7.0, 5.0, 7.0),
+            sampling="random",
+            description="HAF (Fig. 4-13) from random starts and headings in Fig. 4-14's "
+            "green region",
+        ),
+        _pointmass("apf"),
+        _pointmass("haf"),
+    ]
     return MappingProxyType({m.name: m for m in models})
 
 
