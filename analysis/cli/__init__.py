@@ -1,7 +1,7 @@
 """The ``hybridkit`` command line.
 
 Each subcommand lives in its own module (``run``, ``listing``,
-``discretisation``, ``gains``) and exposes ``register(subparsers)`` and
+``discretisation``, ``gains``, ``basin``) and exposes ``register(subparsers)`` and
 ``handle(args)``; this module only assembles them and maps outcomes to exit
 statuses, the same for every subcommand:
 
@@ -35,7 +35,7 @@ import threading
 from collections.abc import Sequence
 
 from analysis import __version__
-from analysis.cli import discretisation, gains, listing, run
+from analysis.cli import basin, discretisation, gains, listing, run
 
 __all__ = [
     "EXIT_FAILED",
@@ -53,7 +53,7 @@ EXIT_USAGE = 2
 EXIT_INTERRUPTED = 130
 EXIT_TERMINATED = 143
 
-COMMANDS = (run, listing, discretisation, gains)
+COMMANDS = (run, listing, discretisation, gains, basin)
 
 
 class _Terminated(BaseException):

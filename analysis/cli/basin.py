@@ -1,0 +1,304 @@
+"""``hybridkit basin PRESET``: outcomes over a grid or sample of starts, chunked and resumable.
+
+Unlike ``run``, whose folder is replaced as a whole, a study's folder grows:
+each finished chunk is one Parquet file of ``DIR/members`` (see
+:mod:`analysis.studies._store`), so a killed study continues with
+``--resume``. When every chunk is done the command prints the outcome
+fractions (and, for a model with an obstacle, the failure set against line
+M) and writes ``DIR/summary.json``, ``DIR/basin.png`` and ``DIR/fractions.png``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from pathlib import Path
+
+from analysis.cli._arguments import add_command, count, finite_positive, folder, seed
+from analysis.cli._progress import chunk_bar
+from analysis.cli._results import encode_json, png, provenance
+
+__all__ = ["handle", "register"]
+
+#: Starts of a grid, or random starts, when neither --grid nor --samples is given.
+DEFAULT_GRID = (11, 11)
+DEFAULT_SAMPLES = 20
+#: Sweep points drawn in basin.png at most.
+MAX_PANELS = 6
+
+
+def _number(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"must be finite, got {text!r}")
+    return value
+
+
+def _noise(text: str) -> float:
+    value = _number(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be a noise level >= 0, got {text!r}")
+    return value
+
+
+def _sweep(text: str) -> tuple[str, tuple[float, ...]]:
+    name, equals, values = text.partition("=")
+    if not equals or not name.strip() or not values.strip():
+        raise argparse.ArgumentTypeError(f"must be NAME=V1,V2,..., got {text!r}")
+    try:
+        return name.strip(), tuple(_number(v) for v in values.split(","))
+    except argparse.ArgumentTypeError as error:
+        raise argparse.ArgumentTypeError(f"{name.strip()}: {error}") from None
+
+
+def _workers(text: str) -> int:
+    return count(text)
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``basin`` subcommand.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        The ``hybridkit`` parser's subcommands.
+    """
+    parser = add_command(
+        subparsers,
+        "basin",
+        help="outcomes over many starts (basins, line M)",
+        description="Run a basin model from a grid of starts (--grid, --headings) or from "
+        "seeded random starts (--samples), over noise levels (--noise) and parameter values "
+        "(--sweep), in chunks. Each finished chunk is written to DIR/members as a Parquet "
+        "file at once (a dataset that pandas, pyarrow and Dask read), beside DIR/study.json "
+        "(the configuration); --resume continues a killed study with the same results. "
+        "When all chunks are done: DIR/summary.json, DIR/basin.png, DIR/fractions.png.",
+        epilog="Models: the Chapter 3 presets (fig3-7, ...), fig4-12 (APF), fig4-13 (HAF), "
+        "their -centre variants, fig4-14, pointmass-apf, pointmass-haf.",
+    )
+    parser.add_argument("preset", help="a basin model, e.g. fig4-12, pointmass-apf, fig3-8")
+    parser.add_argument(
+        "--grid",
+        type=count,
+        nargs=2,
+        metavar=("NX", "NY"),
+        default=None,
+        help=f"a grid of NX x NY starts over the region (default {DEFAULT_GRID[0]} "
+        f"{DEFAULT_GRID[1]} unless the model samples)",
+    )
+    parser.add_argument(
+        "--headings",
+        type=count,
+        default=1,
+        metavar="K",
+        help="headings per grid point: towards the source, and K-1 more evenly spaced "
+        "(default 1)",
+    )
+    parser.add_argument(
+        "--samples",
+        type=count,
+        default=None,
+        metavar="N",
+        help="N random starts in the region, headings uniform in [-pi, pi) "
+        f"(fig4-14's default, {DEFAULT_SAMPLES})",
+    )
+    parser.add_argument(
+        "--region",
+        type=_number,
+        nargs=4,
+        metavar=("XMIN", "XMAX", "YMIN", "YMAX"),
+        default=None,
+        help="where the starts lie [m] (default: the model's)",
+    )
+    parser.add_argument(
+        "--noise",
+        type=_noise,
+        nargs="+",
+        default=[0.0],
+        metavar="SIGMA",
+        help="measurement-noise standard deviations, each >= 0 (default 0)",
+    )
+    parser.add_argument(
+        "--repeats", type=count, default=1, help="noise seeds per start (default 1)"
+    )
+    parser.add_argument(
+        "--sweep",
+        type=_sweep,
+        action="append",
+        default=[],
+        metavar="NAME=V1,V2",
+        help="a model parameter and its values; repeat for a product of sweeps",
+    )
+    parser.add_argument(
+        "--seed", type=seed, default=2020, help="seed of the random starts and the noise"
+    )
+    parser.add_argument(
+        "--t-final",
+        type=finite_positive,
+        default=None,
+        dest="t_final",
+        help="horizon of each member [s] (default: the model's)",
+    )
+    parser.add_argument(
+        "--chunk-size",
+        type=count,
+        default=256,
+        dest="chunk_size",
+        help="members per chunk (default 256)",
+    )
+    parser.add_argument(
+        "--out",
+        type=folder,
+        default=None,
+        help="the study's folder (default hybridkit-out/PRESET-basin)",
+    )
+    parser.add_argument(
+        "--resume", action="store_true", help="continue the study DIR holds (same options)"
+    )
+    parser.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="ADDR",
+        help='a Dask scheduler, tcp://HOST:PORT, or "local" for a LocalCluster '
+        '(needs pip install "hybridkit[dask]"); default local processes',
+    )
+    parser.add_argument(
+        "--workers",
+        type=_workers,
+        default=1,
+        help="local processes (or LocalCluster workers), >= 1 (default 1)",
+    )
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.set_defaults(handler=handle)
+
+
+def _config(args, model):
+    from analysis.studies import StudyConfig
+
+    if args.grid is not None and args.samples is not None:
+        raise ValueError("give --grid or --samples, not both")
+    sampling = model.sampling
+    if args.grid is not None:
+        sampling = "grid"
+    elif args.samples is not None:
+        sampling = "random"
+    if sampling == "random" and args.headings != 1:
+        raise ValueError(
+            "--headings applies to a grid; random starts draw their headings in [-pi, pi)"
+        )
+    if args.region is not None:
+        x_min, x_max, y_min, y_max = args.region
+        if x_min > x_max or y_min > y_max:
+            raise ValueError(
+                f"--region must have XMIN <= XMAX and YMIN <= YMAX, got {args.region}"
+            )
+    return StudyConfig(
+        model=model.name,
+        region=tuple(args.region) if args.region is not None else model.region,
+        sampling=sampling,
+        grid=tuple(args.grid) if args.grid is not None else DEFAULT_GRID,
+        headings=args.headings,
+        samples=args.samples if args.samples is not None else DEFAULT_SAMPLES,
+        seed=args.seed,
+        noise=tuple(args.noise),
+        repeats=args.repeats,
+        sweep=tuple(args.sweep),
+        t_final=args.t_final if args.t_final is not None else model.t_final,
+        chunk_size=args.chunk_size,
+    )
+
+
+def handle(args: argparse.Namespace) -> int:
+    """Run (or resume) the study; print its summary; return the exit status.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed by the ``basin`` parser; ``command_line`` is the full command.
+
+    Returns
+    -------
+    int
+        0 when every chunk is stored and the summary written.
+
+    Raises
+    ------
+    ValueError
+        For an unknown model, a bad configuration, an unusable ``--out`` or
+        ``--scheduler`` (before any work or any file is written).
+    """
+    from analysis.studies import (
+        StudyFolder,
+        check_study,
+        executor_for,
+        get_basin_model,
+        run_study,
+    )
+
+    model = get_basin_model(args.preset)
+    config = _config(args, model)
+    check_study(config)
+    out = args.out if args.out is not None else Path("hybridkit-out") / f"{args.preset}-basin"
+    StudyFolder(out, config, resume=args.resume)  # refuse the folder before any work
+    executor = executor_for(args.scheduler, args.workers)
+    pending = len(StudyFolder(out, config, resume=True).pending()) if args.resume else None
+    chunks = config.n_chunks if pending is None else pending
+    members = round(config.n_members * chunks / config.n_chunks)
+    with chunk_bar(chunks, members, label=args.preset, quiet=args.quiet) as progress:
+        table = run_study(config, out, resume=args.resume, executor=executor, progress=progress)
+    text, files = _summary(table, model, config, args.command_line)
+    with StudyFolder(out, config, resume=True) as study:
+        written = [study.write_file(name, data) for name, data in files.items()]
+    print(text)
+    print()
+    print(f"wrote {len(table)} members to {study.members_path}")
+    for path in written:
+        print(f"wrote {path}")
+    return 0
+
+
+def _summary(table, model, config, command):
+    from matplotlib.figure import Figure
+
+    from analysis.studies import line_m_estimate, outcome_fractions, plot_basin, plot_fractions
+    from analysis.studies._summary import OUTCOMES
+
+    by = ["point", "noise_std", *(name for name, _ in config.sweep)]
+    fractions = outcome_fractions(table, by=by)
+    lines = [f"{model.name}: {len(table)} members, {config.n_chunks} chunks"]
+    wide = fractions.pivot_table(
+        index=by, columns="outcome", values="count", aggfunc="sum", fill_value=0
+    )[[o for o in OUTCOMES]]
+    lines.append(wide.to_string())
+    document = {
+        "model": model.name,
+        "description": model.description,
+        "config": config.to_dict(),
+        "members": len(table),
+        "fractions": fractions.to_dict(orient="records"),
+        "provenance": provenance(command),
+    }
+    if model.line_m and model.obstacle is not None:
+        estimate = line_m_estimate(table, model.source, model.obstacle.center, by=by)
+        lines += ["", "failure set behind the obstacle against line M:", estimate.to_string()]
+        document["line_m"] = estimate.to_dict(orient="records")
+    points = sorted(table["point"].unique())[:MAX_PANELS]
+    basin = Figure(figsize=(5.5 * len(points), 5.2), dpi=110, layout="constrained")
+    for ax, point in zip(basin.subplots(1, len(points), squeeze=False)[0], points):
+        part = table[table["point"] == point]
+        values = config.points[point]
+        label = ", ".join(f"{k} {v:g}" for k, v in values.items())
+        plot_basin(part, model, ax=ax, title=f"{model.name}: {label}")
+    bars = Figure(figsize=(max(5.0, 2.2 * len(config.points)), 4.2), dpi=110, layout="constrained")
+    plot_fractions(
+        [(model.name, table)], ax=bars.add_subplot(), by="point" if len(config.points) > 1 else None
+    )
+    files = {
+        "summary.json": encode_json(document),
+        "basin.png": png(basin),
+        "fractions.png": png(bars),
+    }
+    return "\n".join(lines), files
