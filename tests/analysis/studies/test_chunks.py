@@ -1,0 +1,110 @@
+"""A chunk's columns against a second computation: the shared metrics on recorded runs,
+and individual runs of the same presets (the ``hybridkit run`` path) for the same starts."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from analysis.metrics import Outcome, classify_outcome, run_metrics, time_to_source
+from analysis.seeking import run_preset
+from analysis.studies import StudyConfig, clearance, run_chunk
+from hybrid import MemberStreams, simulate_ensemble
+from models.presets import get_preset
+
+from .toy import MODELS, OBSTACLE, toy_system
+
+
+class _Stream(MemberStreams):
+    """The study's noise streams for one member run alone: always stream ``stream``."""
+
+    def __init__(self, seed, stream):
+        super().__init__(seed)
+        self.stream = stream
+
+    def select(self, members):
+        return super().select([self.stream])
+
+
+def _reference(config, row):
+    """The toy member ``row`` run alone, its whole history recorded, measured by analysis.metrics."""
+    streams = _Stream(config.seeds()[1], row.stream) if row.noise_std > 0 else None
+    system = toy_system(0.5, row.noise_std, streams)
+    pose = np.array([[row.x0, row.y0, row.theta0]])
+    n = round(config.t_final / system.period)
+    run = simulate_ensemble(system, pose, np.zeros((1, 1)), n_samples=n, streams=streams)
+    t, poses = run.member_history(0)
+    gap = clearance(poses, OBSTACLE.center, OBSTACLE.radius)
+    near = np.hypot(poses[:-1, 0] - 2.0, poses[:-1, 1]) < 1.5  # q after each update
+    if gap.min() <= 0:
+        outcome = Outcome.CRASHED
+    else:
+        outcome = classify_outcome(t, poses, (0.0, 0.0), stuck_window=5.0)
+    arrival = time_to_source(t, poses, (0.0, 0.0))
+    return outcome.value, arrival, gap.min(), np.count_nonzero(np.diff(near)), poses[-1]
+
+
+@pytest.mark.parametrize("noise", [0.0, 0.02])
+def test_running_metrics_equal_the_shared_metrics_on_recorded_runs(noise):
+    config = StudyConfig(
+        "toy", region=(-12.0, 4.0, -4.5, 4.5), grid=(5, 3), headings=4, noise=(noise,),
+        t_final=20.0, chunk_size=20,
+    )  # fmt: skip
+    table = pd.concat([run_chunk(config, i, MODELS) for i in range(config.n_chunks)])
+    assert set(table["outcome"]) == {"reached", "crashed", "timeout", "stuck"}
+    assert table["member"].tolist() == list(range(config.n_members))
+    for row in table.itertuples():
+        outcome, arrival, gap, switches, final = _reference(config, row)
+        assert row.outcome == outcome
+        if arrival is None:
+            assert math.isnan(row.time_to_source)
+        else:
+            assert row.time_to_source == pytest.approx(arrival, abs=1e-12)
+        assert row.min_clearance == pytest.approx(gap, abs=1e-12)
+        assert row.mode_switches == switches
+        np.testing.assert_allclose([row.x_final, row.y_final], final[:2], atol=1e-12)
+
+
+@pytest.mark.parametrize(("noise", "engine"), [(0.0, "simulate"), (0.01, "ensemble")])
+def test_a_grid_study_reproduces_individual_preset_runs_member_for_member(noise, engine):
+    """Each member equals run ``stream`` of the preset started at its position (heading to
+    the source, no jitter), with the study's seed and noise, as ``hybridkit run`` runs it:
+    without noise on the event-driven solver, with noise on the default (ensemble) engine."""
+    config = StudyConfig(
+        "fig3-8", region=(-1.0, 1.0, -1.0, 1.0), grid=(2, 2), noise=(noise,), seed=7,
+        t_final=40.0, chunk_size=3,
+    )  # fmt: skip
+    table = run_chunk(config, 0, None), run_chunk(config, 1, None)
+    rows = [row for frame in table for row in frame.itertuples()]
+    assert len(rows) == 4
+    base = get_preset("fig3-8")
+    for row in rows:
+        preset = dataclasses.replace(
+            base,
+            params=dataclasses.replace(base.params, noise_std=row.noise_std),
+            initial_position=(row.x0, row.y0),
+            heading_jitter_std=0.0,
+            n_runs=row.stream + 1,
+            seed=config.seed,
+            t_final=config.t_final,
+        )
+        assert preset.initial_poses()[row.stream, 2] == pytest.approx(row.theta0, abs=1e-15)
+        t, poses = run_preset(preset, engine=engine).runs[row.stream]
+        metrics = run_metrics(t, poses, preset.params.field.source)
+        assert row.outcome == metrics.outcome.value
+        if metrics.time_to_source is None:
+            assert math.isnan(row.time_to_source)
+        else:  # the event solver's sample instants carry ~1e-13 s
+            assert row.time_to_source == pytest.approx(metrics.time_to_source, abs=1e-9)
+        np.testing.assert_allclose([row.x_final, row.y_final, row.theta_final], poses[-1],
+                                   atol=1e-9)  # fmt: skip
+    assert {row.outcome for row in rows} == {"reached"}
+
+
+def test_a_model_without_obstacle_or_modes_has_nan_columns():
+    config = StudyConfig("fig3-8", region=(1.0, 1.0, 1.0, 1.0), grid=(1, 1), t_final=1.0)
+    row = run_chunk(config, 0).iloc[0]
+    assert math.isnan(row["min_clearance"]) and math.isnan(row["mode_switches"])
+    assert row["termination_cause"] == "T_REACHED_END_OF_TSPAN"
