@@ -94,8 +94,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         type=count,
         default=1,
         metavar="K",
-        help="headings per grid point: towards the source, and K-1 more evenly spaced "
-        "(default 1)",
+        help="headings per grid point: towards the source, and K-1 more evenly spaced (default 1)",
     )
     parser.add_argument(
         "--samples",
@@ -192,9 +191,7 @@ def _config(args, model):
     if args.region is not None:
         x_min, x_max, y_min, y_max = args.region
         if x_min > x_max or y_min > y_max:
-            raise ValueError(
-                f"--region must have XMIN <= XMAX and YMIN <= YMAX, got {args.region}"
-            )
+            raise ValueError(f"--region must have XMIN <= XMAX and YMIN <= YMAX, got {args.region}")
     return StudyConfig(
         model=model.name,
         region=tuple(args.region) if args.region is not None else model.region,

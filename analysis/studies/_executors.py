@@ -106,9 +106,7 @@ class DaskExecutor:
         if address != "local" and not (
             address.startswith("tcp://") and address[6:].rpartition(":")[2].isdigit()
         ):
-            raise ValueError(
-                f"--scheduler must be tcp://HOST:PORT or local, got {address!r}"
-            )
+            raise ValueError(f"--scheduler must be tcp://HOST:PORT or local, got {address!r}")
         if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
             raise ValueError(f"--workers must be an integer >= 1, got {workers!r}")
         try:
@@ -137,9 +135,7 @@ class DaskExecutor:
                 self._client = distributed.Client(self.address, timeout="10s")
         except (OSError, TimeoutError) as error:
             self.__exit__()
-            raise ValueError(
-                f"--scheduler {self.address}: could not connect ({error})"
-            ) from None
+            raise ValueError(f"--scheduler {self.address}: could not connect ({error})") from None
         return self
 
     def __exit__(self, *exc_info: Any) -> None:

@@ -95,9 +95,7 @@ def _limits(table, model):
     return min(xs) - pad, max(xs) + pad, min(ys) - pad, max(ys) + pad
 
 
-def plot_fractions(
-    tables: Sequence[tuple[str, pd.DataFrame]], *, ax, by: str | None = None
-):
+def plot_fractions(tables: Sequence[tuple[str, pd.DataFrame]], *, ax, by: str | None = None):
     """Outcome fractions with 95 % Wilson intervals, one bar group per table (or per ``by``).
 
     Parameters

@@ -99,7 +99,8 @@ class StudyFolder:
     """
 
     def __init__(self, path: str | Path, config: StudyConfig, *, resume: bool = False) -> None:
-        self.path = check_location(path) if not _is_study(Path(path)) else Path(path).absolute()
+        existing = Path(path).is_dir() and str(path).strip()
+        self.path = Path(path).absolute() if existing else check_location(path)
         self.config = config
         self.resume = resume
         self._lock: FileLock | None = None

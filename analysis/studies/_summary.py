@@ -30,7 +30,9 @@ from analysis.metrics import Outcome
 __all__ = ["line_m_estimate", "outcome_fractions", "wilson_interval"]
 
 #: The outcome classes in the order tables and plots show them.
-OUTCOMES = tuple(o.value for o in (Outcome.REACHED, Outcome.STUCK, Outcome.TIMEOUT, Outcome.CRASHED))
+OUTCOMES = tuple(
+    o.value for o in (Outcome.REACHED, Outcome.STUCK, Outcome.TIMEOUT, Outcome.CRASHED)
+)
 
 
 def wilson_interval(successes: int, n: int, *, z: float = 1.959963984540054):

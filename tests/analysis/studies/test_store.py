@@ -1,0 +1,126 @@
+"""The study folder: resume after SIGKILL to the identical table, refusals that touch nothing."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from analysis.studies import LocalExecutor, StudyConfig, run_study
+
+from .toy import MODELS
+
+ROOT = Path(__file__).resolve().parents[3]
+ARGS = ["fig3-8", "--grid", "4", "4", "--t-final", "20", "--chunk-size", "2", "--quiet"]
+
+
+def _snapshot(root):
+    return {
+        str(p.relative_to(root)): (p.stat().st_mtime_ns, p.read_bytes() if p.is_file() else b"")
+        for p in sorted(root.rglob("*"))
+    }
+
+
+def _basin(*args, cwd):
+    return [sys.executable, "-m", "analysis.cli", "basin", *ARGS, *args]
+
+
+def test_a_study_killed_by_sigkill_resumes_to_the_identical_table(tmp_path):
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    whole, killed = tmp_path / "whole", tmp_path / "killed"
+    done = subprocess.run(
+        _basin("--out", str(whole), cwd=tmp_path), cwd=tmp_path, env=env, capture_output=True
+    )
+    assert done.returncode == 0, done.stderr.decode()
+    process = subprocess.Popen(
+        _basin("--out", str(killed), cwd=tmp_path), cwd=tmp_path, env=env,
+        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+    )  # fmt: skip
+    members = killed / "members"
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and len(list(members.glob("part-*.parquet"))) < 2:
+        time.sleep(0.01)
+    process.send_signal(signal.SIGKILL)
+    process.wait()
+    finished = len(list(members.glob("part-*.parquet")))
+    assert 2 <= finished < 8, "the kill came too late to test a resume"
+    again = subprocess.run(
+        _basin("--out", str(killed), cwd=tmp_path), cwd=tmp_path, env=env, capture_output=True
+    )
+    assert again.returncode == 2 and b"--resume" in again.stderr  # refused without --resume
+    resumed = subprocess.run(
+        _basin("--out", str(killed), "--resume", cwd=tmp_path),
+        cwd=tmp_path, env=env, capture_output=True,
+    )  # fmt: skip
+    assert resumed.returncode == 0, resumed.stderr.decode()
+    a = pd.read_parquet(whole / "members").sort_values("member", ignore_index=True)
+    b = pd.read_parquet(killed / "members").sort_values("member", ignore_index=True)
+    pd.testing.assert_frame_equal(a, b)
+    assert len(a) == 16 and not list(members.glob(".*"))
+    stored = json.loads((killed / "study.json").read_text())
+    assert stored["config"]["grid"] == [4, 4] and "hybridkit" in stored
+
+
+def test_workers_and_chunking_leave_the_table_unchanged(tmp_path):
+    def study(**changes):
+        fields = dict(region=(-12.0, 4.0, -4.5, 4.5), grid=(5, 3), headings=2, noise=(0.0, 0.02))
+        return StudyConfig("toy", **{**fields, **changes}, t_final=20.0)
+
+    one = run_study(study(chunk_size=7), tmp_path / "a", models=MODELS)
+    two = run_study(study(chunk_size=4), tmp_path / "b", models=MODELS, executor=LocalExecutor(2))
+    result = [c for c in one.columns if c != "chunk"]
+    pd.testing.assert_frame_equal(one[result], two[result])
+
+
+CONFIGURATIONS = {
+    "unknown preset": ({"model": "figZ-9"}, "unknown basin model 'figZ-9'"),
+    "swept parameter it lacks": ({"sweep": (("mu", (1.0,)),)}, "no parameter 'mu'"),
+    "horizon under a period": ({"t_final": 0.01}, "at least one controller period"),
+}
+
+
+@pytest.mark.parametrize("case", CONFIGURATIONS, ids=list(CONFIGURATIONS))
+def test_bad_configuration_is_refused_and_touches_nothing(tmp_path, case):
+    changes, message = CONFIGURATIONS[case]
+    fields = {"model": "fig3-8", "region": (0.0, 1.0, 0.0, 1.0), "grid": (1, 1), **changes}
+    with pytest.raises(ValueError, match=message):
+        run_study(StudyConfig(**fields), tmp_path / "out")
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize(
+    ("fields", "message"),
+    [
+        ({"grid": (0, 3)}, "grid must be an integer >= 1, got 0"),
+        ({"noise": (0.1, -0.1)}, "noise levels must be >= 0, got -0.1"),
+        ({"noise": ()}, "at least one level"),
+        ({"region": (1.0, 0.0, 0.0, 1.0)}, "x_min <= x_max"),
+        ({"sampling": "random", "headings": 2}, "headings apply to a grid"),
+        ({"seed": -1}, "seed must be an integer from 0"),
+        ({"sweep": (("c", ()),)}, "sweep c must give at least one value"),
+        ({"t_final": float("inf")}, "t_final must be finite"),
+    ],
+)
+def test_bad_configuration_values_name_the_option(fields, message):
+    with pytest.raises(ValueError, match=message):
+        StudyConfig("fig3-8", **{"region": (0.0, 1.0, 0.0, 1.0), **fields})
+
+
+def test_a_folder_of_another_study_or_of_other_files_is_refused_untouched(tmp_path):
+    config = StudyConfig("fig3-8", region=(0.0, 1.0, 0.0, 1.0), grid=(1, 2), t_final=1.0)
+    run_study(config, tmp_path / "study")
+    before = _snapshot(tmp_path)
+    other = StudyConfig("fig3-8", region=(0.0, 1.0, 0.0, 1.0), grid=(2, 2), t_final=1.0)
+    with pytest.raises(ValueError, match=r"holds another study: grid \[1, 2\] \(asked: \[2, 2\]\)"):
+        run_study(other, tmp_path / "study", resume=True)
+    (tmp_path / "notes").mkdir()
+    (tmp_path / "notes" / "mine.txt").write_text("mine")
+    before = _snapshot(tmp_path)
+    with pytest.raises(ValueError, match="not a basin study .*mine.txt"):
+        run_study(config, tmp_path / "notes")
+    assert _snapshot(tmp_path) == before
