@@ -70,7 +70,10 @@ def wilson_interval(successes: int, n: int, *, z: float = 1.959963984540054):
     scale = 1.0 + z * z / n
     centre = (p + z * z / (2 * n)) / scale
     half = z / scale * math.sqrt(p * (1.0 - p) / n + z * z / (4.0 * n * n))
-    return max(0.0, centre - half), min(1.0, centre + half)
+    # at k = 0 (k = n) the lower (upper) limit is exactly 0 (1): no rounding below it
+    low = 0.0 if successes == 0 else max(0.0, centre - half)
+    high = 1.0 if successes == n else min(1.0, centre + half)
+    return low, high
 
 
 def outcome_fractions(table: pd.DataFrame, by: Sequence[str] = ("point",)) -> pd.DataFrame:

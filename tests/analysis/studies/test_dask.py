@@ -1,0 +1,22 @@
+"""A Dask LocalCluster gives the table of local processes."""
+
+import pandas as pd
+import pytest
+
+from analysis.studies import DaskExecutor, LocalExecutor, StudyConfig, run_study
+
+distributed = pytest.importorskip("distributed", reason='needs pip install "hybridkit[dask]"')
+
+
+def test_a_local_cluster_gives_the_table_of_local_processes(tmp_path):
+    config = StudyConfig("fig3-8", region=(-2.0, 2.0, -2.0, 2.0), grid=(3, 3), noise=(0.0, 0.01),
+                         t_final=20.0, chunk_size=4)  # fmt: skip
+    local = run_study(config, tmp_path / "local", executor=LocalExecutor(2))
+    cluster = run_study(config, tmp_path / "dask", executor=DaskExecutor("local", 2))
+    pd.testing.assert_frame_equal(local, cluster)
+    assert len(local) == 18
+
+
+def test_a_bad_scheduler_address_is_refused():
+    with pytest.raises(ValueError, match="--scheduler must be tcp://HOST:PORT or local"):
+        DaskExecutor("http://example:80")
