@@ -9,7 +9,7 @@ from analysis.studies import StudyConfig
 def test_grid_headings_start_towards_the_source_and_turn_evenly():
     config = StudyConfig("m", region=(1.0, 1.0, -1.0, -1.0), grid=(1, 1), headings=4)
     starts = config.starts((0.0, 0.0))
-    expected = np.angle(np.exp(1j * (np.pi / 4 + np.arange(4) * np.pi / 2)))
+    expected = np.angle(np.exp(1j * (3 * np.pi / 4 + np.arange(4) * np.pi / 2)))
     np.testing.assert_allclose(starts[:, 2], expected, atol=1e-15)
     assert (starts[:, :2] == [1.0, -1.0]).all()
 
