@@ -120,7 +120,7 @@ def plot_fractions(tables: Sequence[tuple[str, pd.DataFrame]], *, ax, by: str | 
             for value, part in table.groupby(by, sort=True):
                 groups.append((f"{label}\n{by} = {value:g}", part.assign(_group=0)))
     width = 0.8 / len(OUTCOMES)
-    for g, (label, table) in enumerate(groups):
+    for g, (_, table) in enumerate(groups):
         fractions = outcome_fractions(table, by=("_group",))
         for k, row in fractions.iterrows():
             x = g + (k - (len(OUTCOMES) - 1) / 2) * width

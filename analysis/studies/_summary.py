@@ -148,7 +148,7 @@ def line_m_estimate(
     --------
     >>> t = pd.DataFrame({"point": 0, "x0": [6.0, 6.0, 5.0], "y0": [6.0, 5.0, 6.0],
     ...                   "outcome": ["stuck", "reached", "reached"]})
-    >>> line_m_estimate(t, (0.0, 0.0), (3.0, 3.0))[["failures", "offset", "width", "far"]]
+    >>> line_m_estimate(t, (0.0, 0.0), (3.0, 3.0))[["failures", "offset", "width", "far"]].round(9)
        failures  offset  width  far
     0         1     0.0    0.0    0
     """

@@ -84,6 +84,30 @@ CASES = [
         2,
         ["--runs 1000000000", "memory"],
     ),
+    # basin
+    (["basin"], 2, ["preset"]),
+    (["basin", "figZ-1"], 2, ["'figZ-1'", "fig4-12"]),
+    (["basin", "fig3-8", "--grid", "0", "5"], 2, ["--grid", "'0'"]),
+    (["basin", "fig3-8", "--grid", "3"], 2, ["--grid", "expected 2 arguments"]),
+    (["basin", "fig3-8", "--headings", "0"], 2, ["--headings", "'0'"]),
+    (["basin", "fig3-8", "--samples", "-2"], 2, ["--samples", "'-2'"]),
+    (["basin", "fig3-8", "--grid", "2", "2", "--samples", "3"], 2, ["--grid", "--samples"]),
+    (["basin", "fig3-8", "--samples", "3", "--headings", "2"], 2, ["--headings", "grid"]),
+    (["basin", "fig3-8", "--noise", "-0.1"], 2, ["--noise", "'-0.1'"]),
+    (["basin", "fig3-8", "--noise", "nan"], 2, ["--noise", "'nan'"]),
+    (["basin", "pointmass-apf", "--noise", "0.1"], 2, ["pointmass-apf", "noise", "0.1"]),
+    (["basin", "fig3-8", "--repeats", "0"], 2, ["--repeats", "'0'"]),
+    (["basin", "fig3-8", "--seed", "-1"], 2, ["--seed", "'-1'"]),
+    (["basin", "fig3-8", "--workers", "0"], 2, ["--workers", "'0'"]),
+    (["basin", "fig3-8", "--chunk-size", "0"], 2, ["--chunk-size", "'0'"]),
+    (["basin", "fig3-8", "--t-final", "0.001"], 2, ["0.025", "0.001"]),
+    (["basin", "fig3-8", "--sweep", "mu=1"], 2, ["'mu'", "omega"]),
+    (["basin", "fig3-8", "--sweep", "c="], 2, ["--sweep", "NAME=V1,V2"]),
+    (["basin", "fig3-8", "--sweep", "c=1,x"], 2, ["--sweep", "c", "'x'"]),
+    (["basin", "fig3-8", "--region", "1", "0", "0", "1"], 2, ["--region", "XMIN <= XMAX"]),
+    (["basin", "fig3-8", "--out", FILE], 2, ["--out", FILE, "is a file"]),
+    (["basin", "fig3-8", "--out", FOREIGN], 2, ["--out", FOREIGN, "not a basin study", "mine.txt"]),
+    (["basin", "fig3-8", "--scheduler", "http://x:1"], 2, ["--scheduler", "tcp://HOST:PORT"]),
     # gains
     (["gains"], 2, ["PRESET|FILE"]),
     (["gains", "tableZ-9"], 2, ["'tableZ-9'"]),
@@ -122,7 +146,7 @@ def workdir(tmp_path, monkeypatch):
 def test_there_are_at_least_40_cases_covering_every_subcommand():
     assert len(CASES) >= 40
     commands = {argv[0] for argv, _, _ in CASES if argv and not argv[0].startswith("-")}
-    assert {"run", "list", "compare-discretisation", "gains"} <= commands
+    assert {"run", "list", "compare-discretisation", "gains", "basin"} <= commands
 
 
 @pytest.mark.parametrize(

@@ -29,7 +29,7 @@ class _Stream(MemberStreams):
 
 
 def _reference(config, row):
-    """The toy member ``row`` run alone, its whole history recorded, measured by analysis.metrics."""
+    """The toy member ``row`` run alone, its history recorded, measured by analysis.metrics."""
     streams = _Stream(config.seeds()[1], row.stream) if row.noise_std > 0 else None
     system = toy_system(0.5, row.noise_std, streams)
     pose = np.array([[row.x0, row.y0, row.theta0]])

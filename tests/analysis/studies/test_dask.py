@@ -5,10 +5,9 @@ import pytest
 
 from analysis.studies import DaskExecutor, LocalExecutor, StudyConfig, run_study
 
-distributed = pytest.importorskip("distributed", reason='needs pip install "hybridkit[dask]"')
-
 
 def test_a_local_cluster_gives_the_table_of_local_processes(tmp_path):
+    pytest.importorskip("distributed", reason='needs pip install "hybridkit[dask]"')
     config = StudyConfig("fig3-8", region=(-2.0, 2.0, -2.0, 2.0), grid=(3, 3), noise=(0.0, 0.01),
                          t_final=20.0, chunk_size=4)  # fmt: skip
     local = run_study(config, tmp_path / "local", executor=LocalExecutor(2))
@@ -18,5 +17,12 @@ def test_a_local_cluster_gives_the_table_of_local_processes(tmp_path):
 
 
 def test_a_bad_scheduler_address_is_refused():
+    pytest.importorskip("distributed", reason='needs pip install "hybridkit[dask]"')
     with pytest.raises(ValueError, match="--scheduler must be tcp://HOST:PORT or local"):
         DaskExecutor("http://example:80")
+
+
+def test_without_dask_the_error_names_the_extra(monkeypatch):
+    monkeypatch.setitem(__import__("sys").modules, "distributed", None)  # import fails
+    with pytest.raises(ValueError, match=r'needs Dask.*pip install "hybridkit\[dask\]"'):
+        DaskExecutor("local")

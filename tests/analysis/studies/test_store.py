@@ -121,6 +121,6 @@ def test_a_folder_of_another_study_or_of_other_files_is_refused_untouched(tmp_pa
     (tmp_path / "notes").mkdir()
     (tmp_path / "notes" / "mine.txt").write_text("mine")
     before = _snapshot(tmp_path)
-    with pytest.raises(ValueError, match="not a basin study .*mine.txt"):
+    with pytest.raises(ValueError, match=r"not a basin study \(mine\.txt\)"):
         run_study(config, tmp_path / "notes")
     assert _snapshot(tmp_path) == before

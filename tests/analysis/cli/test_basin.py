@@ -1,0 +1,31 @@
+"""``hybridkit basin``: a study end to end, its files and summary, a resume that adds nothing."""
+
+import json
+
+import pandas as pd
+
+from analysis.cli import main
+
+ARGS = ["basin", "pointmass-apf", "--grid", "3", "3", "--region", "5", "7", "5", "7",
+        "--t-final", "10", "--chunk-size", "4", "--workers", "2"]  # fmt: skip
+
+
+def test_basin_writes_the_dataset_summary_and_figures(tmp_path, capsys):
+    out = tmp_path / "study"
+    assert main([*ARGS, "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert "failure set behind the obstacle against line M" in printed
+    assert sorted(p.name for p in out.iterdir()) == [
+        "basin.png", "fractions.png", "members", "study.json", "summary.json"
+    ]  # fmt: skip
+    table = pd.read_parquet(out / "members")
+    assert len(table) == 9 and (table["outcome"] == "stuck").sum() == 3
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["line_m"][0]["failures"] == 3 and summary["line_m"][0]["far"] == 0
+    stuck = next(f for f in summary["fractions"] if f["outcome"] == "stuck")
+    assert (stuck["count"], stuck["n"]) == (3, 9) and stuck["low"] < 1 / 3 < stuck["high"]
+    for name in ("basin.png", "fractions.png"):
+        assert (out / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    before = {p.name: p.stat().st_mtime_ns for p in (out / "members").iterdir()}
+    assert main([*ARGS, "--out", str(out), "--resume"]) == 0  # nothing left to run
+    assert {p.name: p.stat().st_mtime_ns for p in (out / "members").iterdir()} == before
