@@ -31,6 +31,8 @@ MODULES = (
     "analysis.cli.discretisation",
     "analysis.cli.gains",
     "analysis.gains",
+    "analysis.studies",
+    "analysis.cli.basin",
 )
 
 

@@ -62,7 +62,20 @@ Values = Mapping[str, float]
 
 @dataclass(frozen=True)
 class Obstacle:
-    """A circular obstacle: centre ``(cx, cy)`` [m] and radius [m] > 0."""
+    """A circular obstacle.
+
+    Parameters
+    ----------
+    center : (float, float)
+        Centre ``(cx, cy)`` [m].
+    radius : float
+        Radius [m], > 0.
+
+    Examples
+    --------
+    >>> Obstacle((3.0, 3.0), 0.5).radius
+    0.5
+    """
 
     center: tuple[float, float]
     radius: float
