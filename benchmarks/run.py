@@ -501,6 +501,61 @@ def bench_sensing(quick: bool) -> list[dict]:
     return rows
 
 
+# -- basin studies (Chapter 4) --------------------------------------------------------
+def bench_basin(quick: bool) -> list[dict]:
+    """A basin study of the 40 Hz HAF leader (fig4-13) through run_study (chunks stored as
+    Parquet), members per second on 1 and 2 workers, beside the plain seeker's study rate
+    and the C reference's trajectory rate."""
+    from analysis.studies import LocalExecutor, StudyConfig, run_study
+
+    n, t_final = (64, 20.0) if quick else (256, 100.0)
+    side = math.isqrt(n)
+    steps = round(t_final * 40)
+
+    def study(model: str, workers: int) -> float:
+        config = StudyConfig(
+            model, region=(4.5, 7.5, 4.5, 7.5), grid=(side, side), t_final=t_final,
+            chunk_size=side * side // 4,
+        )  # fmt: skip
+        with tempfile.TemporaryDirectory() as tmp:
+            t0 = time.perf_counter()
+            run_study(config, Path(tmp) / "study", executor=LocalExecutor(workers))
+            return time.perf_counter() - t0
+
+    members = side * side
+    haf1, haf2, seeker1 = study("fig4-13", 1), study("fig4-13", 2), study("fig3-8", 1)
+    rate1, rate2, seeker = members / haf1, members / haf2, members / seeker1
+    try:
+        with _c_reference(_reference_init(members)) as c_run:
+            t0 = time.perf_counter()
+            c_run(steps)
+            c_rate = members / (time.perf_counter() - t0)
+    except Skip:
+        c_rate = None
+    full = 10_000 * 300.0 / t_final / rate2  # seconds for 10,000 members x 300 s, 2 workers
+    return [
+        _record(
+            "basin_haf_1worker",
+            rate1,
+            "members/s",
+            seeker,
+            f"fig4-13 (HAF, moving average of phi), {members} members x {t_final:g} s on one "
+            f"core, chunks stored as Parquet, vs the plain seeker (fig3-8) study; "
+            f"{rate1 * steps:.3g} member-steps/s; C reference (seeker only): "
+            f"{_fmt(c_rate)} members/s",
+            c_reference=c_rate,
+        ),
+        _record(
+            "basin_haf_2workers",
+            rate2,
+            "members/s",
+            rate1,
+            f"the same on 2 workers vs 1 (scaling {rate2 / rate1:.2f}x, target >= 1.8x); "
+            f"10,000 members x 300 s would take {full:.0f} s (target < 60 s)",
+        ),
+    ]
+
+
 BENCHMARKS: dict[str, Callable[[bool], dict | list[dict]]] = {
     "timer40hz": bench_timer40hz,
     "bouncing_ball": bench_bouncing_ball,
@@ -508,6 +563,7 @@ BENCHMARKS: dict[str, Callable[[bool], dict | list[dict]]] = {
     "continuous_loop": bench_continuous_loop,
     "preset": bench_preset,
     "sensing": bench_sensing,
+    "basin": bench_basin,
 }
 
 

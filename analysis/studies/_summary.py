@@ -12,6 +12,8 @@ failures behind the obstacle (``along > 0``) give
 * ``offset``: their mean ``across`` [m] (0 for a failure set centred on M);
 * ``width``: the extent of ``across`` they span [m], ``max - min`` (0 for a
   single row of failures; the grid spacing bounds the resolution);
+* ``spread``: the standard deviation of their ``across`` [m], less
+  sensitive than ``width`` to a few outlying failures;
 * ``angle_error``: the direction of their mean position from the centre
   minus M's direction [rad];
 * ``far``: how many lie more than ``far`` metres (default 0.5) from M.
@@ -142,7 +144,8 @@ def line_m_estimate(
     -------
     pandas.DataFrame
         Columns ``by``, ``n`` (starts behind the obstacle), ``failures``,
-        ``offset``, ``width``, ``angle_error`` (NaN without failures) and ``far``.
+        ``offset``, ``width``, ``spread``, ``angle_error`` (NaN without failures)
+        and ``far``.
 
     Examples
     --------
@@ -164,11 +167,12 @@ def line_m_estimate(
             row = (
                 float(across.mean()),
                 float(across.max() - across.min()),
+                float(across.std()),
                 float(math.atan2(mean["across"], mean["along"])),
             )
         else:
-            row = (math.nan, math.nan, math.nan)
+            row = (math.nan, math.nan, math.nan, math.nan)
         far_count = int((failed["across"].abs() > far).sum())
         rows.append((*key, len(group), len(failed), *row, far_count))
-    columns = [*by, "n", "failures", "offset", "width", "angle_error", "far"]
+    columns = [*by, "n", "failures", "offset", "width", "spread", "angle_error", "far"]
     return pd.DataFrame(rows, columns=columns)
