@@ -162,10 +162,12 @@ class StudyFolder:
         self._lock = lock
         try:
             self._check()  # again, under the lock
-            self.members_path.mkdir(parents=True, exist_ok=True)
+            # the configuration first: a folder killed before it is empty, so still usable
+            self.path.mkdir(exist_ok=True)
             if not (self.path / CONFIG_FILE).exists():
                 document = json.dumps(_document(self.config), indent=2) + "\n"
                 write_atomic(self.path / CONFIG_FILE, document.encode())
+            self.members_path.mkdir(exist_ok=True)
             for stale in self.members_path.glob(".part-*.tmp"):  # a killed run's
                 stale.unlink(missing_ok=True)
         except BaseException:
