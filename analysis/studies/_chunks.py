@@ -3,27 +3,29 @@
 Columns of a chunk's table (the members' columns of
 :meth:`~analysis.studies.StudyConfig.members`, then):
 
-===================  =========================================================
-``outcome``          ``crashed`` (the clearance reached 0 at a sample),
-                     else ``reached`` (within 0.1 m of the source), else
-                     ``stuck`` or ``timeout`` (:func:`analysis.metrics.classify_outcome`)
-``time_to_source``   first arrival within 0.1 m [s], interpolated on the
-                     segment between samples as :func:`analysis.metrics.time_to_source`;
-                     NaN if never
-``min_clearance``    smallest clearance to the obstacle over the samples [m]
-                     (:func:`~analysis.studies._clearance.clearance`); NaN
-                     for a model without an obstacle
-``mode_switches``    changes of the mode ``q`` between samples (between
-                     the points of the arc under ``simulate``); NaN for a model
-                     without modes
-``final_distance``   distance to the source at the end [m]
-``x_final``,
-``y_final``,
-``theta_final``      the final pose (``theta_final`` NaN without a heading)
-``end_time``         when the member stopped [s] (the horizon unless it
-                     left the model's domain or became NaN)
-``termination_cause`` the engine's cause (a :class:`hybrid.TerminationCause` name)
-===================  =========================================================
+=====================  =========================================================
+``outcome``            ``crashed`` (the clearance reached 0 at a sample),
+                       else ``reached`` (within 0.1 m of the source), else
+                       ``stuck`` or ``timeout``
+                       (:func:`analysis.metrics.classify_outcome`)
+``time_to_source``     first arrival within 0.1 m [s], interpolated on the
+                       segment between samples as
+                       :func:`analysis.metrics.time_to_source`;
+                       NaN if never
+``min_clearance``      smallest clearance to the obstacle over the samples [m]
+                       (:func:`~analysis.studies._clearance.clearance`); NaN
+                       for a model without an obstacle
+``mode_switches``      changes of the mode ``q`` between samples (between
+                       the points of the arc under ``simulate``); NaN for a model
+                       without modes
+``final_distance``     distance to the source at the end [m]
+``x_final``            the final pose (``theta_final`` NaN without a heading)
+``y_final``
+``theta_final``
+``end_time``           when the member stopped [s] (the horizon unless it
+                       left the model's domain or became NaN)
+``termination_cause``  the engine's cause (a :class:`hybrid.TerminationCause` name)
+=====================  =========================================================
 
 The ensemble engine's running quantities are kept by :class:`_Tracker`, its
 ``observe`` hook: nothing of the trajectories is stored.
