@@ -77,7 +77,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "(the configuration); --resume continues a killed study with the same results. "
         "When all chunks are done: DIR/summary.json, DIR/basin.png, DIR/fractions.png.",
         epilog="Models: the Chapter 3 presets (fig3-7, ...), fig4-12 (APF), fig4-13 (HAF), "
-        "their -centre variants, fig4-14, pointmass-apf, pointmass-haf.",
+        "their -centre variants, fig4-14, pointmass-apf, pointmass-haf. Interrupted or "
+        "killed, DIR keeps every finished chunk; --resume continues.",
     )
     parser.add_argument("preset", help="a basin model, e.g. fig4-12, pointmass-apf, fig3-8")
     parser.add_argument(
@@ -121,7 +122,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="measurement-noise standard deviations, each >= 0 (default 0)",
     )
     parser.add_argument(
-        "--repeats", type=count, default=1, help="noise seeds per start (default 1)"
+        "--repeats", type=count, default=1, metavar="R", help="noise seeds per start (default 1)"
     )
     parser.add_argument(
         "--sweep",
@@ -132,13 +133,18 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="a model parameter and its values; repeat for a product of sweeps",
     )
     parser.add_argument(
-        "--seed", type=seed, default=2020, help="seed of the random starts and the noise"
+        "--seed",
+        type=seed,
+        default=2020,
+        metavar="S",
+        help="seed of the random starts and the noise (default 2020)",
     )
     parser.add_argument(
         "--t-final",
         type=finite_positive,
         default=None,
         dest="t_final",
+        metavar="T",
         help="horizon of each member [s] (default: the model's)",
     )
     parser.add_argument(
@@ -146,12 +152,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         type=count,
         default=256,
         dest="chunk_size",
+        metavar="M",
         help="members per chunk (default 256)",
     )
     parser.add_argument(
         "--out",
         type=folder,
         default=None,
+        metavar="DIR",
         help="the study's folder (default hybridkit-out/PRESET-basin)",
     )
     parser.add_argument(
@@ -168,6 +176,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--workers",
         type=_workers,
         default=1,
+        metavar="N",
         help="local processes (or LocalCluster workers), >= 1 (default 1)",
     )
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
