@@ -80,7 +80,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "their -centre variants, fig4-14, pointmass-apf, pointmass-haf. Interrupted or "
         "killed, DIR keeps every finished chunk; --resume continues.",
     )
-    parser.add_argument("preset", help="a basin model, e.g. fig4-12, pointmass-apf, fig3-8")
+    parser.add_argument(
+        "preset", metavar="PRESET", help="a basin model, e.g. fig4-12, pointmass-apf, fig3-8"
+    )
     parser.add_argument(
         "--grid",
         type=count,

@@ -85,7 +85,7 @@ CASES = [
         ["--runs 1000000000", "memory"],
     ),
     # basin
-    (["basin"], 2, ["preset"]),
+    (["basin"], 2, ["PRESET"]),
     (["basin", "figZ-1"], 2, ["'figZ-1'", "fig4-12"]),
     (["basin", "fig3-8", "--grid", "0", "5"], 2, ["--grid", "'0'"]),
     (["basin", "fig3-8", "--grid", "3"], 2, ["--grid", "expected 2 arguments"]),
