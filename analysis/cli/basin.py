@@ -259,12 +259,13 @@ def handle(args: argparse.Namespace) -> int:
         table = run_study(config, out, resume=args.resume, executor=executor, progress=progress)
     text, files = _summary(table, model, config, args.command_line)
     with StudyFolder(out, config, resume=True) as study:
-        written = [study.write_file(name, data) for name, data in files.items()]
+        for name, data in files.items():
+            study.write_file(name, data)
     print(text)
     print()
-    print(f"wrote {len(table)} members to {study.members_path}")
-    for path in written:
-        print(f"wrote {path}")
+    print(f"wrote {len(table)} members to {Path(out) / 'members'}")  # as the user named it
+    for name in files:
+        print(f"wrote {Path(out) / name}")
     return 0
 
 
@@ -276,7 +277,8 @@ def _summary(table, model, config, command):
 
     by = ["point", "noise_std", *(name for name, _ in config.sweep)]
     fractions = outcome_fractions(table, by=by)
-    lines = [f"{model.name}: {len(table)} members, {config.n_chunks} chunks"]
+    chunks = f"{config.n_chunks} chunk{'s' if config.n_chunks != 1 else ''}"
+    lines = [f"{model.name}: {len(table)} members, {chunks}"]
     wide = fractions.pivot_table(
         index=by, columns="outcome", values="count", aggfunc="sum", fill_value=0
     )[[o for o in OUTCOMES]]
@@ -291,7 +293,8 @@ def _summary(table, model, config, command):
     }
     if model.line_m and model.obstacle is not None:
         estimate = line_m_estimate(table, model.source, model.obstacle.center, by=by)
-        lines += ["", "failure set behind the obstacle against line M:", estimate.to_string()]
+        shown = estimate.round(6).to_string()  # rounding's 1e-16 printed as 0
+        lines += ["", "failure set behind the obstacle against line M:", shown]
         document["line_m"] = estimate.to_dict(orient="records")
     points = sorted(table["point"].unique())[:MAX_PANELS]
     basin = Figure(figsize=(5.5 * len(points), 5.2), dpi=110, layout="constrained")

@@ -143,7 +143,7 @@ def plot_fractions(tables: Sequence[tuple[str, pd.DataFrame]], *, ax, by: str | 
                 linewidth=1,
             )
     ax.set_xticks(range(len(groups)), [label for label, _ in groups])
-    ax.set_ylim(0.0, 1.05)
+    ax.set_ylim(0.0, 1.15)
     ax.set_ylabel("fraction of starts (95 % Wilson interval)")
-    ax.legend(loc="upper right", fontsize="small")
+    ax.legend(loc="upper center", ncol=len(OUTCOMES), fontsize="small")
     return ax

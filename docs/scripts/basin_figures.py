@@ -14,6 +14,7 @@ import matplotlib
 matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt
+import numpy as np
 import pandas as pd
 
 from analysis.studies import (
@@ -25,6 +26,7 @@ from analysis.studies import (
     plot_basin,
     plot_fractions,
     run_study,
+    wilson_interval,
 )
 
 OUT = Path(__file__).resolve().parents[1] / "figures"
@@ -38,9 +40,10 @@ def study(model: str, **fields) -> pd.DataFrame:
     return run_study(config, STUDIES / model, resume=True, executor=LocalExecutor(2))
 
 
-def side_by_side(names, tables, path, title):
-    figure, axes = plt.subplots(1, len(names), figsize=(5.2 * len(names), 5.0), squeeze=False)
-    for ax, name, table in zip(axes[0], names, tables):
+def side_by_side(names, tables, path, title, rows=1):
+    cols = -(-len(names) // rows)
+    figure, axes = plt.subplots(rows, cols, figsize=(5.2 * cols, 5.0 * rows), squeeze=False)
+    for ax, name, table in zip(axes.ravel(), names, tables):
         plot_basin(table, get_basin_model(name), ax=ax, title=name)
     figure.suptitle(title)
     figure.tight_layout()
@@ -70,6 +73,7 @@ def main() -> None:
         list(noise_free.values()),
         OUT / "basins_leaders.png",
         "40 Hz leaders, no noise: APF and HAF, barrier at the sensor and at the centre",
+        rows=2,
     )
     figure, ax = plt.subplots(figsize=(9.0, 4.2))
     plot_fractions(list(noise_free.items()), ax=ax)
@@ -98,10 +102,16 @@ def main() -> None:
     figure, (left, right) = plt.subplots(1, 2, figsize=(10.0, 4.0))
     for name in ("fig4-12-centre", "fig4-13-centre"):
         part = estimates[estimates["model"] == name]
-        left.plot(part["noise_std"], part["failures"] / part["n"], "o-", label=name)
+        fraction = (part["failures"] / part["n"]).to_numpy()
+        bounds = [wilson_interval(k, n) for k, n in zip(part["failures"], part["n"])]
+        low, high = np.array(bounds).T
+        left.errorbar(part["noise_std"], fraction, yerr=[fraction - low, high - fraction],
+                      marker="o", capsize=3, label=name)  # fmt: skip
         right.plot(part["noise_std"], part["spread"], "o-", label=name)
+    left.set_ylim(0.0, 1.0)
+    right.set_ylim(0.0, None)
     left.set_xlabel("measurement noise σ")
-    left.set_ylabel("fraction of starts that fail")
+    left.set_ylabel("fraction of starts that fail (95 % Wilson)")
     right.set_xlabel("measurement noise σ")
     right.set_ylabel("spread of the failures across M [m]")
     for ax in (left, right):
