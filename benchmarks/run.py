@@ -508,21 +508,21 @@ def bench_basin(quick: bool) -> list[dict]:
     and the C reference's trajectory rate."""
     from analysis.studies import LocalExecutor, StudyConfig, run_study
 
-    n, t_final = (64, 20.0) if quick else (256, 100.0)
-    side = math.isqrt(n)
+    # two chunks of the default size, so that each of 2 workers has one
+    n, t_final, chunk = (64, 10.0, 32) if quick else (512, 50.0, 256)
     steps = round(t_final * 40)
 
     def study(model: str, workers: int) -> float:
         config = StudyConfig(
-            model, region=(4.5, 7.5, 4.5, 7.5), grid=(side, side), t_final=t_final,
-            chunk_size=side * side // 4,
+            model, region=(4.5, 7.5, 4.5, 7.5), grid=(n // 16, 16), t_final=t_final,
+            chunk_size=chunk,
         )  # fmt: skip
         with tempfile.TemporaryDirectory() as tmp:
             t0 = time.perf_counter()
             run_study(config, Path(tmp) / "study", executor=LocalExecutor(workers))
             return time.perf_counter() - t0
 
-    members = side * side
+    members = n
     haf1, haf2, seeker1 = study("fig4-13", 1), study("fig4-13", 2), study("fig3-8", 1)
     rate1, rate2, seeker = members / haf1, members / haf2, members / seeker1
     try:
