@@ -55,7 +55,13 @@ def format_bytes(n: float) -> str:
     raise AssertionError("unreachable")  # pragma: no cover
 
 
-def check_memory(workload: Workload, asked: str, *, available: int | None = None) -> None:
+def check_memory(
+    workload: Workload,
+    asked: str,
+    *,
+    available: int | None = None,
+    advice: str = "use fewer --runs or a shorter --t-final",
+) -> None:
     """Refuse a run planned to use more than :data:`MEMORY_FRACTION` of the available memory.
 
     Parameters
@@ -66,6 +72,9 @@ def check_memory(workload: Workload, asked: str, *, available: int | None = None
         The options that set the size, for the message (``"--runs 1000000000"``).
     available : int, optional
         Available memory [bytes]; default :func:`available_memory`.
+    advice : str
+        What to change, ending the message; default fewer ``--runs`` or a
+        shorter ``--t-final``.
 
     Raises
     ------
@@ -85,5 +94,5 @@ def check_memory(workload: Workload, asked: str, *, available: int | None = None
         raise ValueError(
             f"{asked or 'this run'} would need about {format_bytes(workload.memory)} of memory "
             f"({workload.memory_basis}), more than half of the {format_bytes(available)} "
-            "available; use fewer --runs or a shorter --t-final"
+            f"available; {advice}"
         )

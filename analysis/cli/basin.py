@@ -16,7 +16,9 @@ from pathlib import Path
 
 from analysis.cli._arguments import add_command, count, finite_positive, folder, seed
 from analysis.cli._progress import chunk_bar
+from analysis.cli._resources import check_memory
 from analysis.cli._results import encode_json, png, provenance
+from analysis.scenarios import Workload
 
 __all__ = ["handle", "register"]
 
@@ -25,6 +27,11 @@ DEFAULT_GRID = (11, 11)
 DEFAULT_SAMPLES = 20
 #: Sweep points drawn in basin.png at most.
 MAX_PANELS = 6
+#: Copies of a member's state the ensemble engine and the tracker hold at once (the
+#: states, their compacted and updated copies, the finals, the running metrics).
+STATE_COPIES = 8
+#: Bytes of one member's row of the study's table (20 columns).
+ROW_BYTES = 20 * 8
 
 
 def _number(text: str) -> float:
@@ -249,6 +256,11 @@ def handle(args: argparse.Namespace) -> int:
     model = get_basin_model(args.preset)
     config = _config(args, model)
     check_study(config)
+    check_memory(
+        _workload(model, config, args.workers),
+        f"--chunk-size {config.chunk_size} --workers {args.workers}",
+        advice="use a smaller --chunk-size or fewer --workers",
+    )
     out = args.out if args.out is not None else Path("hybridkit-out") / f"{args.preset}-basin"
     StudyFolder(out, config, resume=args.resume)  # refuse the folder before any work
     executor = executor_for(args.scheduler, args.workers)
@@ -267,6 +279,25 @@ def handle(args: argparse.Namespace) -> int:
     for name in files:
         print(f"wrote {Path(out) / name}")
     return 0
+
+
+def _workload(model, config, workers: int) -> Workload:
+    """The chunks to run, and the memory of ``workers`` chunks at once plus the table."""
+    chunk = min(config.chunk_size, config.members_per_point)
+    if model.engine == "ensemble":
+        system = model.build({"noise_std": 0.0}, None)
+        width = system.n_plant + system.n_controller + system.n_input
+    else:
+        width = 3 * round(config.t_final / 0.01)  # an arc of ~100 points per second
+    per_member = STATE_COPIES * 8 * width
+    memory = min(workers, config.n_chunks) * chunk * per_member + config.n_members * ROW_BYTES
+    return Workload(
+        total=config.n_chunks,
+        unit="chunks",
+        memory=memory,
+        memory_basis=f"{min(workers, config.n_chunks)} chunks of {chunk} members x "
+        f"{per_member} bytes at once, and a table of {config.n_members} rows",
+    )
 
 
 def _summary(table, model, config, command):

@@ -108,6 +108,11 @@ CASES = [
     (["basin", "fig3-8", "--out", FILE], 2, ["--out", FILE, "is a file"]),
     (["basin", "fig3-8", "--out", FOREIGN], 2, ["--out", FOREIGN, "not a basin study", "mine.txt"]),
     (["basin", "fig3-8", "--scheduler", "http://x:1"], 2, ["--scheduler", "tcp://HOST:PORT"]),
+    (
+        ["basin", "fig4-13", "--grid", "3000", "3000", "--chunk-size", "9000000"],
+        2,
+        ["--chunk-size 9000000", "memory", "GiB", "smaller --chunk-size"],
+    ),
     # gains
     (["gains"], 2, ["PRESET|FILE"]),
     (["gains", "tableZ-9"], 2, ["'tableZ-9'"]),
