@@ -17,6 +17,7 @@ import contextlib
 import importlib.util
 import json
 import math
+import resource
 import shutil
 import subprocess
 import sys
@@ -512,18 +513,29 @@ def bench_basin(quick: bool) -> list[dict]:
     n, t_final, chunk = (64, 10.0, 32) if quick else (512, 50.0, 256)
     steps = round(t_final * 40)
 
-    def study(model: str, workers: int) -> float:
+    def cpu() -> float:  # this process's and its reaped workers' CPU seconds
+        own, children = (
+            resource.getrusage(w) for w in (resource.RUSAGE_SELF, resource.RUSAGE_CHILDREN)
+        )
+        return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
+
+    def study(model: str, workers: int) -> tuple[float, float]:
+        """Wall and CPU seconds of the study."""
         config = StudyConfig(
             model, region=(4.5, 7.5, 4.5, 7.5), grid=(n // 16, 16), t_final=t_final,
             chunk_size=chunk,
         )  # fmt: skip
         with tempfile.TemporaryDirectory() as tmp:
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), cpu()
             run_study(config, Path(tmp) / "study", executor=LocalExecutor(workers))
-            return time.perf_counter() - t0
+            return time.perf_counter() - t0, cpu() - c0
 
     members = n
-    haf1, haf2, seeker1 = study("fig4-13", 1), study("fig4-13", 2), study("fig3-8", 1)
+    (haf1, cpu1), (haf2, cpu2), (seeker1, _) = (
+        study("fig4-13", 1),
+        study("fig4-13", 2),
+        study("fig3-8", 1),
+    )
     rate1, rate2, seeker = members / haf1, members / haf2, members / seeker1
     try:
         with _c_reference(_reference_init(members)) as c_run:
@@ -542,8 +554,10 @@ def bench_basin(quick: bool) -> list[dict]:
             f"fig4-13 (HAF, moving average of phi), {members} members x {t_final:g} s on one "
             f"core, chunks stored as Parquet, vs the plain seeker (fig3-8) study; "
             f"{rate1 * steps:.3g} member-steps/s; C reference (seeker only): "
-            f"{_fmt(c_rate)} members/s",
+            f"{_fmt(c_rate)} members/s; per CPU second (load-independent): "
+            f"{members / cpu1:.3g} members",
             c_reference=c_rate,
+            members_per_cpu_second=members / cpu1,
         ),
         _record(
             "basin_haf_2workers",
@@ -551,7 +565,9 @@ def bench_basin(quick: bool) -> list[dict]:
             "members/s",
             rate1,
             f"the same on 2 workers vs 1 (scaling {rate2 / rate1:.2f}x, target >= 1.8x); "
-            f"10,000 members x 300 s would take {full:.0f} s (target < 60 s)",
+            f"10,000 members x 300 s would take {full:.0f} s (target < 60 s); per CPU "
+            f"second {members / cpu2:.3g} members (1 worker: {members / cpu1:.3g})",
+            members_per_cpu_second=members / cpu2,
         ),
     ]
 
