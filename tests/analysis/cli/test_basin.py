@@ -29,3 +29,14 @@ def test_basin_writes_the_dataset_summary_and_figures(tmp_path, capsys):
     before = {p.name: p.stat().st_mtime_ns for p in (out / "members").iterdir()}
     assert main([*ARGS, "--out", str(out), "--resume"]) == 0  # nothing left to run
     assert {p.name: p.stat().st_mtime_ns for p in (out / "members").iterdir()} == before
+
+
+def test_fig4_14_draws_random_starts_and_headings_in_its_green_region(tmp_path):
+    out = tmp_path / "fig4-14"
+    assert main(["basin", "fig4-14", "--samples", "6", "--t-final", "1", "--out", str(out)]) == 0
+    config = json.loads((out / "study.json").read_text())["config"]
+    assert (config["sampling"], config["region"]) == ("random", [5.0, 7.0, 5.0, 7.0])
+    table = pd.read_parquet(out / "members")
+    assert table["x0"].between(5, 7).all() and table["y0"].between(5, 7).all()
+    assert table["theta0"].between(-3.1416, 3.1416).all() and table["theta0"].nunique() == 6
+    assert (table["mode_switches"] >= 0).all() and (table["min_clearance"] > 0).all()
