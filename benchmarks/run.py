@@ -14,9 +14,11 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import functools
 import importlib.util
 import json
 import math
+import os
 import resource
 import shutil
 import subprocess
@@ -125,7 +127,12 @@ def bench_timer40hz(quick: bool) -> dict:
             y, jumps = np.zeros(1), jumps + 1
         return jumps
 
-    timed = _timed(3, ours=lambda: simulate(timer, [0.0], (0.0, t_end), 10**6), base=scipy_loop)
+    # the baselines keep no interpolants: neither does simulate here (like for like)
+    timed = _timed(
+        3,
+        ours=lambda: simulate(timer, [0.0], (0.0, t_end), 10**6, dense_output=False),
+        base=scipy_loop,
+    )
     (ours, arc), (base, jumps) = timed["ours"], timed["base"]
     return _record(
         "timer40hz",
@@ -164,7 +171,10 @@ def bench_bouncing_ball(quick: bool) -> dict:
         return np.array(times)
 
     timed = _timed(
-        7, 20, ours=lambda: simulate(ball, ball.initial_state(), (0.0, 10.0), 30), base=scipy_loop
+        7,
+        20,
+        ours=lambda: simulate(ball, ball.initial_state(), (0.0, 10.0), 30, dense_output=False),
+        base=scipy_loop,
     )
     (ours, arc), (base, times) = timed["ours"], timed["base"]
     error = float(np.max(np.abs(arc.jump_times - exact)))
@@ -360,10 +370,10 @@ def bench_continuous_loop(quick: bool) -> list[dict]:
         3,
         # the same tolerances as simulate's defaults (solve_ivp's own are 1e-3 / 1e-6)
         base=lambda: solve_ivp(_monolithic_rhs, (0.0, t_end), [*pose, eta0], rtol=1e-6, atol=1e-9),
-        composed=lambda: simulate(composed, z0, (0.0, t_end), 0),
-        fused=lambda: simulate(fused, np.r_[pose, eta0], (0.0, t_end), 0),
-        scalar=lambda: simulate(scalar, z0_scalar, (0.0, t_end), 0),
-        mono=lambda: simulate(monolithic, [*pose, eta0], (0.0, t_end), 0),
+        composed=lambda: simulate(composed, z0, (0.0, t_end), 0, dense_output=False),
+        fused=lambda: simulate(fused, np.r_[pose, eta0], (0.0, t_end), 0, dense_output=False),
+        scalar=lambda: simulate(scalar, z0_scalar, (0.0, t_end), 0, dense_output=False),
+        mono=lambda: simulate(monolithic, [*pose, eta0], (0.0, t_end), 0, dense_output=False),
     )
     base, t_comp, t_fused, t_scalar, t_mono = (
         timed[k][0] for k in ("base", "composed", "fused", "scalar", "mono")
@@ -502,6 +512,171 @@ def bench_sensing(quick: bool) -> list[dict]:
     return rows
 
 
+# -- the HAF leader at scale (issue: basin studies) --------------------------------
+#: Fig. 4-13's HAF with the one-state phi filter meant for large batches.
+HAF_SCENARIO = {"center": (3.0, 3.0), "radius": 0.5}
+
+
+def _haf_system(backend: str, sensing: bool):
+    """The 40 Hz HAF leader; with ``sensing``, the controller also runs the analytic scan of
+    the obstacle (RPLIDAR A2, range noise) at the LiDAR's 10 Hz (every 4th sample)."""
+    import dataclasses
+
+    from models.avoidance import HafParameters, haf_zoh_leader
+    from models.sensing import RPLIDAR_A2, analytic_detections
+
+    haf = HafParameters(kappa=3.0, mu=1e4 + 0.5, lam=0.5, phi_filter="first-order")
+    leader = haf_zoh_leader(REFERENCE, haf, **HAF_SCENARIO, backend=backend)
+    if not sensing:
+        return leader, haf
+    circles = np.array([[*HAF_SCENARIO["center"], HAF_SCENARIO["radius"]]])
+    every = round(1.0 / (RPLIDAR_A2.rate * REFERENCE.T))
+    rng = np.random.default_rng(1)
+
+    def controller(xc, pose, t, k):
+        if k % every == 0:
+            analytic_detections(RPLIDAR_A2, pose, circles, rng=rng, backend=backend)
+        return leader.controller(xc, pose, t, k)
+
+    return dataclasses.replace(leader, controller=controller), haf
+
+
+def _haf_starts(n: int) -> np.ndarray:
+    """Starts beyond the obstacle as seen from the source, heading at the source."""
+    rng = np.random.default_rng(15)
+    xy = rng.uniform(4.0, 8.0, (n, 2))
+    return np.column_stack([xy, np.arctan2(-xy[:, 1], -xy[:, 0])])
+
+
+def _haf_ensemble(poses, n_steps: int, workers: int, backend: str, sensing: bool):
+    from models.avoidance import haf_zoh_controller_state
+
+    system, haf = _haf_system(backend, sensing)
+    xc0 = haf_zoh_controller_state(poses, REFERENCE, haf, HAF_SCENARIO["center"])
+    return simulate_ensemble(
+        system, poses, xc0, n_samples=n_steps, record_every=None, workers=workers
+    )
+
+
+def _cpu_seconds() -> float:
+    """User + system CPU time of this process and of its finished children (the forked
+    workers, the C program)."""
+    return sum(
+        r.ru_utime + r.ru_stime
+        for r in (
+            resource.getrusage(resource.RUSAGE_SELF),
+            resource.getrusage(resource.RUSAGE_CHILDREN),
+        )
+    )
+
+
+def _charged(cpu: dict[str, list[float]], name: str, fn: Callable[[], object]):
+    """``fn`` that also appends the CPU seconds it used to ``cpu[name]``."""
+
+    def run():
+        start = _cpu_seconds()
+        result = fn()
+        cpu.setdefault(name, []).append(_cpu_seconds() - start)
+        return result
+
+    return run
+
+
+def bench_haf_ensemble(quick: bool) -> list[dict]:
+    """The 40 Hz HAF leader on the ensemble engine, with and without the 10 Hz analytic
+    scan, NumPy and compiled backends, 1 and 2 workers; vs the plain seeker and C.
+
+    Rates are per wall-clock second (the best of two rounds) and, as ``cpu_rate``, per
+    CPU second (the machine is shared: on a loaded machine the second is the per-core
+    figure, the first depends on what else runs).
+    """
+    try:
+        import numba  # noqa: F401
+    except ModuleNotFoundError as error:
+        raise Skip("the compiled backend needs numba (pip install 'hybridkit[numba]')") from error
+    steps, numpy_steps = (120, 40) if quick else (1200, 240)
+    load = os.getloadavg()[0]
+    rows = []
+    for n in (1000, 100 if quick else 10_000):
+        poses = _haf_starts(n)
+        _haf_ensemble(poses[:8], 8, 1, "numba", True)  # compile (or load) the kernels
+        work = {"c": n * steps, "seeker": n * steps}
+        cpu: dict[str, list[float]] = {}
+        with _c_reference(poses) as c_run:
+            candidates = {
+                "c": functools.partial(c_run, steps),
+                "seeker": functools.partial(_ensemble, poses, steps, 1),
+            }
+            for sensing in (False, True):
+                for backend, workers in (("numba", 1), ("numba", 2), ("numpy", 1)):
+                    k = numpy_steps if backend == "numpy" else steps
+                    name = f"{backend}_{workers}{'_sensing' if sensing else ''}"
+                    work[name] = n * k
+                    candidates[name] = functools.partial(
+                        _haf_ensemble, poses, k, workers, backend, sensing
+                    )
+            timed = _timed(2, **{k: _charged(cpu, k, fn) for k, fn in candidates.items()})
+        rate = {k: work[k] / v[0] for k, v in timed.items()}
+        cpu_rate = {k: work[k] / min(v) for k, v in cpu.items()}
+        for suffix, label in (
+            ("", "without sensing"),
+            ("_sensing", "with the 10 Hz analytic scan"),
+        ):
+            one, two = rate[f"numba_1{suffix}"], rate[f"numba_2{suffix}"]
+            numpy_rate = rate[f"numpy_1{suffix}"]
+            rows += [
+                _record(
+                    f"haf_ensemble_{n}{suffix}",
+                    one,
+                    "traj-steps/s",
+                    rate["seeker"],
+                    f"HAF leader, backend='numba', {label}, {n} x {steps} steps, one worker, vs "
+                    f"the plain seeker's ensemble; {one / rate['c']:.2f} of the C reference; "
+                    f"{one / numpy_rate:.1f}x the NumPy backend; per CPU second "
+                    f"{cpu_rate[f'numba_1{suffix}']:.3g} (seeker {cpu_rate['seeker']:.3g}, C "
+                    f"{cpu_rate['c']:.3g}, NumPy backend {cpu_rate[f'numpy_1{suffix}']:.3g}); "
+                    f"load average {load:.1f} on 2 cores",
+                    c_reference=rate["c"],
+                    numpy_backend=numpy_rate,
+                    cpu_rate=cpu_rate[f"numba_1{suffix}"],
+                    cpu_rate_seeker=cpu_rate["seeker"],
+                    cpu_rate_c=cpu_rate["c"],
+                    cpu_rate_numpy_backend=cpu_rate[f"numpy_1{suffix}"],
+                    load_average=load,
+                ),
+                _record(
+                    f"haf_ensemble_{n}{suffix}_2workers",
+                    two,
+                    "traj-steps/s",
+                    one,
+                    f"the same on two processes (workers=2) vs one: the scaling, target >= 1.8; "
+                    f"per CPU second {cpu_rate[f'numba_2{suffix}']:.3g}; load average "
+                    f"{load:.1f} on 2 cores",
+                    cpu_rate=cpu_rate[f"numba_2{suffix}"],
+                    load_average=load,
+                ),
+            ]
+    if not quick:  # the issue's study: 10,000 starts x 300 s on both cores
+        poses = _haf_starts(10_000)
+        cpu = {}
+        full = _timed(
+            1, full=_charged(cpu, "full", lambda: _haf_ensemble(poses, 12_000, 2, "numba", True))
+        )
+        rows.append(
+            _record(
+                "haf_ensemble_10000_starts_300s",
+                full["full"][0],
+                "s",
+                60.0,
+                "10,000 starts x 12,000 steps, backend='numba', 10 Hz analytic scan, workers=2, "
+                f"vs the 60 s target; {cpu['full'][0]:.0f} CPU seconds; load average "
+                f"{os.getloadavg()[0]:.1f} at the end",
+                cpu_seconds=cpu["full"][0],
+            )
+        )
+    return rows
+
+
 # -- basin studies (Chapter 4) --------------------------------------------------------
 def bench_basin(quick: bool) -> list[dict]:
     """A basin study of the 40 Hz HAF leader (fig4-13) through run_study (chunks stored as
@@ -579,6 +754,7 @@ BENCHMARKS: dict[str, Callable[[bool], dict | list[dict]]] = {
     "continuous_loop": bench_continuous_loop,
     "preset": bench_preset,
     "sensing": bench_sensing,
+    "haf_ensemble": bench_haf_ensemble,
     "basin": bench_basin,
 }
 

@@ -5,7 +5,9 @@ Section 3-2 (:func:`run_preset`), draw the three plots of Fig. 3-7
 (:func:`plot_trajectories`, :func:`plot_distances`,
 :func:`plot_mean_trajectory`), print the Section 3-3 characteristics beside
 the thesis's (:func:`comparison_table`), and compare the continuous model
-with the ZOH at several periods (:func:`compare_discretisation`). The
+with the ZOH at several periods (:func:`compare_discretisation`), and read
+the runs the way the thesis apparently did, through their mean trajectory
+(:func:`thesis_way_metrics`). The
 metrics themselves are :mod:`analysis.metrics`, shared with the later
 chapters.
 """
@@ -25,6 +27,9 @@ from analysis.seeking._runs import run_preset as run_preset
 from analysis.seeking._runs import sample_count as sample_count
 from analysis.seeking._table import SUMMARY_KEYS as SUMMARY_KEYS
 from analysis.seeking._table import comparison_table as comparison_table
+from analysis.seeking._thesis_metrics import ThesisWayMetrics as ThesisWayMetrics
+from analysis.seeking._thesis_metrics import mean_trajectory as mean_trajectory
+from analysis.seeking._thesis_metrics import thesis_way_metrics as thesis_way_metrics
 
 __all__ = [
     "DEFAULT_PERIODS",
@@ -34,12 +39,15 @@ __all__ = [
     "SUMMARY_KEYS",
     "DiscretisationComparison",
     "SeekingRuns",
+    "ThesisWayMetrics",
     "compare_discretisation",
     "comparison_table",
+    "mean_trajectory",
     "plot_distances",
     "plot_mean_trajectory",
     "plot_trajectories",
     "resolve_engine",
     "run_preset",
     "sample_count",
+    "thesis_way_metrics",
 ]

@@ -205,6 +205,7 @@ def run_preset(
     report = progress or (lambda seconds: None)
     if model == "continuous":
         # all runs as one ODE: the batched flow map costs per call, not per run
+        preset = dataclasses.replace(preset, drive=None)  # Fig. 3-2 is the kinematic loop
         n = len(poses)
         z0 = np.concatenate([np.r_[pose, initial_filter_state(pose, params)] for pose in poses])
         system = replicate(continuous_seeker(params), n)
@@ -216,6 +217,7 @@ def run_preset(
             max_step=max_step,
             rtol=rtol,
             atol=rtol / 100,
+            dense_output=False,  # the metrics use the solver's own samples
             progress=progress is not None,
         )
         runs = [(run.t, run.x[:, :3]) for run in split_replicas(arc, n)]
@@ -227,11 +229,11 @@ def run_preset(
                 report(len(members) * params.T)
 
         streams = preset.noise_streams() if params.noise_std else None
-        loop = zoh_seeker(params, rng=streams)
+        loop = zoh_seeker(params, drive=preset.drive, rng=streams)
         result = simulate_ensemble(
             loop,
             poses,
-            zoh_controller_state(poses, params),
+            zoh_controller_state(poses, params, drive=preset.drive),
             n_samples=n_samples,
             observe=observe if progress else None,
             streams=streams,
@@ -241,9 +243,11 @@ def run_preset(
         runs = []
         for i, pose in enumerate(poses):
             streams = preset.noise_streams().select([i]) if params.noise_std else None
-            loop = zoh_seeker(params, rng=streams)
-            z0 = loop.initial_state(pose, zoh_controller_state(pose, params))
-            arc = simulate(loop, z0, (0.0, n_samples * params.T), 10 * n_samples)
+            loop = zoh_seeker(params, drive=preset.drive, rng=streams)
+            z0 = loop.initial_state(pose, zoh_controller_state(pose, params, drive=preset.drive))
+            arc = simulate(
+                loop, z0, (0.0, n_samples * params.T), 10 * n_samples, dense_output=False
+            )
             t, at_samples = _at_samples(arc, n_samples, params.T)
             runs.append((t, loop.split(at_samples)[0]))
             report(n_samples * params.T)

@@ -103,7 +103,7 @@ def test_noisy_sensor_needs_a_generator():
     noisy = dataclasses.replace(OSCILLATING, noise_std=0.01)
     with pytest.raises(ValueError, match=r"noise_std is 0.01 > 0: pass rng"):
         zoh_seeker(noisy)
-    with pytest.raises(ValueError, match="sensor_rate must be > 0 Hz, got -1"):
+    with pytest.raises(ValueError, match="`sensor_rate` must be > 0 Hz, got -1"):
         zoh_seeker(OSCILLATING, sensor_rate=-1)
 
 
