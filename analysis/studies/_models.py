@@ -9,9 +9,9 @@ member under :func:`hybrid.simulate`.
 
 Registered here (:func:`basin_models`):
 
-* every Chapter 3 preset of :mod:`models.presets` (the 40 Hz seeker, no
-  obstacle: ``min_clearance`` and ``mode_switches`` are NaN), under the
-  preset's name;
+* every Chapter 3 preset of :mod:`models.presets` (the 40 Hz seeker with the
+  preset's drive, no obstacle: ``min_clearance`` and ``mode_switches`` are
+  NaN), under the preset's name;
 * ``fig4-12`` (APF) and ``fig4-13`` (HAF): the 40 Hz leaders of
   :mod:`models.avoidance` with the oscillating sensor and the tables of
   Figs. 4-12 and 4-13 (omega 20, h 1, c 80, alpha 1.8, R 0.1, b 0, V_c 0.1;
@@ -172,14 +172,15 @@ def _seeker(name: str) -> BasinModel:
         return dataclasses.replace(preset.params, **values)
 
     def build(values: Values, streams: MemberStreams | None):
-        return zoh_seeker(params(values), rng=streams)
+        return zoh_seeker(params(values), drive=preset.drive, rng=streams)
 
     def initial(system, starts: np.ndarray, values: Values):
-        return starts, zoh_controller_state(starts, params(values))
+        return starts, zoh_controller_state(starts, params(values), drive=preset.drive)
 
     return BasinModel(
         name=name,
-        description=f"{preset.figure}: {preset.description} (40 Hz seeker, no obstacle)",
+        description=f"{preset.figure}: {preset.description} (40 Hz seeker, {preset.model}, "
+        "no obstacle)",
         engine="ensemble",
         source=preset.params.field.source,
         region=(-5.0, 5.0, -5.0, 5.0),

@@ -67,11 +67,12 @@ def test_running_metrics_equal_the_shared_metrics_on_recorded_runs(noise):
         np.testing.assert_allclose([row.x_final, row.y_final], final[:2], atol=1e-12)
 
 
-@pytest.mark.parametrize(("noise", "engine"), [(0.0, "simulate"), (0.01, "ensemble")])
-def test_a_grid_study_reproduces_individual_preset_runs_member_for_member(noise, engine):
+@pytest.mark.parametrize("noise", [0.0, 0.01])
+def test_a_grid_study_reproduces_individual_preset_runs_member_for_member(noise):
     """Each member equals run ``stream`` of the preset started at its position (heading to
-    the source, no jitter), with the study's seed and noise, as ``hybridkit run`` runs it:
-    without noise on the event-driven solver, with noise on the default (ensemble) engine."""
+    the source, no jitter), with the study's seed and noise, as ``hybridkit run`` runs it
+    (its default engine, one batch of the preset's runs): to rounding, not to the bit,
+    since the study's batch holds other starts."""
     config = StudyConfig(
         "fig3-8", region=(-1.0, 1.0, -1.0, 1.0), grid=(2, 2), noise=(noise,), seed=7,
         t_final=40.0, chunk_size=3,
@@ -91,15 +92,15 @@ def test_a_grid_study_reproduces_individual_preset_runs_member_for_member(noise,
             t_final=config.t_final,
         )
         assert preset.initial_poses()[row.stream, 2] == pytest.approx(row.theta0, abs=1e-15)
-        t, poses = run_preset(preset, engine=engine).runs[row.stream]
+        t, poses = run_preset(preset, engine="ensemble").runs[row.stream]
         metrics = run_metrics(t, poses, preset.params.field.source)
         assert row.outcome == metrics.outcome.value
         if metrics.time_to_source is None:
             assert math.isnan(row.time_to_source)
-        else:  # the event solver's sample instants carry ~1e-13 s
-            assert row.time_to_source == pytest.approx(metrics.time_to_source, abs=1e-9)
+        else:
+            assert row.time_to_source == pytest.approx(metrics.time_to_source, abs=1e-12)
         np.testing.assert_allclose([row.x_final, row.y_final, row.theta_final], poses[-1],
-                                   atol=1e-9)  # fmt: skip
+                                   atol=1e-12)  # fmt: skip
     assert {row.outcome for row in rows} == {"reached"}
 
 
