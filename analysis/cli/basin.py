@@ -188,6 +188,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         metavar="N",
         help="local processes (or LocalCluster workers), >= 1 (default 1)",
     )
+    parser.add_argument(
+        "--backend",
+        choices=("numpy", "numba"),
+        default="numpy",
+        help="the model code: numpy (default) or the compiled HAF leader (fig4-13, fig4-14; "
+        'pip install "hybridkit[numba]")',
+    )
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     parser.set_defaults(handler=handle)
 
@@ -223,6 +230,7 @@ def _config(args, model):
         sweep=tuple(args.sweep),
         t_final=args.t_final if args.t_final is not None else model.t_final,
         chunk_size=args.chunk_size,
+        backend=args.backend,
     )
 
 

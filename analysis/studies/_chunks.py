@@ -132,7 +132,7 @@ class _Tracker:
 
 
 def _ensemble(model, members, values, streams, config):
-    system = model.build(values, streams)
+    system = model.build(values, streams, config.backend)
     starts = members[["x0", "y0", "theta0"]].to_numpy()
     plant0, controller0 = model.initial(system, starts, values)
     n_samples = max(1, round(config.t_final / system.period))
@@ -161,7 +161,7 @@ def _ensemble(model, members, values, streams, config):
 
 
 def _simulate(model, members, values, config):
-    system = model.build(values, None)
+    system = model.build(values, None, config.backend)
     starts = members[["x0", "y0", "theta0"]].to_numpy()
     rows = {key: [] for key in RESULT_COLUMNS if key != "final_distance"}
     for x0 in model.initial(system, starts, values):

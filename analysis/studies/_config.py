@@ -28,10 +28,12 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-__all__ = ["SAMPLINGS", "StudyConfig"]
+__all__ = ["BACKENDS", "SAMPLINGS", "StudyConfig"]
 
 #: How starts are laid out: a grid over the region or seeded uniform samples in it.
 SAMPLINGS = ("grid", "random")
+#: The backends of the model code.
+BACKENDS = ("numpy", "numba")
 
 
 def _count(name: str, value: Any) -> int:
@@ -86,6 +88,9 @@ class StudyConfig:
         Horizon of every member [s], finite and > 0.
     chunk_size : int
         Members per chunk, >= 1.
+    backend : {"numpy", "numba"}
+        The model code's backend (``"numba"``: the compiled HAF leader of
+        :func:`models.avoidance.haf_zoh_leader`, for the models that have it).
 
     Examples
     --------
@@ -110,10 +115,13 @@ class StudyConfig:
     sweep: tuple[tuple[str, tuple[float, ...]], ...] = ()
     t_final: float = 300.0
     chunk_size: int = 256
+    backend: str = "numpy"
 
     def __post_init__(self) -> None:
         if not isinstance(self.model, str) or not self.model:
             raise ValueError(f"model must name a basin model, got {self.model!r}")
+        if self.backend not in BACKENDS:
+            raise ValueError(f"backend must be one of {BACKENDS}, got {self.backend!r}")
         if self.sampling not in SAMPLINGS:
             raise ValueError(f"sampling must be one of {SAMPLINGS}, got {self.sampling!r}")
         region = tuple(self.region)
@@ -311,6 +319,7 @@ class StudyConfig:
             "sweep": [[name, list(values)] for name, values in self.sweep],
             "t_final": self.t_final,
             "chunk_size": self.chunk_size,
+            "backend": self.backend,
         }
 
     @classmethod

@@ -109,9 +109,10 @@ class BasinModel:
     parameters : Mapping[str, float]
         The parameters a study may sweep, with their values in this model.
     build : callable
-        ``build(values, streams) -> system``: ``values`` holds ``noise_std``
-        and the swept parameters (the others keep their defaults); ``streams``
-        is the :class:`hybrid.MemberStreams` of the noise (None without noise).
+        ``build(values, streams, backend) -> system``: ``values`` holds
+        ``noise_std`` and the swept parameters (the others keep their
+        defaults); ``streams`` is the :class:`hybrid.MemberStreams` of the
+        noise (None without noise); ``backend`` one of ``backends``.
     initial : callable
         ``initial(system, starts, values)``, ``starts`` of shape ``(B, 3)``.
     heading : bool
@@ -137,6 +138,8 @@ class BasinModel:
         Largest ODE step of a ``simulate`` run [s] (bounded jump sets need one).
     line_m : bool
         Whether the model has a line M (an obstacle between starts and source).
+    backends : tuple of str
+        The backends ``build`` takes.
     """
 
     name: str
@@ -158,6 +161,7 @@ class BasinModel:
     sampling: str = "grid"
     max_step: float = float("inf")
     line_m: bool = field(default=False)
+    backends: tuple[str, ...] = ("numpy",)
 
     def __post_init__(self) -> None:
         if self.engine not in ENGINES:
@@ -171,7 +175,7 @@ def _seeker(name: str) -> BasinModel:
     def params(values: Values):
         return dataclasses.replace(preset.params, **values)
 
-    def build(values: Values, streams: MemberStreams | None):
+    def build(values: Values, streams: MemberStreams | None, backend: str = "numpy"):
         return zoh_seeker(params(values), drive=preset.drive, rng=streams)
 
     def initial(system, starts: np.ndarray, values: Values):
@@ -215,10 +219,11 @@ def _leader(name: str, law: str, evaluate_at: str, **changes) -> BasinModel:
         own = {k: v for k, v in values.items() if k in swept}
         return dataclasses.replace(LEADER, **seeking), dataclasses.replace(default, **own)
 
-    def build(values: Values, streams: MemberStreams | None):
+    def build(values: Values, streams: MemberStreams | None, backend: str = "numpy"):
         seeking, params = split(values)
-        make = apf_zoh_leader if law == "apf" else haf_zoh_leader
-        return make(seeking, params, center, radius, rng=streams)
+        if law == "apf":
+            return apf_zoh_leader(seeking, params, center, radius, rng=streams)
+        return haf_zoh_leader(seeking, params, center, radius, rng=streams, backend=backend)
 
     def initial(system, starts: np.ndarray, values: Values):
         if law == "apf":
@@ -244,6 +249,7 @@ def _leader(name: str, law: str, evaluate_at: str, **changes) -> BasinModel:
         "obstacle": OBSTACLE,
         "footprint": ROSBOT,
         "line_m": True,
+        "backends": ("numpy",) if law == "apf" else ("numpy", "numba"),
     }
     fields.update(changes)
     return BasinModel(**fields)
@@ -254,7 +260,7 @@ def _pointmass(law: str) -> BasinModel:
     automaton = layout.apf if law == "apf" else layout.haf
     mode = "apf" if law == "apf" else "0"
 
-    def build(values: Values, streams: MemberStreams | None):
+    def build(values: Values, streams: MemberStreams | None, backend: str = "numpy"):
         return automaton
 
     def initial(system, starts: np.ndarray, values: Values):

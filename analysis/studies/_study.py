@@ -36,8 +36,8 @@ def check_study(config: StudyConfig, models: Mapping[str, BasinModel] | None = N
     ------
     ValueError
         For an unknown model, a swept parameter the model does not have, noise
-        for a model without noise, or a horizon shorter than one controller
-        period.
+        for a model without noise, a backend it lacks (or numba missing), or a
+        horizon shorter than one controller period.
 
     Examples
     --------
@@ -58,6 +58,18 @@ def check_study(config: StudyConfig, models: Mapping[str, BasinModel] | None = N
             f"{model.name} takes no measurement noise (a continuous model), "
             f"got noise {max(config.noise):g}"
         )
+    if config.backend not in model.backends:
+        raise ValueError(
+            f"{model.name} has no {config.backend!r} backend; it has {', '.join(model.backends)}"
+        )
+    if config.backend == "numba":
+        try:
+            import numba  # noqa: F401
+        except ImportError:
+            raise ValueError(
+                "the numba backend needs numba, which is not installed: "
+                'pip install "hybridkit[numba]"'
+            ) from None
     if model.engine == "ensemble":
         period = model.build({"noise_std": 0.0}, None).period
         if config.t_final < period:

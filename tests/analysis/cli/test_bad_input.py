@@ -108,6 +108,8 @@ CASES = [
     (["basin", "fig3-8", "--out", FILE], 2, ["--out", FILE, "is a file"]),
     (["basin", "fig3-8", "--out", FOREIGN], 2, ["--out", FOREIGN, "not a basin study", "mine.txt"]),
     (["basin", "fig3-8", "--scheduler", "http://x:1"], 2, ["--scheduler", "tcp://HOST:PORT"]),
+    (["basin", "fig3-8", "--backend", "numba"], 2, ["fig3-8", "'numba'", "numpy"]),
+    (["basin", "fig4-13", "--backend", "cuda"], 2, ["--backend", "'cuda'"]),
     (
         ["basin", "fig4-13", "--grid", "3000", "3000", "--chunk-size", "9000000"],
         2,

@@ -109,3 +109,17 @@ def test_a_model_without_obstacle_or_modes_has_nan_columns():
     row = run_chunk(config, 0).iloc[0]
     assert math.isnan(row["min_clearance"]) and math.isnan(row["mode_switches"])
     assert row["termination_cause"] == "T_REACHED_END_OF_TSPAN"
+
+
+def test_the_compiled_haf_backend_gives_the_numpy_table():
+    pytest.importorskip("numba", reason='the compiled backend needs pip install "hybridkit[numba]"')
+    fields = dict(region=(4.5, 7.5, 4.5, 7.5), grid=(3, 2), headings=2, noise=(0.02,), t_final=30.0)
+    numpy_, numba_ = (
+        run_chunk(StudyConfig("fig4-13", **fields, backend=backend), 0)
+        for backend in ("numpy", "numba")
+    )
+    for column in ("outcome", "mode_switches", "termination_cause"):
+        assert numba_[column].tolist() == numpy_[column].tolist()
+    for column in ("min_clearance", "x_final", "y_final", "theta_final", "final_distance"):
+        np.testing.assert_allclose(numba_[column], numpy_[column], rtol=0, atol=1e-9)
+    assert (numpy_["mode_switches"] >= 1).sum() >= 6  # most starts reach the perimeter
