@@ -680,8 +680,8 @@ def bench_haf_ensemble(quick: bool) -> list[dict]:
 # -- basin studies (Chapter 4) --------------------------------------------------------
 def bench_basin(quick: bool) -> list[dict]:
     """A basin study of the 40 Hz HAF leader (fig4-13) through run_study (chunks stored as
-    Parquet), members per second on 1 and 2 workers, beside the plain seeker's study rate
-    and the C reference's trajectory rate."""
+    Parquet), members per second on 1 and 2 workers, with the NumPy and the compiled
+    backend, beside the plain seeker's study rate and the C reference's trajectory rate."""
     from analysis.studies import LocalExecutor, StudyConfig, run_study
 
     # two chunks of the default size, so that each of 2 workers has one
@@ -694,57 +694,61 @@ def bench_basin(quick: bool) -> list[dict]:
         )
         return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
 
-    def study(model: str, workers: int) -> tuple[float, float]:
-        """Wall and CPU seconds of the study."""
+    def study(model: str, workers: int, backend: str = "numpy", size: int = n):
+        """Members per wall second and per CPU second."""
         config = StudyConfig(
-            model, region=(4.5, 7.5, 4.5, 7.5), grid=(n // 16, 16), t_final=t_final,
-            chunk_size=chunk,
+            model, region=(4.5, 7.5, 4.5, 7.5), grid=(size // 16 or 1, min(size, 16)),
+            t_final=t_final, chunk_size=chunk, backend=backend,
         )  # fmt: skip
         with tempfile.TemporaryDirectory() as tmp:
             t0, c0 = time.perf_counter(), cpu()
             run_study(config, Path(tmp) / "study", executor=LocalExecutor(workers))
-            return time.perf_counter() - t0, cpu() - c0
+            return config.n_members / (time.perf_counter() - t0), config.n_members / (cpu() - c0)
 
-    members = n
-    (haf1, cpu1), (haf2, cpu2), (seeker1, _) = (
-        study("fig4-13", 1),
-        study("fig4-13", 2),
-        study("fig3-8", 1),
-    )
-    rate1, rate2, seeker = members / haf1, members / haf2, members / seeker1
+    seeker, _ = study("fig3-8", 1)
     try:
-        with _c_reference(_reference_init(members)) as c_run:
+        with _c_reference(_reference_init(n)) as c_run:
             t0 = time.perf_counter()
             c_run(steps)
-            c_rate = members / (time.perf_counter() - t0)
+            c_rate = n / (time.perf_counter() - t0)
     except Skip:
         c_rate = None
-    full = 10_000 * 300.0 / t_final / rate2  # seconds for 10,000 members x 300 s, 2 workers
-    return [
-        _record(
-            "basin_haf_1worker",
-            rate1,
-            "members/s",
-            seeker,
-            f"fig4-13 (HAF, moving average of phi), {members} members x {t_final:g} s on one "
-            f"core, chunks stored as Parquet, vs the plain seeker (fig3-8) study; "
-            f"{rate1 * steps:.3g} member-steps/s; C reference (seeker only): "
-            f"{_fmt(c_rate)} members/s; per CPU second (load-independent): "
-            f"{members / cpu1:.3g} members",
-            c_reference=c_rate,
-            members_per_cpu_second=members / cpu1,
-        ),
-        _record(
-            "basin_haf_2workers",
-            rate2,
-            "members/s",
-            rate1,
-            f"the same on 2 workers vs 1 (scaling {rate2 / rate1:.2f}x, target >= 1.8x); "
-            f"10,000 members x 300 s would take {full:.0f} s (target < 60 s); per CPU "
-            f"second {members / cpu2:.3g} members (1 worker: {members / cpu1:.3g})",
-            members_per_cpu_second=members / cpu2,
-        ),
-    ]
+    backends = ["numpy"]
+    with contextlib.suppress(ImportError):
+        import numba  # noqa: F401
+
+        study("fig4-13", 1, "numba", size=1)  # compile (or load) the kernels before timing
+        backends.append("numba")
+    rows = []
+    for backend in backends:
+        (wall1, cpu1), (wall2, cpu2) = study("fig4-13", 1, backend), study("fig4-13", 2, backend)
+        full = 10_000 * 300.0 / t_final / wall2  # seconds for 10,000 members x 300 s
+        rows += [
+            _record(
+                f"basin_haf_{backend}_1worker",
+                wall1,
+                "members/s",
+                seeker,
+                f"fig4-13 (HAF, moving average of phi, {backend}), {n} members x "
+                f"{t_final:g} s on one core, chunks stored as Parquet, vs the plain seeker "
+                f"(fig3-8) study; {wall1 * steps:.3g} member-steps/s; {cpu1:.3g} members per "
+                f"CPU second (this machine is shared); C reference (seeker only): "
+                f"{_fmt(c_rate)} members/s",
+                c_reference=c_rate,
+                members_per_cpu_second=cpu1,
+            ),
+            _record(
+                f"basin_haf_{backend}_2workers",
+                wall2,
+                "members/s",
+                wall1,
+                f"the same on 2 workers vs 1 (scaling {wall2 / wall1:.2f}x, target >= 1.8x); "
+                f"{cpu2:.3g} members per CPU second; 10,000 members x 300 s would take "
+                f"{full:.0f} s (target < 60 s)",
+                members_per_cpu_second=cpu2,
+            ),
+        ]
+    return rows
 
 
 BENCHMARKS: dict[str, Callable[[bool], dict | list[dict]]] = {
