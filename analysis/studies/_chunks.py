@@ -223,10 +223,8 @@ def run_chunk(
     1  2.0  timeout            NaN
     """
     model = get_basin_model(config.model, models)
-    point, first, stop = config.chunk(index)
-    table = config.members(model.source)
-    members = table[(table["point"] == point) & table["stream"].between(first, stop - 1)]
-    members = members.reset_index(drop=True)
+    point, first, _ = config.chunk(index)
+    members = config.chunk_members(index, model.source)
     values = config.points[point]
     if model.engine == "ensemble":
         noisy = values["noise_std"] > 0

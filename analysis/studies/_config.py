@@ -275,25 +275,39 @@ class StudyConfig:
         7       7      3       3  2.0        0.1
         """
         starts = self.starts(source)
-        per_point = self.members_per_point
-        stream = np.arange(per_point)
-        start = stream // self.repeats
-        frames = []
-        for p, values in enumerate(self.points):
-            frame = {
-                "member": p * per_point + stream,
-                "chunk": p * self.chunks_per_point + stream // self.chunk_size,
-                "point": np.full(per_point, p),
-                "stream": stream,
-                "start": start,
-                "repeat": stream % self.repeats,
-                "x0": starts[start, 0],
-                "y0": starts[start, 1],
-                "theta0": starts[start, 2],
-            }
-            frame.update({name: np.full(per_point, value) for name, value in values.items()})
-            frames.append(pd.DataFrame(frame))
+        stream = np.arange(self.members_per_point)
+        frames = [self._rows(p, stream, starts) for p in range(len(self.points))]
         return pd.concat(frames, ignore_index=True)
+
+    def chunk_members(self, index: int, source: Sequence[float]) -> pd.DataFrame:
+        """The rows of :meth:`members` that chunk ``index`` holds (built alone).
+
+        Examples
+        --------
+        >>> c = StudyConfig("m", region=(0.0, 1.0, 0.0, 1.0), grid=(2, 2), chunk_size=3)
+        >>> every = c.members((0.0, 0.0))
+        >>> c.chunk_members(1, (0.0, 0.0)).equals(every.iloc[3:].reset_index(drop=True))
+        True
+        """
+        point, first, stop = self.chunk(index)
+        return self._rows(point, np.arange(first, stop), self.starts(source))
+
+    def _rows(self, point: int, stream: np.ndarray, starts: np.ndarray) -> pd.DataFrame:
+        start = stream // self.repeats
+        frame = {
+            "member": point * self.members_per_point + stream,
+            "chunk": point * self.chunks_per_point + stream // self.chunk_size,
+            "point": np.full(stream.size, point),
+            "stream": stream,
+            "start": start,
+            "repeat": stream % self.repeats,
+            "x0": starts[start, 0],
+            "y0": starts[start, 1],
+            "theta0": starts[start, 2],
+        }
+        values = self.points[point]
+        frame.update({name: np.full(stream.size, value) for name, value in values.items()})
+        return pd.DataFrame(frame)
 
     # -- storage -----------------------------------------------------------------------
 
