@@ -26,3 +26,21 @@ def test_without_dask_the_error_names_the_extra(monkeypatch):
     monkeypatch.setitem(__import__("sys").modules, "distributed", None)  # import fails
     with pytest.raises(ValueError, match=r'needs Dask.*pip install "hybridkit\[dask\]"'):
         DaskExecutor("local")
+
+
+def test_a_scheduler_address_runs_the_study_on_that_cluster(tmp_path):
+    distributed = pytest.importorskip("distributed", reason='needs pip install "hybridkit[dask]"')
+    config = StudyConfig("fig3-8", region=(-1.0, 1.0, -1.0, 1.0), grid=(2, 2), t_final=5.0,
+                         chunk_size=2)  # fmt: skip
+    with distributed.LocalCluster(
+        n_workers=1,
+        threads_per_worker=1,
+        processes=False,
+        protocol="tcp://",
+        dashboard_address=None,
+    ) as cluster:
+        address = cluster.scheduler_address
+        assert address.startswith("tcp://")
+        remote = run_study(config, tmp_path / "remote", executor=DaskExecutor(address))
+    local = run_study(config, tmp_path / "local")
+    pd.testing.assert_frame_equal(local, remote)
