@@ -16,7 +16,7 @@ from ._geometry import figure_clearance, robot_figure
 from ._haf import HafParameters, ModeInputs, haf_signal, mode_update, ratio_costs
 from ._leader import Z_FLOOR
 
-__all__ = ["BACKENDS", "mode_signal_function"]
+__all__ = ["BACKENDS", "mode_signal_function", "sensed_mode_signal"]
 
 BACKENDS = ("numpy", "numba")
 
@@ -33,6 +33,16 @@ def mode_signal_function(backend: str, center: np.ndarray, radius: float, haf: H
         return q, haf_signal(J, z_q, q, haf.rho)
 
     return mode_signal
+
+
+def sensed_mode_signal(pose, point, J, q, phi_f, center, radius, detected, haf):
+    """The NumPy sample for a detected obstacle: ``center`` ``(..., 2)`` and ``radius``
+    ``(...)`` per vehicle, and, where nothing is ``detected``, ``z`` infinite (mode 0)."""
+    inputs, (z1, z2) = _mode_quantities(pose, J, phi_f, center, radius, haf, point)
+    inputs = inputs._replace(z=np.where(detected, inputs.z, np.inf))
+    q = mode_update(q, inputs, haf)
+    z_q = np.maximum(np.where(q == 1, z1, z2), Z_FLOOR)
+    return q, haf_signal(J, z_q, q, haf.rho)
 
 
 def _mode_quantities(pose, J, phi_f, c, radius, haf, point):
