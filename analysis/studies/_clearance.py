@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from analysis.metrics import footprint_clearance
+
 __all__ = ["clearance"]
 
 
@@ -12,10 +14,9 @@ def clearance(poses, center, radius: float, footprint: tuple[float, float] | Non
 
     A point vehicle (``footprint`` None) is at ``poses[..., :2]``. A rectangular
     footprint ``(length, width)`` is centred on the pose with its length along
-    the heading ``poses[..., 2]`` (the ROSbot: 0.235 m x 0.200 m): the
-    clearance is the distance from the rectangle to the circle's centre minus
-    the radius, exact while they are apart (``-radius`` when the centre is
-    inside the rectangle).
+    the heading ``poses[..., 2]`` (the ROSbot's,
+    :data:`analysis.metrics.ROSBOT_FOOTPRINT`), measured by
+    :func:`analysis.metrics.footprint_clearance`.
 
     Parameters
     ----------
@@ -43,8 +44,4 @@ def clearance(poses, center, radius: float, footprint: tuple[float, float] | Non
     dx, dy = center[0] - poses[..., 0], center[1] - poses[..., 1]
     if footprint is None:
         return np.hypot(dx, dy) - radius
-    cos, sin = np.cos(poses[..., 2]), np.sin(poses[..., 2])
-    along, across = cos * dx + sin * dy, -sin * dx + cos * dy  # centre in the body frame
-    ex = np.maximum(np.abs(along) - footprint[0] / 2.0, 0.0)
-    ey = np.maximum(np.abs(across) - footprint[1] / 2.0, 0.0)
-    return np.hypot(ex, ey) - radius
+    return footprint_clearance(poses, center, radius, footprint=footprint)

@@ -13,18 +13,20 @@ Registered here (:func:`basin_models`):
   preset's drive, no obstacle: ``min_clearance`` and ``mode_switches`` are
   NaN), under the preset's name;
 * ``fig4-12`` (APF) and ``fig4-13`` (HAF): the 40 Hz leaders of
-  :mod:`models.avoidance` with the oscillating sensor and the tables of
-  Figs. 4-12 and 4-13 (omega 20, h 1, c 80, alpha 1.8, R 0.1, b 0, V_c 0.1;
-  rho 0.75, h 0.5; kappa 3, mu - lambda = 1e4 with lambda 0.5, N 2500 at
-  100 Hz), the obstacle of radius 0.5 at (3, 3), the ROSbot's footprint
-  (0.235 m x 0.200 m), starts around (6, 6) on line M, 200 s; the same with
-  the barrier at the robot's centre, ``fig4-12-centre`` and ``fig4-13-centre``;
+  :mod:`models.avoidance` with the parameters, obstacle and horizon of the
+  avoidance presets of the same names (:func:`models.avoidance.get_avoidance_preset`:
+  the oscillating sensor, the tables of Figs. 4-12 and 4-13), acting on the
+  true circle (no sensing model), the ROSbot's footprint
+  (:data:`analysis.metrics.ROSBOT_FOOTPRINT`), starts around (6, 6) on line
+  M; the same with the barrier at the robot's centre, ``fig4-12-centre`` and
+  ``fig4-13-centre``;
 * ``fig4-14``: ``fig4-13`` from random starts in Fig. 4-14's green region
   (taken as the square 5 <= x, y <= 7 about line M) with headings uniform
   in ``[-pi, pi)``;
 * ``pointmass-apf`` and ``pointmass-haf``: the point masses of Poveda et al.
-  (:func:`models.avoidance.pointmass_line_m`), continuous, under
-  ``simulate`` (``max_step`` 0.05 s), 10 s, stuck window 5 s.
+  (:func:`models.avoidance.pointmass_apf`, :func:`~models.avoidance.pointmass_haf`)
+  with the presets' parameters, continuous, under ``simulate`` (``max_step``
+  0.05 s), 10 s, stuck window 5 s.
 """
 
 from __future__ import annotations
@@ -38,18 +40,18 @@ from typing import Any
 
 import numpy as np
 
+from analysis.metrics import ROSBOT_FOOTPRINT
 from hybrid import MemberStreams
 from models.avoidance import (
-    ApfParameters,
-    HafParameters,
     apf_zoh_leader,
+    get_avoidance_preset,
     haf_zoh_controller_state,
     haf_zoh_leader,
-    pointmass_line_m,
+    pointmass_apf,
+    pointmass_haf,
 )
 from models.presets import get_preset, list_presets
 from models.seeker import zoh_controller_state, zoh_seeker
-from models.source_seeking import SourceSeekingParameters
 
 __all__ = ["ENGINES", "BasinModel", "Obstacle", "basin_models", "get_basin_model"]
 
@@ -195,29 +197,25 @@ def _seeker(name: str) -> BasinModel:
     )
 
 
-#: The oscillating seeker of Figs. 4-12 and 4-13.
-LEADER = SourceSeekingParameters(
-    sensor="oscillating", omega=20.0, h=1.0, c=80.0, alpha=1.8, R=0.1, b=0.0, V_c=0.1
-)
-#: The obstacle of Section 4-3 and the ROSbot's footprint (length, width) [m].
-OBSTACLE = Obstacle((3.0, 3.0), 0.5)
-ROSBOT = (0.235, 0.200)
 _SEEKING = ("omega", "c", "alpha", "b", "V_c")
 
 
-def _leader(name: str, law: str, evaluate_at: str, **changes) -> BasinModel:
-    center, radius = OBSTACLE.center, OBSTACLE.radius
+def _leader(name: str, base: str, evaluate_at: str, **changes) -> BasinModel:
+    """The 40 Hz leader of the avoidance preset ``base`` on the true circle, its barrier
+    evaluated at ``evaluate_at``."""
+    preset = get_avoidance_preset(base)
+    center, radius, law = preset.obstacle_center, preset.obstacle_radius, preset.law
     if law == "apf":
-        default = ApfParameters(rho=0.75, h=0.5, evaluate_at=evaluate_at)
+        default = dataclasses.replace(preset.apf, evaluate_at=evaluate_at)
         swept = ("rho",)
     else:
-        default = HafParameters(kappa=3.0, mu=1e4 + 0.5, lam=0.5, evaluate_at=evaluate_at)
+        default = dataclasses.replace(preset.haf, evaluate_at=evaluate_at)
         swept = ("rho", "kappa", "mu")
 
     def split(values: Values):
         seeking = {k: v for k, v in values.items() if k in (*_SEEKING, "noise_std")}
         own = {k: v for k, v in values.items() if k in swept}
-        return dataclasses.replace(LEADER, **seeking), dataclasses.replace(default, **own)
+        return dataclasses.replace(preset.seeking, **seeking), dataclasses.replace(default, **own)
 
     def build(values: Values, streams: MemberStreams | None, backend: str = "numpy"):
         seeking, params = split(values)
@@ -227,27 +225,27 @@ def _leader(name: str, law: str, evaluate_at: str, **changes) -> BasinModel:
 
     def initial(system, starts: np.ndarray, values: Values):
         if law == "apf":
-            return starts, np.zeros((len(starts), 2))
+            return starts, np.zeros((len(starts), system.n_controller))
         seeking, params = split(values)
         return starts, haf_zoh_controller_state(starts, seeking, params, center)
 
     label = "APF (Fig. 4-12)" if law == "apf" else "HAF (Fig. 4-13)"
     where = "at the sensor" if evaluate_at == "sensor" else "at the robot's centre"
-    parameters = {k: getattr(LEADER, k) for k in _SEEKING}
+    parameters = {k: getattr(preset.seeking, k) for k in _SEEKING}
     parameters.update({k: getattr(default, k) for k in swept})
     fields = {
         "name": name,
-        "description": f"{label}, 40 Hz leader, barrier {where}, obstacle at (3, 3)",
+        "description": f"{label}, 40 Hz leader on the true circle, barrier {where}",
         "engine": "ensemble",
-        "source": LEADER.field.source,
+        "source": preset.source,
         "region": (4.5, 7.5, 4.5, 7.5),
-        "t_final": 200.0,
+        "t_final": preset.t_final,
         "parameters": MappingProxyType(parameters),
         "build": build,
         "initial": initial,
         "mode_index": 2 if law == "haf" else None,
-        "obstacle": OBSTACLE,
-        "footprint": ROSBOT,
+        "obstacle": Obstacle(center, radius),
+        "footprint": ROSBOT_FOOTPRINT,
         "line_m": True,
         "backends": ("numpy",) if law == "apf" else ("numpy", "numba"),
     }
@@ -256,9 +254,12 @@ def _leader(name: str, law: str, evaluate_at: str, **changes) -> BasinModel:
 
 
 def _pointmass(law: str) -> BasinModel:
-    layout = pointmass_line_m()
-    automaton = layout.apf if law == "apf" else layout.haf
-    mode = "apf" if law == "apf" else "0"
+    preset = get_avoidance_preset(f"pointmass-{law}")
+    field, center, radius = preset.seeking.field, preset.obstacle_center, preset.obstacle_radius
+    if law == "apf":
+        automaton, mode = pointmass_apf(field, center, radius, preset.apf), "apf"
+    else:
+        automaton, mode = pointmass_haf(field, center, radius, preset.haf), "0"
 
     def build(values: Values, streams: MemberStreams | None, backend: str = "numpy"):
         return automaton
@@ -270,7 +271,7 @@ def _pointmass(law: str) -> BasinModel:
         name=f"pointmass-{law}",
         description=f"point mass of Poveda et al. under the {law.upper()}, obstacle at (3, 3)",
         engine="simulate",
-        source=layout.source,
+        source=preset.source,
         region=(4.5, 7.5, 4.5, 7.5),
         t_final=10.0,
         parameters=MappingProxyType({}),
@@ -278,7 +279,7 @@ def _pointmass(law: str) -> BasinModel:
         initial=initial,
         heading=False,
         mode_index=2 if law == "haf" else None,
-        obstacle=Obstacle(layout.center, layout.radius),
+        obstacle=Obstacle(center, radius),
         noisy=False,
         j_max=100,
         stuck_window=5.0,
@@ -302,13 +303,13 @@ def basin_models() -> Mapping[str, BasinModel]:
     """
     models = [
         *(_seeker(name) for name in list_presets()),
-        _leader("fig4-12", "apf", "sensor"),
-        _leader("fig4-12-centre", "apf", "centre"),
-        _leader("fig4-13", "haf", "sensor"),
-        _leader("fig4-13-centre", "haf", "centre"),
+        _leader("fig4-12", "fig4-12", "sensor"),
+        _leader("fig4-12-centre", "fig4-12", "centre"),
+        _leader("fig4-13", "fig4-13", "sensor"),
+        _leader("fig4-13-centre", "fig4-13", "centre"),
         _leader(
             "fig4-14",
-            "haf",
+            "fig4-14",
             "sensor",
             region=(5.0, 7.0, 5.0, 7.0),
             sampling="random",
