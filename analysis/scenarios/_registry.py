@@ -6,7 +6,7 @@ import re
 from collections.abc import Iterable, Mapping
 from types import MappingProxyType
 
-from analysis.scenarios import avoidance, bouncing_ball, source_seeking
+from analysis.scenarios import avoidance, bouncing_ball, formation, source_seeking
 from analysis.scenarios._contract import Scenario
 
 __all__ = ["SCENARIOS", "natural_key"]
@@ -49,6 +49,7 @@ SCENARIOS: Mapping[str, Scenario] = _index(
     [
         *source_seeking.scenarios(),
         *avoidance.scenarios(),
+        *formation.scenarios(),
         bouncing_ball.scenario(),
     ]
 )
