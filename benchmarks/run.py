@@ -796,6 +796,80 @@ def bench_fig6_1(quick: bool) -> dict:
     )
 
 
+# -- basin studies (Chapter 4) --------------------------------------------------------
+def bench_basin(quick: bool) -> list[dict]:
+    """A basin study of the 40 Hz HAF leader (fig4-13) through run_study (chunks stored as
+    Parquet), members per second on 1 and 2 workers, with the NumPy and the compiled
+    backend, beside the plain seeker's study rate and the C reference's trajectory rate."""
+    from analysis.studies import LocalExecutor, StudyConfig, run_study
+
+    # two chunks of the default size, so that each of 2 workers has one
+    n, t_final, chunk = (64, 10.0, 32) if quick else (512, 50.0, 256)
+    steps = round(t_final * 40)
+
+    def cpu() -> float:  # this process's and its reaped workers' CPU seconds
+        own, children = (
+            resource.getrusage(w) for w in (resource.RUSAGE_SELF, resource.RUSAGE_CHILDREN)
+        )
+        return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
+
+    def study(model: str, workers: int, backend: str = "numpy", size: int = n):
+        """Members per wall second and per CPU second."""
+        config = StudyConfig(
+            model, region=(4.5, 7.5, 4.5, 7.5), grid=(size // 16 or 1, min(size, 16)),
+            t_final=t_final, chunk_size=chunk, backend=backend,
+        )  # fmt: skip
+        with tempfile.TemporaryDirectory() as tmp:
+            t0, c0 = time.perf_counter(), cpu()
+            run_study(config, Path(tmp) / "study", executor=LocalExecutor(workers))
+            return config.n_members / (time.perf_counter() - t0), config.n_members / (cpu() - c0)
+
+    seeker, _ = study("fig3-8", 1)
+    try:
+        with _c_reference(_reference_init(n)) as c_run:
+            t0 = time.perf_counter()
+            c_run(steps)
+            c_rate = n / (time.perf_counter() - t0)
+    except Skip:
+        c_rate = None
+    backends = ["numpy"]
+    with contextlib.suppress(ImportError):
+        import numba  # noqa: F401
+
+        study("fig4-13", 1, "numba", size=1)  # compile (or load) the kernels before timing
+        backends.append("numba")
+    rows = []
+    for backend in backends:
+        (wall1, cpu1), (wall2, cpu2) = study("fig4-13", 1, backend), study("fig4-13", 2, backend)
+        full = 10_000 * 300.0 / t_final / wall2  # seconds for 10,000 members x 300 s
+        rows += [
+            _record(
+                f"basin_haf_{backend}_1worker",
+                wall1,
+                "members/s",
+                seeker,
+                f"fig4-13 (HAF, moving average of phi, {backend}), {n} members x "
+                f"{t_final:g} s on one core, chunks stored as Parquet, vs the plain seeker "
+                f"(fig3-8) study; {wall1 * steps:.3g} member-steps/s; {cpu1:.3g} members per "
+                f"CPU second (this machine is shared); C reference (seeker only): "
+                f"{_fmt(c_rate)} members/s",
+                c_reference=c_rate,
+                members_per_cpu_second=cpu1,
+            ),
+            _record(
+                f"basin_haf_{backend}_2workers",
+                wall2,
+                "members/s",
+                wall1,
+                f"the same on 2 workers vs 1 (scaling {wall2 / wall1:.2f}x, target >= 1.8x); "
+                f"{cpu2:.3g} members per CPU second; 10,000 members x 300 s would take "
+                f"{full:.0f} s (target < 60 s)",
+                members_per_cpu_second=cpu2,
+            ),
+        ]
+    return rows
+
+
 BENCHMARKS: dict[str, Callable[[bool], dict | list[dict]]] = {
     "timer40hz": bench_timer40hz,
     "bouncing_ball": bench_bouncing_ball,
@@ -806,6 +880,7 @@ BENCHMARKS: dict[str, Callable[[bool], dict | list[dict]]] = {
     "haf_ensemble": bench_haf_ensemble,
     "avoidance": bench_avoidance,
     "fig6_1": bench_fig6_1,
+    "basin": bench_basin,
 }
 
 

@@ -1,0 +1,344 @@
+"""The models a basin study runs, one explicit registry of them.
+
+A :class:`BasinModel` says how to build the closed loop for one sweep point
+and how to start a batch of members from ``(x0, y0, theta0)``; the chunk
+runner (:mod:`analysis.studies._chunks`) does the rest the same way for
+every model. Sampled-data loops (the 40 Hz implementations) run a chunk as
+one batch of the lock-step ensemble engine; continuous ones run member by
+member under :func:`hybrid.simulate`.
+
+Registered here (:func:`basin_models`):
+
+* every Chapter 3 preset of :mod:`models.presets` (the 40 Hz seeker with the
+  preset's drive, no obstacle: ``min_clearance`` and ``mode_switches`` are
+  NaN), under the preset's name;
+* ``fig4-12`` (APF) and ``fig4-13`` (HAF): the 40 Hz leaders of
+  :mod:`models.avoidance` with the parameters, obstacle and horizon of the
+  avoidance presets of the same names (:func:`models.avoidance.get_avoidance_preset`:
+  the oscillating sensor, the tables of Figs. 4-12 and 4-13), acting on the
+  true circle (no sensing model), the ROSbot's footprint
+  (:data:`analysis.metrics.ROSBOT_FOOTPRINT`), starts around (6, 6) on line
+  M; the same with the barrier at the robot's centre, ``fig4-12-centre`` and
+  ``fig4-13-centre``;
+* ``fig4-14``: ``fig4-13`` from random starts in Fig. 4-14's green region
+  (taken as the square 5 <= x, y <= 7 about line M) with headings uniform
+  in ``[-pi, pi)``;
+* ``pointmass-apf`` and ``pointmass-haf``: the point masses of Poveda et al.
+  (:func:`models.avoidance.pointmass_apf`, :func:`~models.avoidance.pointmass_haf`)
+  with the presets' parameters, continuous, under ``simulate`` (``max_step``
+  0.05 s), 10 s, stuck window 5 s.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from functools import cache
+from types import MappingProxyType
+from typing import Any
+
+import numpy as np
+
+from analysis.metrics import ROSBOT_FOOTPRINT
+from hybrid import MemberStreams
+from models.avoidance import (
+    apf_zoh_leader,
+    get_avoidance_preset,
+    haf_zoh_controller_state,
+    haf_zoh_leader,
+    pointmass_apf,
+    pointmass_haf,
+)
+from models.presets import get_preset, list_presets
+from models.seeker import zoh_controller_state, zoh_seeker
+
+__all__ = ["ENGINES", "BasinModel", "Obstacle", "basin_models", "get_basin_model"]
+
+#: How a model's chunks run: one lock-step batch, or one ``simulate`` per member.
+ENGINES = ("ensemble", "simulate")
+
+#: Values of one sweep point: ``noise_std`` and the swept parameters.
+Values = Mapping[str, float]
+
+
+@dataclass(frozen=True)
+class Obstacle:
+    """A circular obstacle.
+
+    Parameters
+    ----------
+    center : (float, float)
+        Centre ``(cx, cy)`` [m].
+    radius : float
+        Radius [m], > 0.
+
+    Examples
+    --------
+    >>> Obstacle((3.0, 3.0), 0.5).radius
+    0.5
+    """
+
+    center: tuple[float, float]
+    radius: float
+
+    def __post_init__(self) -> None:
+        if not self.radius > 0:
+            raise ValueError(f"radius must be > 0 m, got {self.radius!r}")
+
+
+@dataclass(frozen=True)
+class BasinModel:
+    """A closed loop a basin study can run from many starts.
+
+    Parameters
+    ----------
+    name : str
+        Name given to ``hybridkit basin``.
+    description : str
+        One line, printed by ``hybridkit basin --help``.
+    engine : {"ensemble", "simulate"}
+        ``"ensemble"``: ``build`` returns a :class:`hybrid.SampledDataSystem`
+        and ``initial`` the batch's ``(plant0, controller0)``; ``"simulate"``:
+        ``build`` returns anything :func:`hybrid.simulate` runs and
+        ``initial`` one initial state per start, shape ``(B, n)``.
+    source : (float, float)
+        Where the signal peaks (arrival within 0.1 m is ``reached``).
+    region : (float, float, float, float)
+        Default region of the starts, ``(x_min, x_max, y_min, y_max)``.
+    t_final : float
+        Default horizon [s].
+    parameters : Mapping[str, float]
+        The parameters a study may sweep, with their values in this model.
+    build : callable
+        ``build(values, streams, backend) -> system``: ``values`` holds
+        ``noise_std`` and the swept parameters (the others keep their
+        defaults); ``streams`` is the :class:`hybrid.MemberStreams` of the
+        noise (None without noise); ``backend`` one of ``backends``.
+    initial : callable
+        ``initial(system, starts, values)``, ``starts`` of shape ``(B, 3)``.
+    heading : bool
+        Whether the state holds a heading (third plant component); a point
+        mass has none, and its ``theta0`` and ``theta_final`` are NaN.
+    mode_index : int or None
+        Where the discrete mode ``q`` is: a controller component
+        (``"ensemble"``) or a state component (``"simulate"``); None: no modes.
+    obstacle : Obstacle or None
+        The obstacle the clearance is measured from.
+    footprint : (float, float) or None
+        Vehicle length and width [m] (a rectangle centred on the pose,
+        length along the heading); None: a point.
+    noisy : bool
+        Whether the model takes measurement noise (a continuous model does not).
+    j_max : int
+        Jump budget of one ``simulate`` run (``"simulate"`` only).
+    stuck_window : float
+        Final window [s] of the stuck test (:func:`analysis.metrics.classify_outcome`).
+    sampling : {"grid", "random"}
+        The sampling a study uses unless told otherwise.
+    max_step : float
+        Largest ODE step of a ``simulate`` run [s] (bounded jump sets need one).
+    line_m : bool
+        Whether the model has a line M (an obstacle between starts and source).
+    backends : tuple of str
+        The backends ``build`` takes.
+    """
+
+    name: str
+    description: str
+    engine: str
+    source: tuple[float, float]
+    region: tuple[float, float, float, float]
+    t_final: float
+    parameters: Mapping[str, float]
+    build: Callable[[Values, MemberStreams | None], Any]
+    initial: Callable[[Any, np.ndarray, Values], Any]
+    heading: bool = True
+    mode_index: int | None = None
+    obstacle: Obstacle | None = None
+    footprint: tuple[float, float] | None = None
+    noisy: bool = True
+    j_max: int = 10_000
+    stuck_window: float = 30.0
+    sampling: str = "grid"
+    max_step: float = float("inf")
+    line_m: bool = field(default=False)
+    backends: tuple[str, ...] = ("numpy",)
+
+    def __post_init__(self) -> None:
+        if self.engine not in ENGINES:
+            raise ValueError(f"engine must be one of {ENGINES}, got {self.engine!r}")
+
+
+def _seeker(name: str) -> BasinModel:
+    preset = get_preset(name)
+    sweepable = ("omega", "h", "c", "alpha", "R", "b", "V_c")
+
+    def params(values: Values):
+        return dataclasses.replace(preset.params, **values)
+
+    def build(values: Values, streams: MemberStreams | None, backend: str = "numpy"):
+        return zoh_seeker(params(values), drive=preset.drive, rng=streams)
+
+    def initial(system, starts: np.ndarray, values: Values):
+        return starts, zoh_controller_state(starts, params(values), drive=preset.drive)
+
+    return BasinModel(
+        name=name,
+        description=f"{preset.figure}: {preset.description} (40 Hz seeker, {preset.model}, "
+        "no obstacle)",
+        engine="ensemble",
+        source=preset.params.field.source,
+        region=(-5.0, 5.0, -5.0, 5.0),
+        t_final=preset.t_final,
+        parameters=MappingProxyType({k: getattr(preset.params, k) for k in sweepable}),
+        build=build,
+        initial=initial,
+    )
+
+
+_SEEKING = ("omega", "c", "alpha", "b", "V_c")
+
+
+def _leader(name: str, base: str, evaluate_at: str, **changes) -> BasinModel:
+    """The 40 Hz leader of the avoidance preset ``base`` on the true circle, its barrier
+    evaluated at ``evaluate_at``."""
+    preset = get_avoidance_preset(base)
+    center, radius, law = preset.obstacle_center, preset.obstacle_radius, preset.law
+    if law == "apf":
+        default = dataclasses.replace(preset.apf, evaluate_at=evaluate_at)
+        swept = ("rho",)
+    else:
+        default = dataclasses.replace(preset.haf, evaluate_at=evaluate_at)
+        swept = ("rho", "kappa", "mu")
+
+    def split(values: Values):
+        seeking = {k: v for k, v in values.items() if k in (*_SEEKING, "noise_std")}
+        own = {k: v for k, v in values.items() if k in swept}
+        return dataclasses.replace(preset.seeking, **seeking), dataclasses.replace(default, **own)
+
+    def build(values: Values, streams: MemberStreams | None, backend: str = "numpy"):
+        seeking, params = split(values)
+        if law == "apf":
+            return apf_zoh_leader(seeking, params, center, radius, rng=streams)
+        return haf_zoh_leader(seeking, params, center, radius, rng=streams, backend=backend)
+
+    def initial(system, starts: np.ndarray, values: Values):
+        if law == "apf":
+            return starts, np.zeros((len(starts), system.n_controller))
+        seeking, params = split(values)
+        return starts, haf_zoh_controller_state(starts, seeking, params, center)
+
+    label = "APF (Fig. 4-12)" if law == "apf" else "HAF (Fig. 4-13)"
+    where = "at the sensor" if evaluate_at == "sensor" else "at the robot's centre"
+    parameters = {k: getattr(preset.seeking, k) for k in _SEEKING}
+    parameters.update({k: getattr(default, k) for k in swept})
+    fields = {
+        "name": name,
+        "description": f"{label}, 40 Hz leader on the true circle, barrier {where}",
+        "engine": "ensemble",
+        "source": preset.source,
+        "region": (4.5, 7.5, 4.5, 7.5),
+        "t_final": preset.t_final,
+        "parameters": MappingProxyType(parameters),
+        "build": build,
+        "initial": initial,
+        "mode_index": 2 if law == "haf" else None,
+        "obstacle": Obstacle(center, radius),
+        "footprint": ROSBOT_FOOTPRINT,
+        "line_m": True,
+        "backends": ("numpy",) if law == "apf" else ("numpy", "numba"),
+    }
+    fields.update(changes)
+    return BasinModel(**fields)
+
+
+def _pointmass(law: str) -> BasinModel:
+    preset = get_avoidance_preset(f"pointmass-{law}")
+    field, center, radius = preset.seeking.field, preset.obstacle_center, preset.obstacle_radius
+    if law == "apf":
+        automaton, mode = pointmass_apf(field, center, radius, preset.apf), "apf"
+    else:
+        automaton, mode = pointmass_haf(field, center, radius, preset.haf), "0"
+
+    def build(values: Values, streams: MemberStreams | None, backend: str = "numpy"):
+        return automaton
+
+    def initial(system, starts: np.ndarray, values: Values):
+        return np.array([system.initial_state(mode, start[:2]) for start in starts])
+
+    return BasinModel(
+        name=f"pointmass-{law}",
+        description=f"point mass of Poveda et al. under the {law.upper()}, obstacle at (3, 3)",
+        engine="simulate",
+        source=preset.source,
+        region=(4.5, 7.5, 4.5, 7.5),
+        t_final=10.0,
+        parameters=MappingProxyType({}),
+        build=build,
+        initial=initial,
+        heading=False,
+        mode_index=2 if law == "haf" else None,
+        obstacle=Obstacle(center, radius),
+        noisy=False,
+        j_max=100,
+        stuck_window=5.0,
+        max_step=0.05,
+        line_m=True,
+    )
+
+
+@cache
+def basin_models() -> Mapping[str, BasinModel]:
+    """Every registered basin model by name (the Chapter 3 presets, in the thesis's order).
+
+    Returns
+    -------
+    Mapping[str, BasinModel]
+
+    Examples
+    --------
+    >>> basin_models()["fig3-8"].engine
+    'ensemble'
+    """
+    models = [
+        *(_seeker(name) for name in list_presets()),
+        _leader("fig4-12", "fig4-12", "sensor"),
+        _leader("fig4-12-centre", "fig4-12", "centre"),
+        _leader("fig4-13", "fig4-13", "sensor"),
+        _leader("fig4-13-centre", "fig4-13", "centre"),
+        _leader(
+            "fig4-14",
+            "fig4-14",
+            "sensor",
+            region=(5.0, 7.0, 5.0, 7.0),
+            sampling="random",
+            description="HAF (Fig. 4-13) from random starts and headings in Fig. 4-14's "
+            "green region",
+        ),
+        _pointmass("apf"),
+        _pointmass("haf"),
+    ]
+    return MappingProxyType({m.name: m for m in models})
+
+
+def get_basin_model(name: str, models: Mapping[str, BasinModel] | None = None) -> BasinModel:
+    """The basin model ``name``, from ``models`` (default :func:`basin_models`).
+
+    Raises
+    ------
+    ValueError
+        For an unknown name; the message lists the known ones.
+
+    Examples
+    --------
+    >>> get_basin_model("fig9-9")
+    Traceback (most recent call last):
+    ...
+    ValueError: unknown basin model 'fig9-9'; choose from fig3-7, ...
+    """
+    models = basin_models() if models is None else models
+    try:
+        return models[name]
+    except KeyError:
+        raise ValueError(f"unknown basin model {name!r}; choose from {', '.join(models)}") from None
