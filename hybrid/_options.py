@@ -48,6 +48,7 @@ class Settings:
     priority: str
     solver_options: dict[str, Any]
     jac: Any
+    jac_sparsity: np.ndarray | None
     event_tol: float
     boundary_tol: float
     checks: int
@@ -89,6 +90,7 @@ def check_options(
     atol: Any,
     max_step: Any,
     jac: Callable[..., Any] | np.ndarray | None,
+    jac_sparsity: Any,
     event_tol: Any,
     boundary_tol: Any,
     checks: Any,
@@ -116,6 +118,16 @@ def check_options(
         jac = np.asarray(jac, dtype=float)
         if jac.ndim != 2 or jac.shape[0] != jac.shape[1]:
             raise ValueError(f"`jac` must be callable or a square matrix, got shape {jac.shape}")
+    if jac_sparsity is not None:
+        if solver_class not in (METHODS["Radau"], METHODS["BDF"]):
+            raise ValueError(
+                f"`jac_sparsity` is used by the methods 'Radau' and 'BDF' only, got {method!r}"
+            )
+        jac_sparsity = np.asarray(jac_sparsity) != 0
+        if jac_sparsity.ndim != 2 or jac_sparsity.shape[0] != jac_sparsity.shape[1]:
+            raise ValueError(
+                f"`jac_sparsity` must be a square matrix, got shape {jac_sparsity.shape}"
+            )
     if priority == "random":
         rng = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
     elif rng is not None:
@@ -125,6 +137,7 @@ def check_options(
         priority=priority,
         solver_options={"rtol": rtol, "atol": atol, "max_step": max_step},
         jac=jac,
+        jac_sparsity=jac_sparsity,
         event_tol=event_tol,
         boundary_tol=boundary_tol,
         checks=int(checks),

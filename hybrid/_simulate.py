@@ -70,7 +70,7 @@ from hybrid._options import Settings, ZenoGuard, check_options, check_spans
 from hybrid._sets import HybridSet, Inequalities, SetValueError
 from hybrid._signature import as_ode_rhs
 from hybrid._simulable import Simulable, as_hybrid_system
-from hybrid._steppers import ClosedFormStepper, Held, ODEStepper, jacobian
+from hybrid._steppers import ClosedFormStepper, Held, ODEStepper, jacobian, sparsity
 from hybrid._system import HybridSystem
 from hybrid._termination import TerminationCause
 
@@ -177,6 +177,7 @@ class _Run:
         # the components the ODE solver integrates (None: all of them)
         self.continuous = as_index([i for i in range(n) if i not in discrete]) if discrete else None
         self.jac = jacobian(settings.jac, n, self.continuous)
+        self.sparsity = sparsity(settings.jac_sparsity, n, self.continuous)
         self.ts: list[float] = []
         self.js: list[int] = []
         self.xs: list[np.ndarray] = []
@@ -283,6 +284,8 @@ class _Run:
         options = dict(opts.solver_options)
         if self.jac is not None:
             options["jac"] = self.jac(x, j)
+        if self.sparsity is not None:
+            options["jac_sparsity"] = self.sparsity
         return ODEStepper(
             self.continuous_rate(x, j, held), held, t, x, t_end, opts.method, options,
             self.first_step,
@@ -471,6 +474,7 @@ def simulate(
     atol: float = 1e-9,
     max_step: float = math.inf,
     jac: Any = None,
+    jac_sparsity: Any = None,
     event_tol: float = 1e-12,
     boundary_tol: float = 1e-10,
     checks: int = 3,
@@ -506,6 +510,11 @@ def simulate(
         ``"LSODA"``): a constant ``(n, n)`` matrix or a function of ``x``,
         ``(x, t)`` or ``(x, t, j)`` returning one; restricted to the continuous
         components when the system has ``discrete_states``.
+    jac_sparsity
+        The flow map's Jacobian sparsity pattern (an ``(n, n)`` matrix whose
+        nonzeros mark the entries that can be nonzero), for ``"Radau"`` and
+        ``"BDF"``, which then estimate the Jacobian by grouped finite differences;
+        restricted to the continuous components likewise.
     event_tol
         Tolerance, in time, to which jumps and exits from C are located (in the
         offset from the solver step's start, so the state is located as finely
@@ -562,6 +571,7 @@ def simulate(
         atol=atol,
         max_step=max_step,
         jac=jac,
+        jac_sparsity=jac_sparsity,
         event_tol=event_tol,
         boundary_tol=boundary_tol,
         checks=checks,

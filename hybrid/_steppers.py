@@ -22,7 +22,7 @@ from scipy.integrate import BDF, DOP853, LSODA, RK23, RK45, OdeSolver, Radau
 
 from hybrid._signature import as_xtj
 
-__all__ = ["METHODS", "ClosedFormStepper", "Held", "ODEStepper", "jacobian"]
+__all__ = ["METHODS", "ClosedFormStepper", "Held", "ODEStepper", "jacobian", "sparsity"]
 
 #: scipy's public solver classes by the names ``solve_ivp`` accepts.
 METHODS: dict[str, type[OdeSolver]] = {
@@ -185,3 +185,16 @@ def jacobian(jac, n: int, continuous):
         return lambda t, y: np.asarray(fn(held.state(y), t, j), dtype=float)[np.ix_(rows, rows)]
 
     return restricted
+
+
+def sparsity(pattern: np.ndarray | None, n: int, continuous) -> np.ndarray | None:
+    """The Jacobian sparsity ``pattern`` (``(n, n)`` booleans, or ``None``) restricted to
+    the ``continuous`` components (``None``: all)."""
+    if pattern is None:
+        return None
+    if pattern.shape != (n, n):
+        raise ValueError(f"`jac_sparsity` must have shape ({n}, {n}), got {pattern.shape}")
+    if continuous is None:
+        return pattern
+    rows = np.arange(n)[continuous]
+    return pattern[np.ix_(rows, rows)]

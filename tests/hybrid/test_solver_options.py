@@ -90,3 +90,34 @@ def test_the_rk_interpolant_in_local_time_equals_scipys_dense_output(method):
     dense = solver.dense_output()
     for s in np.linspace(0.0, solver.t - solver.t_old, 7):
         np.testing.assert_allclose(local(s), dense(solver.t_old + s), rtol=1e-13, atol=1e-15)
+
+
+@pytest.mark.parametrize("method", ["Radau", "BDF"])
+def test_a_sparsity_pattern_gives_the_same_solution_with_fewer_rate_evaluations(method):
+    """A chain of 30 decoupled stiff scalar ODEs: with the diagonal pattern the implicit
+    methods estimate the Jacobian from one grouped difference instead of 30."""
+    rates = -np.linspace(10.0, 1000.0, 30)
+    calls = []
+
+    def flow(x):
+        calls.append(1)
+        return rates * x
+
+    system = HybridSystem(flow, lambda x: x, Everywhere(), Nowhere())
+    runs = {}
+    for pattern in (None, np.eye(30)):
+        calls.clear()
+        arc = simulate(system, np.ones(30), (0.0, 0.5), 0, method=method, jac_sparsity=pattern,
+                       rtol=1e-8, atol=1e-12)  # fmt: skip
+        runs[pattern is None] = (arc.x_final, len(calls))
+    np.testing.assert_allclose(runs[False][0], np.exp(rates * 0.5), rtol=1e-5, atol=1e-12)
+    np.testing.assert_allclose(runs[False][0], runs[True][0], rtol=1e-5, atol=1e-12)
+    assert runs[False][1] < runs[True][1]
+
+
+def test_a_sparsity_pattern_needs_an_implicit_method_and_the_state_size():
+    system = HybridSystem(lambda x: -x, lambda x: x, Everywhere(), Nowhere())
+    with pytest.raises(ValueError, match="`jac_sparsity` is used by the methods 'Radau' and 'BDF'"):
+        simulate(system, [1.0, 1.0], (0.0, 1.0), 0, jac_sparsity=np.eye(2))
+    with pytest.raises(ValueError, match=r"`jac_sparsity` must have shape \(2, 2\)"):
+        simulate(system, [1.0, 1.0], (0.0, 1.0), 0, method="BDF", jac_sparsity=np.eye(3))
