@@ -72,7 +72,9 @@ def check(name: str, options: RunOptions) -> Workload:
     ValueError
         Naming the flag: ``--t-final`` under one controller period (40 Hz
         model), a model or engine the preset cannot run (the point mass is
-        continuous), or ``--sensing`` where the law knows the circle.
+        continuous), ``--runs`` or ``--seed`` for the point mass (one noise-free
+        run from its start on line M: more runs would repeat it), or
+        ``--sensing`` where the law knows the circle.
 
     Examples
     --------
@@ -85,6 +87,12 @@ def check(name: str, options: RunOptions) -> Workload:
     """
     preset = preset_for(name, options)
     model, engine, sensing = resolve_run(preset, options.model, options.engine, options.sensing)
+    for flag, value in (("--runs", options.runs), ("--seed", options.seed)):
+        if model == "pointmass" and value is not None:
+            raise ValueError(
+                f"{name} is one noise-free run of the point mass from its start on line M; "
+                f"it takes no {flag} (got {value}): more runs would repeat it"
+            )
     T = preset.seeking.T
     if model == "zoh" and options.t_final is not None and options.t_final < T:
         raise ValueError(

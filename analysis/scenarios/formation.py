@@ -71,7 +71,8 @@ def check(name: str, options: RunOptions) -> Workload:
     ValueError
         ``--model continuous`` (the continuous group needs a leader of given
         motion; these leaders run their own 40 Hz controllers), ``--engine
-        simulate``, or ``--t-final`` below one period.
+        simulate``, ``--sensing`` (the followers always ray-cast their LiDARs),
+        or ``--t-final`` below one period.
 
     Examples
     --------
@@ -92,6 +93,11 @@ def check(name: str, options: RunOptions) -> Workload:
         raise ValueError(
             f"--engine {options.engine} is not available for {name}: the formation presets run "
             "on the ensemble engine (use --engine ensemble)"
+        )
+    if options.sensing is not None:
+        raise ValueError(
+            f"--sensing applies to the leaders of Chapter 4's scenarios; in {name} the followers "
+            "see through their own ray-cast LiDARs and the leader knows the obstacle"
         )
     if options.t_final is not None and options.t_final < _PERIOD:
         raise ValueError(

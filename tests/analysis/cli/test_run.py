@@ -48,7 +48,10 @@ def test_metrics_json_contract(tmp_path, capsys):
 
 @pytest.mark.parametrize("name", list(SCENARIOS))
 def test_every_scenario_writes_metrics_valid_against_the_schema(tmp_path, name):
+    # the ball and the point mass take no --runs (one exact or noise-free run)
     args = [] if name == "bouncing-ball" else ["--runs", "2", "--t-final", "1"]
+    if name.startswith("pointmass-"):
+        args = ["--t-final", "1"]
     metrics = _run(tmp_path / name, name, *args)
     jsonschema.validate(
         metrics, SCHEMA, format_checker=jsonschema.Draft202012Validator.FORMAT_CHECKER
