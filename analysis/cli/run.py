@@ -83,6 +83,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         f"(default {DEFAULT_SENSING})",
     )
     parser.add_argument(
+        "--plant",
+        choices=("drive", "kinematic"),
+        default=None,
+        help="Chapter 3, ZOH model: the ROSbot drive with bounded accelerations (default) or "
+        "the kinematic unicycle of Eq. 3-1.2",
+    )
+    parser.add_argument(
         "--animate",
         action="store_true",
         help="also write an animation of the first run (formation presets: robots, LiDAR hits, "
@@ -123,6 +130,7 @@ def handle(args: argparse.Namespace) -> int:
         engine=args.engine,
         t_final=args.t_final,
         sensing=args.sensing,
+        plant=args.plant,
         animate=args.animate,
     )
     workload = scenario.check(options)

@@ -56,6 +56,9 @@ class RunOptions:
     animate : bool
         Also write an animation of a run (``--animate``; scenarios with
         :attr:`Scenario.animates` only). Default False.
+    plant : str or None
+        Chapter 3's vehicle: ``"drive"`` (the presets' ROSbot drive with bounded
+        accelerations) or ``"kinematic"`` (Eq. 3-1.2 as printed).
 
     Raises
     ------
@@ -80,6 +83,7 @@ class RunOptions:
     t_final: float | None = None
     sensing: str | None = None
     animate: bool = False
+    plant: str | None = None
 
     def __post_init__(self) -> None:
         if self.runs is not None and self.runs < 1:

@@ -85,6 +85,8 @@ def check(name: str, options: RunOptions) -> Workload:
     ...
     ValueError: --sensing feeds the 40 Hz leaders (--model zoh); figB-1 runs a law without ...
     """
+    if options.plant is not None:
+        raise ValueError(f"--plant chooses Chapter 3's vehicle; {name} takes no --plant")
     preset = preset_for(name, options)
     model, engine, sensing = resolve_run(preset, options.model, options.engine, options.sensing)
     for flag, value in (("--runs", options.runs), ("--seed", options.seed)):

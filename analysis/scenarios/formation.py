@@ -94,6 +94,8 @@ def check(name: str, options: RunOptions) -> Workload:
             f"--engine {options.engine} is not available for {name}: the formation presets run "
             "on the ensemble engine (use --engine ensemble)"
         )
+    if options.plant is not None:
+        raise ValueError(f"--plant chooses Chapter 3's vehicle; {name} takes no --plant")
     if options.sensing is not None:
         raise ValueError(
             f"--sensing applies to the leaders of Chapter 4's scenarios; in {name} the followers "

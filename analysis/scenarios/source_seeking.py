@@ -70,6 +70,8 @@ def preset_for(name: str, options: RunOptions) -> Preset:
         changes["n_runs"] = options.runs
     if options.seed is not None:
         changes["seed"] = options.seed
+    if options.plant == "kinematic":
+        changes["drive"] = None
     return dataclasses.replace(preset, **changes)
 
 
@@ -160,6 +162,11 @@ def check(name: str, options: RunOptions) -> Workload:
         raise ValueError(
             "--engine ensemble runs sampled-data models only; with --model continuous "
             "use --engine simulate"
+        )
+    if model == "continuous" and options.plant == "drive":
+        raise ValueError(
+            "--plant drive is the ZOH loop's vehicle; the continuous model of Fig. 3-2 is "
+            "kinematic (use --model zoh)"
         )
     resolve_engine(model, options.engine)
     return workload(preset, model)

@@ -163,3 +163,15 @@ def test_animate_writes_a_gif_of_the_run_beside_the_figure(tmp_path):
     assert metrics["figures"] == ["fig6-1.png", "fig6-1.gif"]
     assert (tmp_path / "a" / "fig6-1.gif").read_bytes()[:6] == b"GIF89a"
     jsonschema.validate(metrics, SCHEMA)
+
+
+def test_plant_kinematic_runs_eq_3_1_2_and_says_so(tmp_path):
+    """--plant kinematic removes the presets' drive: the record names the plant, and the
+    runs differ from the drive's."""
+    drive = _run(tmp_path / "drive", "fig3-7", "--runs", "1", "--t-final", "5")
+    kinematic = _run(
+        tmp_path / "kin", "fig3-7", "--runs", "1", "--t-final", "5", "--plant", "kinematic"
+    )
+    assert "drive" in drive["parameters"]["plant"].lower()
+    assert "kinematic" in kinematic["parameters"]["plant"].lower()
+    assert drive["runs"][0]["final_distance"] != kinematic["runs"][0]["final_distance"]
