@@ -526,7 +526,8 @@ def simulate(
     checks
         Interior points of every solver step at which the sets are tested, in
         addition to the step's ends and the sign changes of their inequality
-        components (:mod:`hybrid._locate` states the guarantee).
+        components (the guarantee is stated in the user guide's page on set
+        boundaries, ``docs/semantics.md``).
     zeno
         When to end a run of jumps without time advancing (``ZENO_SUSPECTED``).
     dense_output
