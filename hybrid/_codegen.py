@@ -57,10 +57,12 @@ class CompiledPlan:
         state or its first part).
     jump : callable
         ``jump(t, x)``: the composite's jump map.
-    contains, margin : dict
-        ``contains[attribute](t, x)`` and ``margin[attribute](t, x)`` for
-        ``attribute`` ``"flow_set"`` and ``"jump_set"`` (absent when no
-        subsystem restricts the set).
+    contains, margin, components : dict
+        ``contains[attribute](t, x)``, ``margin[attribute](t, x)`` and
+        ``components[attribute](t, x)`` (the members' inequality components,
+        concatenated; ``None`` when none has any) for ``attribute``
+        ``"flow_set"`` and ``"jump_set"`` (absent when no subsystem restricts
+        the set).
     check : callable
         ``check(t, x)``: every map evaluated, its shape checked.
     signals : callable
@@ -73,9 +75,16 @@ class CompiledPlan:
     jump: Callable[[float, np.ndarray], np.ndarray]
     contains: dict[str, Callable[[float, np.ndarray], bool]]
     margin: dict[str, Callable[[float, np.ndarray], float]]
+    components: dict[str, Callable[[float, np.ndarray], np.ndarray | None]]
     check: Callable[[float, np.ndarray], None]
     signals: Callable[[float, np.ndarray], np.ndarray]
     source: str
+
+
+def _joined(parts: tuple) -> np.ndarray | None:
+    """The members' component arrays as one (``None`` where no member has any)."""
+    present = [p for p in parts if p is not None]
+    return np.concatenate(present) if present else None
 
 
 def _checked(value: Any, size: int, what: str, tail: str) -> np.ndarray:
@@ -239,8 +248,10 @@ def _sets(w: _Writer, tag: str, reducer: Reducer) -> list[str]:
         return []
     for k in members:
         w.ns[f"{tag}_in{k}"], w.ns[f"{tag}_m{k}"] = sets[k].contains, sets[k].margin
+        w.ns[f"{tag}_c{k}"] = sets[k].components
     args = {k: f"({w.x(k)}, {w.u(k)}, t)" for k in members}
     contains = f" {reducer.join} ".join(f"{tag}_in{k}{args[k]}" for k in members)
+    components = "".join(f"{tag}_c{k}{args[k]}, " for k in members)
     margins = ", ".join(f"{tag}_m{k}{args[k]}" for k in members)
     extreme = reducer.extreme.__name__
     margin = f"{extreme}({margins})" if len(members) > 1 else f"float({margins})"
@@ -253,6 +264,10 @@ def _sets(w: _Writer, tag: str, reducer: Reducer) -> list[str]:
         f"def {tag}_margin(t, x):",
         *preamble,
         f"    return {margin}",
+        "",
+        f"def {tag}_components(t, x):",
+        *preamble,
+        f"    return joined(({components}))",
     ]
 
 
@@ -282,6 +297,7 @@ def compile_plan(plan: WiringPlan) -> CompiledPlan:
         "concatenate": np.concatenate,
         "EMPTY": EMPTY,
         "chk": _checked,
+        "joined": _joined,
     }
     w = _Writer(plan, ns)
     parts = [_rates(w), _jump(w, False), _jump(w, True), _check(w), _signals(w)]
@@ -300,6 +316,7 @@ def compile_plan(plan: WiringPlan) -> CompiledPlan:
         jump=ns["jump"],
         contains={a: ns[f"{a}_contains"] for a in SETS if f"{a}_contains" in ns},
         margin={a: ns[f"{a}_margin"] for a in SETS if f"{a}_margin" in ns},
+        components={a: ns[f"{a}_components"] for a in SETS if f"{a}_components" in ns},
         check=check,
         signals=ns["signals"],
         source=source,

@@ -54,6 +54,7 @@ class _CompositeSet(HybridSet):
         self._trivial = tag not in code.contains
         if not self._trivial:
             self._contains, self._margin = code.contains[tag], code.margin[tag]
+            self._components = code.components[tag]
         self._has_margin = all(getattr(s, tag).has_margin for s in plan.subsystems)
 
     def contains(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> bool:
@@ -65,6 +66,13 @@ class _CompositeSet(HybridSet):
         if self._trivial:
             return self._reducer.empty_margin
         return self._margin(t, x)
+
+    def components(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> np.ndarray | None:
+        """The subsystems' inequality components, concatenated (for the solver's
+        crossing search inside a step)."""
+        if self._trivial:
+            return None
+        return self._components(t, x)
 
     @property
     def has_margin(self) -> bool:

@@ -282,3 +282,25 @@ def test_an_automaton_guard_on_a_bounded_interval_is_not_stepped_over(max_step):
     arc = simulate(automaton, automaton.initial_state("go", [0.0]), (0.0, 5.5), 100,
                    max_step=max_step)  # fmt: skip
     np.testing.assert_allclose(arc.jump_times[::2], np.arange(1.0, 6.0), atol=1e-9)
+
+
+@pytest.mark.parametrize("max_step", MAX_STEPS)
+def test_a_bounded_jump_set_of_a_subsystem_is_not_stepped_over(max_step):
+    """The same interval D = [1, 1.001], as a subsystem of a composite (HyEQ's
+    CompositeHybridSystem): the composite's sets expose the subsystems' components."""
+    from hybrid import HybridSubsystem, interconnect
+
+    counter = HybridSubsystem(
+        lambda x: np.ones(1),
+        lambda x: np.zeros(1),
+        Everywhere(),
+        Inequalities(lambda x: np.array([x[0] - 1.0, 1.001 - x[0]])),
+        name="counter",
+        states=1,
+        initial=[0.0],
+    )
+    plant = HybridSubsystem(lambda x: -x, None, name="plant", states=1, initial=[1.0])
+    loop = interconnect([counter, plant])
+    arc = simulate(loop, loop.initial_state(), (0.0, 10.5), 100, max_step=max_step)
+    np.testing.assert_allclose(arc.jump_times, np.arange(1.0, 11.0), atol=1e-9)
+    np.testing.assert_allclose(arc.x_final[1], np.exp(-10.5), rtol=1e-5)
