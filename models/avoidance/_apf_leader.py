@@ -23,9 +23,9 @@ from ..source_seeking import (
     measure,
     sensor_position,
 )
-from ..unicycle import saturate, unicycle_arc, unicycle_rates
+from ..unicycle import saturate, unicycle_rates
 from ._apf import ApfParameters, floored_apf_signal
-from ._leader import Z_FLOOR, check_leader
+from ._leader import Z_FLOOR, check_leader, unicycle_at_samples
 from ._sensed import OBSTACLE_NAMES, SensedObstacle, held_obstacle, scan_every
 
 __all__ = ["apf_leader", "apf_zoh_leader"]
@@ -161,15 +161,4 @@ def apf_zoh_leader(
         v, omega = saturate(*es_inputs(y, t, seeking), seeking.limits)
         return stack_states((y, signal, *held)), stack_states((v, omega))
 
-    return SampledDataSystem(
-        plant_flow=lambda pose, u, t: unicycle_rates(pose, u[..., 0], u[..., 1]),
-        plant_solution=lambda pose, u, t, dt: unicycle_arc(pose, u[..., 0], u[..., 1], dt),
-        controller=controller,
-        period=seeking.T,
-        n_plant=3,
-        n_controller=len(names),
-        n_input=2,
-        plant_names=("x", "y", "theta"),
-        controller_names=names,
-        input_names=("v", "Omega"),
-    )
+    return unicycle_at_samples(controller, seeking.T, names)

@@ -24,19 +24,36 @@ from __future__ import annotations
 
 import numpy as np
 
-from hybrid import HybridAutomaton, validate
+from hybrid import HybridAutomaton, SampledDataSystem, validate
 
 from ..source_seeking import SourceSeekingParameters, es_inputs, measure, sensor_position
-from ..unicycle import saturate, unicycle_rates
+from ..unicycle import saturate, unicycle_arc, unicycle_rates
 from ._automaton import haf_automaton
 from ._geometry import heading_offset, robot_cut_clearance
 from ._haf import HafParameters, ModeInputs, haf_signal, ratio_costs
 
-__all__ = ["Z_FLOOR", "haf_leader", "haf_leader_initial_state"]
+__all__ = ["Z_FLOOR", "haf_leader", "haf_leader_initial_state", "unicycle_at_samples"]
 
 #: Smallest ``d_q`` [m^2] the flow's barrier is evaluated at.
 Z_FLOOR = 1e-12
 STATE_NAMES = ("x", "y", "theta", "eta", "phi_f")
+
+
+def unicycle_at_samples(controller, period: float, controller_names) -> SampledDataSystem:
+    """A 40 Hz leader: the unicycle moving along its exact arc under the ``(v, Omega)``
+    that ``controller(xc, pose, t, k)`` holds for one ``period``."""
+    return SampledDataSystem(
+        plant_flow=lambda pose, u, t: unicycle_rates(pose, u[..., 0], u[..., 1]),
+        plant_solution=lambda pose, u, t, dt: unicycle_arc(pose, u[..., 0], u[..., 1], dt),
+        controller=controller,
+        period=period,
+        n_plant=3,
+        n_controller=len(controller_names),
+        n_input=2,
+        plant_names=("x", "y", "theta"),
+        controller_names=controller_names,
+        input_names=("v", "Omega"),
+    )
 
 
 def check_leader(seeking, center, radius, *, continuous: bool):

@@ -32,10 +32,10 @@ from ..source_seeking import (
     measure,
     sensor_position,
 )
-from ..unicycle import saturate, unicycle_arc, unicycle_rates
+from ..unicycle import saturate
 from ._geometry import heading_offset
 from ._haf import HafParameters
-from ._leader import check_leader
+from ._leader import check_leader, unicycle_at_samples
 from ._mode_signal import BACKENDS, mode_signal_function, sensed_mode_signal
 from ._options import check_choice
 from ._sensed import OBSTACLE_NAMES, SensedObstacle, held_obstacle, scan_every
@@ -187,18 +187,7 @@ def haf_zoh_leader(
         memory = np.concatenate(parts if sensed is None else [*parts, held], axis=-1)
         return memory, stack_states((v, omega))
 
-    return SampledDataSystem(
-        plant_flow=lambda pose, u, t: unicycle_rates(pose, u[..., 0], u[..., 1]),
-        plant_solution=lambda pose, u, t, dt: unicycle_arc(pose, u[..., 0], u[..., 1], dt),
-        controller=controller,
-        period=seeking.T,
-        n_plant=3,
-        n_controller=len(names),
-        n_input=2,
-        plant_names=("x", "y", "theta"),
-        controller_names=names,
-        input_names=("v", "Omega"),
-    )
+    return unicycle_at_samples(controller, seeking.T, names)
 
 
 def haf_zoh_controller_state(
