@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 from scipy.integrate import OdeSolver
 
+from hybrid import validate
 from hybrid._steppers import METHODS
 
 __all__ = ["PRIORITIES", "Settings", "ZenoGuard", "check_options", "check_spans"]
@@ -34,10 +35,8 @@ class ZenoGuard:
     min_flow: float = 1e-12
 
     def __post_init__(self) -> None:
-        if not (isinstance(self.max_jumps, int) and self.max_jumps >= 1):
-            raise ValueError(f"`max_jumps` must be an integer >= 1, got {self.max_jumps!r}")
-        if not (isinstance(self.min_flow, (int, float)) and 0 <= self.min_flow < math.inf):
-            raise ValueError(f"`min_flow` must be finite and >= 0, got {self.min_flow!r}")
+        object.__setattr__(self, "max_jumps", validate.count("max_jumps", self.max_jumps))
+        object.__setattr__(self, "min_flow", validate.nonnegative("min_flow", self.min_flow))
 
 
 @dataclass(frozen=True)
@@ -56,17 +55,6 @@ class Settings:
     dense_output: bool
     progress: bool
     rng: np.random.Generator | None
-
-
-def _number(name: str, value: Any, *, low: float, strict: bool) -> float:
-    ok = isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool)
-    if ok:
-        value = float(value)
-        ok = (value > low if strict else value >= low) and not math.isnan(value)
-    if not ok:
-        relation = ">" if strict else ">="
-        raise ValueError(f"`{name}` must be {relation} {low:g}, got {value!r}")
-    return value
 
 
 def _method(method: Any) -> type[OdeSolver]:
@@ -103,13 +91,12 @@ def check_options(
     if priority not in PRIORITIES:
         raise ValueError(f"`priority` must be 'jump', 'flow' or 'random', got {priority!r}")
     solver_class = _method(method)
-    rtol = _number("rtol", rtol, low=0.0, strict=True)
-    atol = _number("atol", atol, low=0.0, strict=False)
-    max_step = _number("max_step", max_step, low=0.0, strict=True)
-    event_tol = _number("event_tol", event_tol, low=0.0, strict=True)
-    if not math.isfinite(event_tol):
-        raise ValueError(f"`event_tol` must be finite, got {event_tol!r}")
-    boundary_tol = _number("boundary_tol", boundary_tol, low=0.0, strict=False)
+    rtol = validate.positive("rtol", rtol)
+    atol = validate.nonnegative("atol", atol)
+    # max_step may be unbounded (the default)
+    max_step = math.inf if max_step == math.inf else validate.positive("max_step", max_step)
+    event_tol = validate.positive("event_tol", event_tol)
+    boundary_tol = validate.nonnegative("boundary_tol", boundary_tol)
     if not (isinstance(checks, (int, np.integer)) and not isinstance(checks, bool) and checks >= 0):
         raise ValueError(f"`checks` must be an integer >= 0, got {checks!r}")
     if not isinstance(zeno, ZenoGuard):
