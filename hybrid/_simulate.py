@@ -105,49 +105,33 @@ def _kind(s: HybridSet) -> str:
     return "plain" if type(s) is Inequalities else "margin" if s.has_margin else "bool"
 
 
-class _Entering(Watch):
-    """The flow enters the set ``s`` (the jump set D) at jump count ``j``."""
+class _SetWatch(Watch):
+    """A flow entering the set ``s`` (the jump set D; ``leaving`` False) or leaving it
+    (the flow set C: its margin drops below ``floor``, 0 or the start's margin for a
+    start within boundary_tol), at jump count ``j``. ``kind`` is :func:`_kind`'s."""
 
-    __slots__ = ("j", "kind", "s")
+    __slots__ = ("floor", "j", "kind", "leaving", "s")
 
-    def __init__(self, s: HybridSet, j: int, kind: str) -> None:
-        self.s, self.j, self.kind = s, j, kind
+    def __init__(self, s: HybridSet, j: int, kind: str, *, leaving: bool, floor: float = 0.0):
+        self.s, self.j, self.kind, self.leaving, self.floor = s, j, kind, leaving, floor
 
     def components(self, x, t):
         return self.s.components(x, t, self.j)
 
     def test(self, x, t):
+        if self.kind == "bool":
+            inside = self.s.contains(x, t, self.j)
+            return bool(inside) != self.leaving, None, None
+        c = None
         if self.kind == "plain":  # one evaluation gives membership, value and components
             c = self.s.components(x, t, self.j)
-            v = self.s.margin_of(c, x)
-            return v >= 0.0, v, c
-        if self.kind == "margin":  # x in s <=> margin >= 0
-            v = self.s.margin(x, t, self.j)
-            return v >= 0.0, v, None
-        return self.s.contains(x, t, self.j), None, None
-
-
-class _Leaving(Watch):
-    """The flow leaves the set ``s`` (the flow set C) at jump count ``j``: its margin
-    drops below ``floor`` (0, or the start's margin for a start within boundary_tol)."""
-
-    __slots__ = ("floor", "j", "kind", "s")
-
-    def __init__(self, s: HybridSet, j: int, kind: str, floor: float) -> None:
-        self.s, self.j, self.kind, self.floor = s, j, kind, floor
-
-    def components(self, x, t):
-        return self.s.components(x, t, self.j)
-
-    def test(self, x, t):
-        if self.kind == "plain":
-            c = self.s.components(x, t, self.j)
-            v = self.floor - self.s.margin_of(c, x)
+            margin = self.s.margin_of(c, x)
+        else:
+            margin = self.s.margin(x, t, self.j)
+        if self.leaving:
+            v = self.floor - margin
             return v > 0.0, v, c
-        if self.kind == "margin":
-            v = self.floor - self.s.margin(x, t, self.j)
-            return v > 0.0, v, None
-        return not self.s.contains(x, t, self.j), None, None
+        return margin >= 0.0, margin, c  # x in s <=> margin >= 0
 
 
 # why a flow ended, besides a TerminationCause
@@ -260,7 +244,7 @@ class _Run:
         rule), then leaving C."""
         watches: list[tuple[str, Watch]] = []
         if not flow_only and not self.D.is_nowhere:
-            watches.append((_ENTERED_D, _Entering(self.D, j, self.kinds[1])))
+            watches.append((_ENTERED_D, _SetWatch(self.D, j, self.kinds[1], leaving=False)))
         if not self.C.is_everywhere:
             # a start accepted within boundary_tol outside C leaves C when the margin
             # drops below its starting value, so the start itself is not a stop
@@ -269,7 +253,9 @@ class _Run:
                 known = self.classified[1].get(_LEFT_C) if self.classified[0] is x else None
                 margin = self.C.margin_of(known, x) if known is not None else self.C.margin(x, t, j)
                 floor = min(0.0, margin)
-            watches.append((_LEFT_C, _Leaving(self.C, j, self.kinds[0], floor)))
+            watches.append(
+                (_LEFT_C, _SetWatch(self.C, j, self.kinds[0], leaving=True, floor=floor))
+            )
         return watches
 
     # -- flows -----------------------------------------------------------------
