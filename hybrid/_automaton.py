@@ -35,7 +35,7 @@ from typing import Any
 import numpy as np
 
 from hybrid._arc import HybridArc
-from hybrid._reducer import INTERSECTION, UNION, Reducer
+from hybrid._reducer import INTERSECTION, UNION, Reduced, Reducer
 from hybrid._sets import Everywhere, HybridSet, as_set
 from hybrid._signature import as_ode_rhs, as_xtj
 from hybrid._system import HybridSystem
@@ -122,7 +122,7 @@ def _signed_margin(s: HybridSet, x: np.ndarray, t: float, j: int) -> float:
     return 1.0 if s.contains(x, t, j) else -1.0
 
 
-class _ModeSet(HybridSet):
+class _ModeSet(Reduced, HybridSet):
     """``{(x, q) : x in the member sets of mode q}``, the members combined by ``reducer``.
 
     The flow set has one member per mode (its invariant, :data:`INTERSECTION`),
@@ -157,14 +157,6 @@ class _ModeSet(HybridSet):
     @property
     def members(self) -> tuple[HybridSet, ...]:
         return tuple(s for ms in self._members for s in ms)
-
-    @property
-    def is_everywhere(self) -> bool:
-        return self._trivial and self._reducer is INTERSECTION
-
-    @property
-    def is_nowhere(self) -> bool:
-        return self._trivial and self._reducer is UNION
 
 
 @dataclass(frozen=True, eq=False)

@@ -36,7 +36,7 @@ import numpy as np
 
 from hybrid._arc import HybridArc
 from hybrid._codegen import SETS, CompiledPlan, compile_plan
-from hybrid._reducer import INTERSECTION, UNION
+from hybrid._reducer import Reduced
 from hybrid._sets import HybridSet
 from hybrid._subsystem import EMPTY, HybridSubsystem
 from hybrid._system import HybridSystem
@@ -45,7 +45,7 @@ from hybrid._wiring import EXTERNAL, WiringPlan, plan_wiring
 __all__ = ["CompositeHybridSystem", "interconnect"]
 
 
-class _CompositeSet(HybridSet):
+class _CompositeSet(Reduced, HybridSet):
     """The composite's flow set (the subsystems' intersected) or jump set (united), as
     :data:`~hybrid._codegen.SETS` says for ``tag``; evaluated by generated code."""
 
@@ -77,14 +77,6 @@ class _CompositeSet(HybridSet):
     @property
     def has_margin(self) -> bool:
         return self._has_margin
-
-    @property
-    def is_everywhere(self) -> bool:
-        return self._trivial and self._reducer is INTERSECTION
-
-    @property
-    def is_nowhere(self) -> bool:
-        return self._trivial and self._reducer is UNION
 
 
 def _compile_system(plan: WiringPlan, code: CompiledPlan) -> HybridSystem:

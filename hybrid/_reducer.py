@@ -12,7 +12,7 @@ import math
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 
-__all__ = ["INTERSECTION", "UNION", "Reducer"]
+__all__ = ["INTERSECTION", "UNION", "Reduced", "Reducer"]
 
 
 @dataclass(frozen=True)
@@ -33,3 +33,19 @@ class Reducer:
 
 INTERSECTION = Reducer("and", all, min, math.inf, "is_everywhere")
 UNION = Reducer("or", any, max, -math.inf, "is_nowhere")
+
+
+class Reduced:
+    """Mixin of a set combined by ``_reducer``: when no member restricts it
+    (``_trivial``), an intersection is everywhere and a union nowhere."""
+
+    _reducer: Reducer
+    _trivial: bool
+
+    @property
+    def is_everywhere(self) -> bool:
+        return self._trivial and self._reducer is INTERSECTION
+
+    @property
+    def is_nowhere(self) -> bool:
+        return self._trivial and self._reducer is UNION
