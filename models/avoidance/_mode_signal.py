@@ -12,14 +12,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._backends import BACKENDS, compiled
 from .._operands import maximum, where
 from ._geometry import _clearances, robot_figure
 from ._haf import HafParameters, ModeInputs, haf_signal, mode_update, ratio_costs
 from ._leader import Z_FLOOR
 
 __all__ = ["BACKENDS", "mode_signal_function", "sensed_mode_signal"]
-
-BACKENDS = ("numpy", "numba")
 
 
 def mode_signal_function(backend: str, center: np.ndarray, radius: float, haf: HafParameters):
@@ -81,12 +80,7 @@ def _components(a, one: bool):
 
 
 def _compiled(center, radius, haf):
-    try:
-        from ._haf_compiled import mode_and_signal
-    except ModuleNotFoundError as error:
-        raise ImportError(
-            "backend='numba' needs numba: pip install 'hybridkit[numba]' (or pip install numba)"
-        ) from error
+    mode_and_signal = compiled("models.avoidance._haf_compiled", "mode_and_signal")
     constants = (
         float(center[0]), float(center[1]), float(radius), haf.h, haf.kappa, haf.kappa**2,
         haf.rho, haf.ratio, Z_FLOOR, haf.rotate == "lines", haf.ratio_costs == "printed",

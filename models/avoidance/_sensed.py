@@ -35,6 +35,7 @@ import numpy as np
 
 from hybrid import MemberStreams
 
+from .._backends import compiled
 from ..sensing import Sensing, TrackState, detections_to_world, nearest_detection
 
 __all__ = [
@@ -143,6 +144,11 @@ class SensedObstacle:
         self.rng = rng
         self.period = float(period)
         self.every = scan_every(sensing, self.period)
+        self._tracked = (
+            compiled("models.sensing._tracking_compiled", "tracked_memory")
+            if sensing.backend == "numba"
+            else _tracked
+        )
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -182,11 +188,8 @@ class SensedObstacle:
         tracking = self.sensing.tracking
         if tracking is None:
             return held, held_obstacle(held, pose)
-        state = _track_state(memory[..., 3:])
-        scan = np.where((held[..., 2] > 0.0)[..., None], held, np.nan)[..., None, :]
-        for _ in range(tracker_ticks(k, self.period, tracking.dt)):
-            state = tracking.step(state, scan)
-        track = _track_memory(state)
+        ticks = tracker_ticks(k, self.period, tracking.dt)
+        track = self._tracked(tracking, memory[..., 3:], held, ticks)
         estimate = track[..., [0, 2, 4]]
         return np.concatenate([held, track], axis=-1), held_obstacle(estimate, pose)
 
@@ -217,6 +220,16 @@ def held_obstacle(held, pose):
     center = np.where(detected[..., None], held[..., :2], far)
     radius = np.where(detected, held[..., 2], 1.0)
     return center, radius, detected
+
+
+def _tracked(tracker, track, held, n_ticks: int) -> np.ndarray:
+    """The nine track states after ``n_ticks`` :meth:`CircleTracker.step` with the scan
+    ``held`` (radius 0: nothing detected), from the states ``track``."""
+    state = _track_state(track)
+    scan = np.where((held[..., 2] > 0.0)[..., None], held, np.nan)[..., None, :]
+    for _ in range(n_ticks):
+        state = tracker.step(state, scan)
+    return _track_memory(state)
 
 
 def _track_state(track) -> TrackState:

@@ -40,6 +40,7 @@ import numpy as np
 from hybrid import SampledDataSystem
 from hybrid.batch import stack_states
 
+from .._backends import compiled
 from ..drive import Drive
 from ..sensing import Sensing
 from ..source_seeking import (
@@ -148,16 +149,6 @@ def _phi_filter_step(memory, k, n_phi, step, newest, gain, first_order):
     return total / n_phi
 
 
-def _compiled_sensed(haf: HafParameters):
-    try:
-        from ._haf_compiled import sensed_mode_signal_function
-    except ModuleNotFoundError as error:
-        raise ImportError(
-            "backend='numba' needs numba: pip install 'hybridkit[numba]' (or pip install numba)"
-        ) from error
-    return sensed_mode_signal_function(haf)
-
-
 def _wrap(angle):
     return np.angle(np.exp(1j * angle))
 
@@ -254,7 +245,7 @@ def haf_zoh_leader(
     if sensing is None:
         mode_signal = mode_signal_function(backend, c, radius, haf)
     elif backend == "numba":
-        mode_signal = _compiled_sensed(haf)
+        mode_signal = compiled("models.avoidance._haf_compiled", "sensed_mode_signal_function")(haf)
     else:
         mode_signal = sensed_mode_signal
     own = _OwnState()

@@ -39,15 +39,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from models._backends import BACKENDS, compiled
 from models.sensing._checks import check_circles, check_poses
 from models.sensing._extraction import Extraction
 from models.sensing._fit import circle_from_segment
 from models.sensing._lidar import Lidar, hit_range, sensor_frame
 
 __all__ = ["BACKENDS", "VisibleArcs", "analytic_detections", "visible_arcs"]
-
-#: What walks the rays at the ends of an arc (see :func:`analytic_detections`).
-BACKENDS = ("numpy", "numba")
 
 #: Rays examined at each end of an arc: the first hit, and the points peeled off
 #: before the group starts (a grazing ray's point can be metres from the next one,
@@ -300,12 +298,7 @@ def _group_end(lidar, dx, dy, q, k_outer, direction, threshold, proportion, nois
 
 def _compiled_group_end():
     """:func:`_group_end` by the compiled walk of :mod:`models.sensing._compiled`."""
-    try:
-        from models.sensing._compiled import group_ends
-    except ModuleNotFoundError as error:
-        raise ImportError(
-            "backend='numba' needs numba: pip install 'hybridkit[numba]' (or pip install numba)"
-        ) from error
+    group_ends = compiled("models.sensing._compiled", "group_ends")
 
     def group_end(lidar, dx, dy, q, k_outer, direction, threshold, proportion, noise):
         shape, n = dx.shape, dx.size
