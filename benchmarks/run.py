@@ -1020,7 +1020,7 @@ def bench_basin_10000(quick: bool) -> list[dict]:
             "s",
             60.0,
             f"the same with --tracking on (the default: the obstacle_detector's Kalman tracker, "
-            f"2-3 ticks a sample, in NumPy); {tracked[1]:.0f} CPU s; {load}",
+            f"2-3 ticks a sample, compiled on this backend); {tracked[1]:.0f} CPU s; {load}",
             cpu_seconds=tracked[1],
         ),
     ]
