@@ -34,8 +34,10 @@ class Sensing:
     extraction : Extraction
         Extraction parameters (not used by ``"perfect"``).
     backend : {"numpy", "numba"}
-        The analytic model's backend (see :func:`analytic_detections`); the
-        other models ignore it.
+        The analytic model's backend (see :func:`analytic_detections`), and
+        that of the tracker's ticks in the 40 Hz leaders (the same bits on
+        either); ``"numba"`` needs the extra ``hybridkit[numba]``. The scan of
+        the other models ignores it.
     tracking : CircleTracker, optional
         The obstacle_detector's Kalman tracker (Section 4-2-1; the thesis's
         ``R = 1``, ``Q = 0.01``, rate variance 0.1 at 100 Hz is
