@@ -34,6 +34,7 @@ from analysis.avoidance._runs import resolve_sensing as resolve_sensing
 from analysis.avoidance._runs import resolve_tracking as resolve_tracking
 from analysis.avoidance._runs import rosbot_drive as rosbot_drive
 from analysis.avoidance._runs import run_avoidance as run_avoidance
+from analysis.avoidance._runs import run_context as run_context
 
 __all__ = [
     "DEFAULT_SENSING",
@@ -58,6 +59,7 @@ __all__ = [
     "resolve_tracking",
     "rosbot_drive",
     "run_avoidance",
+    "run_context",
     "safety_clearance",
     "summary",
     "time_in_mode",

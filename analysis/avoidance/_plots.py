@@ -168,8 +168,5 @@ def avoidance_figure(runs: AvoidanceRuns, metrics: list[AvoidanceMetrics]) -> An
     else:
         plot_distances(runs, ax=right)
     preset = runs.preset
-    fig.suptitle(
-        f"{preset.figure} ({preset.name}): {preset.description}\n"
-        f"{runs.model} model, {runs.engine} engine, sensing: {runs.sensing}"
-    )
+    fig.suptitle(f"{preset.figure} ({preset.name}): {preset.description}\n{runs.context}")
     return fig

@@ -103,6 +103,24 @@ class AvoidanceRuns:
     tracking: bool = False
     plant: str = "kinematic"
 
+    @property
+    def context(self) -> str:
+        """How the runs were made, in one line (:func:`run_context`)."""
+        return run_context(self.model, self.engine, self.sensing, self.tracking, self.plant)
+
+
+def run_context(model: str, engine: str, sensing: str, tracking: bool, plant: str) -> str:
+    """One line saying how a preset's runs are made, for tables and figure titles.
+
+    Examples
+    --------
+    >>> run_context("zoh", "ensemble", "analytic", True, "kinematic")
+    'zoh model, ensemble engine, sensing: analytic, tracked'
+    """
+    context = f"{model} model, {engine} engine, sensing: {sensing}"
+    context += ", tracked" if tracking else ""
+    return context + (", ROSbot drive" if plant == "drive" else "")
+
 
 def resolve_sensing(preset: AvoidancePreset, model: str, sensing: str | None) -> str:
     """The sensing model a run uses: ``sensing``, the default, or the true circle.

@@ -21,6 +21,7 @@ from analysis.avoidance import (
     resolve_tracking,
     rosbot_drive,
     run_avoidance,
+    run_context,
     summary,
 )
 from analysis.scenarios._contract import Progress, RunOptions, Scenario, ScenarioResult, Workload
@@ -113,8 +114,7 @@ def check(name: str, options: RunOptions) -> Workload:
         memory=preset.n_runs * samples * BYTES_PER_SAMPLE,
         memory_basis=(
             f"{preset.n_runs} runs x {samples} samples x {BYTES_PER_SAMPLE} bytes; "
-            f"{model} model on the {engine} engine, sensing {sensing}"
-            f"{', tracked' if tracking else ''}{', ROSbot drive' if plant == 'drive' else ''}"
+            + run_context(model, engine, sensing, tracking, plant)
         ),
     )
 
@@ -200,15 +200,12 @@ def run(name: str, options: RunOptions, progress: Progress | None = None) -> Sce
         }
         for i, ((_, poses, _), m) in enumerate(zip(runs.runs, metrics, strict=True))
     ]
-    context = f"{runs.model} model, {runs.engine} engine, sensing: {runs.sensing}"
-    context += ", tracked" if runs.tracking else ""
-    context += ", ROSbot drive" if runs.plant == "drive" else ""
     return ScenarioResult(
         preset=name,
         parameters=_parameters(runs),
         runs=records,
         summary=summary(preset, metrics),
-        table=outcome_table(preset, metrics, context),
+        table=outcome_table(preset, metrics, runs.context),
         thesis=dict(preset.reported),
         figures={f"{name}.png": avoidance_figure(runs, metrics)},
     )
