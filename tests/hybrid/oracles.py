@@ -3,10 +3,13 @@
 ``check_hybrid_time_domain`` verifies that an arc lives on a hybrid time
 domain and that each kind of step starts where the system allows it;
 ``check_solution`` verifies that the samples satisfy the dynamics. Both raise
-``AssertionError`` with the offending sample index.
+``AssertionError`` with the offending sample index. ``interval_reference`` is a
+second, exact solver for constant-rate flows between interval sets.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -60,3 +63,82 @@ def check_solution(
             scale = np.max(np.abs(f0)) + np.max(np.abs(f1)) + 1.0
             err = np.max(np.abs(slope - 0.5 * (f0 + f1)))
             assert err <= flow_rtol * scale, f"dx/dt != f(x) on step {i}: error {err}"
+
+
+def interval_reference(
+    c: tuple[float, float],
+    d: tuple[float, float],
+    reset: float,
+    x0: tuple[float, float],
+    t_span: tuple[float, float],
+    j_span: tuple[int, int],
+    priority: str,
+    rng: np.random.Generator | None = None,
+) -> tuple[list[tuple[float, int, float]], str, float]:
+    """An exact, independent solver for ``p' = v, v' = 0`` on ``C = [c0, c1]``, ``D = [d0,
+    d1]`` with ``(p, v)+ = (reset, -v)``: crossing times are ``(bound - p) / v``.
+
+    It follows the HyEQ solution concept and the rules of ``docs/semantics.md`` with
+    exact set membership (no ``boundary_tol``): jump priority jumps in D and flows
+    until D is entered or C left; flow priority flows while it can and jumps at the
+    last point of C if it is in D, else from the first point outside if that is; random
+    priority draws ``rng.random() < 0.5`` (jump) at every point of C ∩ D where a flow
+    starts or a flow enters D, and a flow chosen there runs under the flow rule.
+
+    Returns the jumps as ``(t, j, p before the jump)``, the cause (``"t_end"``,
+    ``"j_end"`` or ``"outside"``) and the final time. Events are assumed not to fall
+    exactly on ``t_end`` (choose the span off them).
+    """
+    (c0, c1), (d0, d1) = c, d
+    p, v = x0
+    t, t_end = t_span
+    j, j_end = j_span
+    jumps: list[tuple[float, int, float]] = []
+
+    def in_c(q):
+        return c0 <= q <= c1
+
+    def in_d(q):
+        return d0 <= q <= d1
+
+    def decide(inside_c, inside_d):
+        if priority == "jump":
+            return inside_d, False
+        if priority == "flow" or not (inside_c and inside_d):
+            return inside_d and not inside_c, priority == "flow"
+        jump = bool(rng.random() < 0.5)
+        return jump, not jump
+
+    inside_c, inside_d = in_c(p), in_d(p)
+    while True:
+        jump, flow_only = decide(inside_c, inside_d)
+        if jump:
+            if j >= j_end:
+                return jumps, "j_end", t
+            jumps.append((t, j, p))
+            p, v, j = reset, -v, j + 1
+            inside_c, inside_d = in_c(p), in_d(p)
+            continue
+        if not inside_c:
+            return jumps, "outside", t
+        if t >= t_end:
+            return jumps, "t_end", t
+        leave = math.inf if v == 0 else ((c1 - p) / v if v > 0 else (c0 - p) / v)
+        enter = math.inf
+        if not flow_only and not inside_d:
+            if v > 0 and p < d0:
+                enter = (d0 - p) / v
+            elif v < 0 and p > d1:
+                enter = (d1 - p) / v
+        s = min(leave, enter)
+        if t_end - t < s:
+            p, t = p + v * (t_end - t), t_end
+            inside_c, inside_d = True, in_d(p)
+            continue
+        t, p = t + s, p + v * s
+        if enter <= leave:  # entered D (entering D wins a tie with leaving C)
+            inside_c, inside_d = in_c(p), True
+        elif in_d(p) or in_d(p + math.copysign(1e-9, v)):
+            inside_c, inside_d = False, True  # the last point of C, or just past it, is in D
+        else:
+            return jumps, "outside", t
