@@ -38,6 +38,10 @@ R5 *Location.* Every solver step is searched for the earliest stop as
    solution jumps from the first of them that is in D (the last point of C
    when C and D share the exit boundary, as in ``C = [0, 2], D = [1, 2]``),
    and otherwise ends with ``STATE_NOT_IN_C_UNION_D`` at the point outside C.
+   When neither is in D, the first within ``boundary_tol`` of D in D's margin
+   is taken, as for a located entry into D, so a jump set of measure zero on
+   C's exit boundary (the point ``{0}`` at the end of ``C = [0, 1]``) is not
+   missed under flow priority.
 R6 *Zeno.* More than ``zeno.max_jumps`` consecutive jumps each preceded by a
    flow no longer than ``zeno.min_flow * max(1, |t|)`` or ten event
    tolerances end the solution with ``ZENO_SUSPECTED``.
@@ -408,13 +412,9 @@ class _Run:
                     return self.arc(end.why)
                 t, x = end.t, end.x
                 if end.why == _LEFT_C:
-                    # R5: jump from the last point of C if it is in D, else from the
-                    # first point outside C if that is, else end outside C
-                    in_c, in_d = False, D.contains(end.x_in, end.t_in, j)
-                    if in_d:
-                        t, x = end.t_in, end.x_in
-                    else:
-                        in_d = D.contains(x, t, j)
+                    # R5: jump from the last point of C or the first point outside it,
+                    # else end outside C
+                    in_c, t, x, in_d = False, *self.exit_jump(end, t, x, j)
                 elif end.why == _ENTERED_D:
                     in_c, in_d = C.contains(x, t, j), True
                 else:  # t_end
@@ -424,6 +424,24 @@ class _Run:
         finally:
             if bar is not None:
                 bar.close()
+
+    def exit_jump(self, end: _FlowEnd, t: float, x: np.ndarray, j: int):
+        """Rule R5 for a flow that left C at ``(t, x)``, the first point outside, with
+        ``(end.t_in, end.x_in)`` the last point of C: ``(t, x, in D)`` of the candidate
+        the solution goes on from. The first candidate in D; else, as for a located
+        entry into D, the first within ``boundary_tol`` of D in its margin (a jump set
+        of measure zero on C's exit boundary, such as the point ``{0}`` at the end of
+        ``C = [0, 1]``); else the point outside C, not in D."""
+        D = self.D
+        candidates = ((end.t_in, end.x_in), (t, x))
+        for s, y in candidates:
+            if D.contains(y, s, j):
+                return s, y, True
+        if D.has_margin:
+            for s, y in candidates:
+                if D.margin(y, s, j) >= -self.opts.boundary_tol:
+                    return s, y, True
+        return t, x, False
 
     def decide(self, in_c: bool, in_d: bool) -> tuple[bool, bool]:
         """Rule R2: whether to jump, and whether a flow runs under the flow-priority rule."""

@@ -17,13 +17,20 @@ from hybrid import HybridArc, HybridSystem
 
 
 def check_hybrid_time_domain(
-    arc: HybridArc, system: HybridSystem, *, priority: str = "jump", set_tol: float = 1e-7
+    arc: HybridArc,
+    system: HybridSystem,
+    *,
+    priority: str = "jump",
+    set_tol: float = 1e-7,
+    jump_tol: float | None = None,
 ) -> None:
     """t and j never decrease; exactly one advances between samples; t advances
     only from points in C (and, under jump priority, not in D); j only from D.
 
     ``set_tol`` is the margin tolerance for points of C on the flow's ends
-    (stored step ends may be a rounding error outside C).
+    (stored step ends may be a rounding error outside C). ``jump_tol`` (default:
+    exact membership) is the margin tolerance for points of D where jumps start: a
+    jump set entered at a located crossing counts within ``boundary_tol`` of it.
     """
     t, j, x = arc.t, arc.j, arc.x
     dt, dj = np.diff(t), np.diff(j)
@@ -41,7 +48,11 @@ def check_hybrid_time_domain(
                 f"flow from sample {i} which is in D under jump priority"
             )
     for i in np.flatnonzero(dj > 0):
-        assert D.contains(x[i], t[i], j[i]), f"jump from sample {i} which is not in D"
+        if jump_tol is None or not D.has_margin:
+            assert D.contains(x[i], t[i], j[i]), f"jump from sample {i} which is not in D"
+        else:
+            m = D.margin(x[i], t[i], j[i])
+            assert m >= -jump_tol, f"jump from sample {i} which is not in D (margin {m})"
 
 
 def check_solution(

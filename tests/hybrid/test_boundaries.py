@@ -348,3 +348,55 @@ def test_a_bounded_jump_set_of_a_subsystem_is_not_stepped_over(max_step):
     arc = simulate(loop, loop.initial_state(), (0.0, 10.5), 100, max_step=max_step)
     np.testing.assert_allclose(arc.jump_times, np.arange(1.0, 11.0), atol=1e-9)
     np.testing.assert_allclose(arc.x_final[1], np.exp(-10.5), rtol=1e-5)
+
+
+@pytest.mark.parametrize("priority", ["jump", "flow", "random"])
+@pytest.mark.parametrize("max_step", MAX_STEPS)
+def test_a_point_jump_set_at_the_exit_of_c_is_jumped_from_under_every_priority(max_step, priority):
+    """Regression: C = [0, 1/8] left at x = 0 (x' = -1/2 from 1/8) where D = {x = 0}
+    (two inequalities). Under flow priority neither end of the located exit bracket
+    was exactly in D, so the solution ended outside C ∪ D at t = 1/4 instead of
+    jumping; both ends are within boundary_tol of D."""
+    system = HybridSystem(
+        lambda x: np.array([x[1], 0.0]),
+        lambda x: np.array([0.125, x[1]]),
+        Inequalities(lambda x: np.array([x[0], 0.125 - x[0]])),
+        Inequalities(lambda x: np.array([x[0], -x[0]])),
+    )
+    arc = simulate(system, [0.125, -0.5], (0.0, 0.6), 5, priority=priority, max_step=max_step)
+    np.testing.assert_allclose(arc.jump_times, [0.25, 0.5], rtol=0, atol=1e-11)
+    assert arc.termination_cause is TerminationCause.T_REACHED_END_OF_TSPAN
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    x0=st.floats(-3.0, 3.0),
+    angle=st.floats(0.2, math.pi - 0.2),
+    speed=st.floats(0.1, 20.0),
+    half=st.floats(0.05, 2.0),
+    max_step=st.sampled_from(MAX_STEPS),
+    priority=st.sampled_from(["jump", "flow"]),
+)
+def test_a_segment_on_the_exit_boundary_of_c_is_jumped_from_where_the_flow_leaves(
+    x0, angle, speed, half, max_step, priority
+):
+    """C = {y <= 0} left at t* = 1 / (speed sin) by a straight flow from (x0, -1);
+    D = {y = 0, |x| <= half} on C's boundary: a jump at t* when the exit's x is inside
+    the segment, else the solution ends outside C ∪ D at t*, under either priority."""
+    vx, vy = speed * math.cos(angle), speed * math.sin(angle)
+    t_cross = 1.0 / vy
+    x_cross = x0 + vx * t_cross
+    assume(abs(abs(x_cross) - half) > 1e-6)
+    system = HybridSystem(
+        lambda x: np.array([vx, vy]),
+        lambda x: np.array([x[0], -1.0]),
+        Inequalities(lambda x: -x[1]),
+        Inequalities(lambda x: np.array([x[1], -x[1], half - x[0], half + x[0]])),
+    )
+    t_span = (0.0, 1.5 * t_cross)
+    arc = simulate(system, [x0, -1.0], t_span, 5, priority=priority, max_step=max_step)
+    inside = abs(x_cross) < half
+    np.testing.assert_allclose(arc.jump_times, [t_cross] if inside else [], rtol=1e-9, atol=1e-9)
+    if not inside:
+        assert arc.termination_cause is TerminationCause.STATE_NOT_IN_C_UNION_D
+        assert arc.t_final == pytest.approx(t_cross, rel=1e-9, abs=1e-9)

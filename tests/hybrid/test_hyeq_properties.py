@@ -1,0 +1,202 @@
+"""Invariants of HyEQ's solution concept, by hypothesis.
+
+- ``simulate`` agrees with an exact, independent solver (``interval_reference``) on
+  constant-rate flows between interval sets that overlap, share boundaries or lie
+  apart, under each priority (the random one with the same coin sequence), from any
+  ``t0`` and ``j0``.
+- Every arc lives on a hybrid time domain: ``t`` and ``j`` never decrease, ``j`` grows
+  by exactly one at each jump and nowhere else, each jump starts in D and maps by g,
+  the flows' samples are in C, the dense interpolant passes through the samples, and
+  the cause agrees with where the arc ends.
+- An autonomous system's arc does not depend on ``t0`` or ``j0`` but by the shift.
+"""
+
+import numpy as np
+from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
+
+from hybrid import HybridSystem, Inequalities, TerminationCause, simulate
+from tests.hybrid.examples import bouncing_ball
+from tests.hybrid.oracles import check_hybrid_time_domain, interval_reference
+
+PROPERTY = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+CAUSES = {
+    "t_end": TerminationCause.T_REACHED_END_OF_TSPAN,
+    "j_end": TerminationCause.J_REACHED_END_OF_JSPAN,
+    "outside": TerminationCause.STATE_NOT_IN_C_UNION_D,
+}
+
+# positions on a grid of 1/8 and speeds that are powers of two make the sets touch,
+# share boundaries and the jump land on them exactly; generic floats make them not
+on_grid = st.integers(-16, 16).map(lambda k: k / 8)
+grid_width = st.integers(0, 16).map(lambda k: k / 8)
+grid_speed = st.sampled_from([-2.0, -1.0, -0.5, 0.0, 0.5, 1.0, 2.0])
+generic = st.floats(-2.0, 2.0)
+generic_width = st.floats(0.0, 2.0)
+generic_speed = st.one_of(st.just(0.0), st.floats(0.05, 3.0), st.floats(-3.0, -0.05))
+
+
+def _interval_system(c, d, reset) -> HybridSystem:
+    """p' = v, v' = 0 on C = [c0, c1]; (p, v)+ = (reset, -v) on D = [d0, d1]."""
+    return HybridSystem(
+        lambda x: np.array([x[1], 0.0]),
+        lambda x: np.array([reset, -x[1]]),
+        Inequalities(lambda x: np.array([x[0] - c[0], c[1] - x[0]])),
+        Inequalities(lambda x: np.array([x[0] - d[0], d[1] - x[0]])),
+    )
+
+
+def _agrees_with_the_reference(c0, cw, d0, dw, reset, p, v, priority, max_step, t0, j0):
+    c, d = (c0, c0 + cw), (d0, d0 + dw)
+    # a span that ends off the event times (multiples of 1/16 on the grid)
+    t_span, j_span = (t0, t0 + 4.0 + 1.0 / 32.0), (j0, j0 + 8)
+    seed = 7 if priority == "random" else None
+    arc = simulate(
+        _interval_system(c, d, reset), [p, v], t_span, j_span, priority=priority,
+        max_step=max_step, rng=seed,
+    )  # fmt: skip
+    rng = np.random.default_rng(seed) if seed is not None else None
+    jumps, cause, t_final = interval_reference(c, d, reset, (p, v), t_span, j_span, priority, rng)
+    assert arc.n_jumps == len(jumps)
+    if jumps:
+        times, counters, before = map(np.array, zip(*jumps))
+        np.testing.assert_allclose(arc.jump_times, times, rtol=0, atol=1e-9)
+        np.testing.assert_array_equal(arc.j[arc.jump_indices], counters)
+        np.testing.assert_allclose(arc.x[arc.jump_indices, 0], before, rtol=0, atol=1e-9)
+    assert arc.termination_cause is CAUSES[cause]
+    assert abs(arc.t_final - t_final) <= 1e-9
+
+
+SPANS = {
+    "priority": st.sampled_from(["jump", "flow", "random"]),
+    "max_step": st.sampled_from([np.inf, 0.3, 0.05]),
+    "t0": st.sampled_from([0.0, 1.0, -3.5]),
+    "j0": st.integers(0, 3),
+}
+
+
+@PROPERTY
+@given(
+    c0=on_grid,
+    cw=grid_width,
+    d0=on_grid,
+    dw=grid_width,
+    reset=on_grid,
+    p=on_grid,
+    v=grid_speed,
+    **SPANS,
+)
+def test_interval_sets_that_touch_agree_with_the_exact_solver(**case):
+    _agrees_with_the_reference(**case)
+
+
+@PROPERTY
+@given(
+    c0=generic,
+    cw=generic_width,
+    d0=generic,
+    dw=generic_width,
+    reset=generic,
+    p=generic,
+    v=generic_speed,
+    **SPANS,
+)
+def test_generic_interval_sets_agree_with_the_exact_solver(c0, cw, d0, dw, reset, p, **rest):
+    # points within boundary_tol of a bound are classified by it (rule R1), which the
+    # exact solver does not model: keep them on a bound or well away from it
+    bounds = (c0, c0 + cw, d0, d0 + dw)
+    for q in (p, reset, c0, c0 + cw):
+        assume(all(q == b or abs(q - b) > 1e-6 for b in bounds))
+    _agrees_with_the_reference(c0, cw, d0, dw, reset, p, **rest)
+
+
+def _check_arc(arc, system, priority, t_span, j_span, boundary_tol=1e-10):
+    """The hybrid time domain and the cause; pre-jump states in D (within the grazing
+    tolerance of a jump set entered at a located crossing); flow samples in C within
+    what an exit located to event_tol allows; the interpolant through every sample."""
+    check_hybrid_time_domain(arc, system, priority=priority, jump_tol=boundary_tol)
+    t, j, x = arc.t, arc.j, arc.x
+    assert t[0] == t_span[0] and j[0] == j_span[0]
+    assert np.array_equal(arc.jump_indices, np.flatnonzero(np.diff(j) == 1))
+    np.testing.assert_array_equal(arc.jump_times, t[arc.jump_indices])
+    assert np.all(np.diff(t)[arc.jump_indices] == 0.0)
+    C, D = system.flow_set, system.jump_set
+    for i in arc.jump_indices:
+        np.testing.assert_array_equal(x[i + 1], system.g(x[i], t[i], j[i]))
+    flowing = np.flatnonzero(np.diff(t) > 0)
+    for i in np.concatenate((flowing, flowing + 1)):
+        assert C.margin(x[i], t[i], j[i]) >= -1e-8, f"sample {i} outside C"
+    for i in range(len(arc)):
+        np.testing.assert_allclose(arc.interpolate(t[i], j[i]), x[i], rtol=1e-9, atol=1e-9)
+    cause = arc.termination_cause
+    assert t[-1] <= t_span[1] and j[-1] <= j_span[1]
+    if cause is TerminationCause.T_REACHED_END_OF_TSPAN:
+        assert t[-1] == t_span[1]
+    elif cause is TerminationCause.J_REACHED_END_OF_JSPAN:
+        assert j[-1] == j_span[1] and D.margin(x[-1], t[-1], j[-1]) >= -boundary_tol
+    elif cause is TerminationCause.STATE_NOT_IN_C_UNION_D:
+        assert C.margin(x[-1], t[-1], j[-1]) < 0.0 and not D.contains(x[-1], t[-1], j[-1])
+
+
+@PROPERTY
+@given(
+    h0=st.floats(0.0, 3.0),
+    v0=st.floats(-4.0, 4.0),
+    restitution=st.floats(0.3, 0.95),
+    priority=st.sampled_from(["jump", "flow", "random"]),
+    j_span=st.tuples(st.integers(0, 5), st.integers(0, 30)).map(lambda s: (s[0], s[0] + s[1])),
+)
+def test_bouncing_balls_live_on_hybrid_time_domains(h0, v0, restitution, priority, j_span):
+    system = bouncing_ball(restitution)
+    t_span = (0.0, 3.0)
+    seed = 3 if priority == "random" else None
+    arc = simulate(system, [h0, v0], t_span, j_span, priority=priority, rng=seed)
+    _check_arc(arc, system, priority, t_span, j_span)
+
+
+@PROPERTY
+@given(
+    lo=st.floats(0.0, 1.0),
+    width=st.floats(0.05, 1.0),
+    overlap=st.floats(0.0, 1.0),
+    rate=st.floats(0.2, 5.0),
+    priority=st.sampled_from(["jump", "flow", "random"]),
+    max_step=st.sampled_from([np.inf, 0.1]),
+)
+def test_timers_with_overlapping_sets_live_on_hybrid_time_domains(
+    lo, width, overlap, rate, priority, max_step
+):
+    """τ' = rate on C = [0, lo + width], τ+ = 0 on D = [lo + (1 - overlap) width, lo + width]
+    within a time-varying band: D also needs t mod 1 < 0.8."""
+    hi, d_lo = lo + width, lo + (1.0 - overlap) * width
+    system = HybridSystem(
+        lambda x: np.array([rate]),
+        lambda x: np.zeros(1),
+        Inequalities(lambda x: np.array([x[0], hi - x[0]])),
+        Inequalities(lambda x, t: np.array([x[0] - d_lo, hi - x[0], 0.8 - t % 1.0])),
+    )
+    t_span, j_span = (0.0, 2.5), (0, 40)
+    seed = 5 if priority == "random" else None
+    arc = simulate(system, [0.0], t_span, j_span, priority=priority, max_step=max_step, rng=seed)
+    _check_arc(arc, system, priority, t_span, j_span)
+
+
+@PROPERTY
+@given(
+    h0=st.floats(0.1, 3.0),
+    v0=st.floats(-4.0, 4.0),
+    shift=st.sampled_from([-7.25, 2.5, 100.0]),
+    j0=st.integers(1, 50),
+)
+def test_an_autonomous_arc_moves_with_t0_and_j0(h0, v0, shift, j0):
+    system = bouncing_ball(0.8)
+    base = simulate(system, [h0, v0], (0.0, 2.0), 20)
+    moved = simulate(system, [h0, v0], (shift, shift + 2.0), (j0, j0 + 20))
+    assert moved.n_jumps == base.n_jumps
+    np.testing.assert_array_equal(moved.j, base.j + j0)
+    # each jump is located to event_tol (1e-12) on steps that the shift rounds
+    # differently: the times agree to a few event tolerances per jump
+    np.testing.assert_allclose(moved.jump_times - shift, base.jump_times, rtol=0, atol=1e-10)
+    np.testing.assert_allclose(
+        moved.x[moved.jump_indices], base.x[base.jump_indices], rtol=0, atol=1e-9
+    )
