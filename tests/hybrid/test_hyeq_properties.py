@@ -9,13 +9,23 @@
   the flows' samples are in C, the dense interpolant passes through the samples, and
   the cause agrees with where the arc ends.
 - An autonomous system's arc does not depend on ``t0`` or ``j0`` but by the shift.
+- Subsystems without connections, interconnected (HyEQ's composite: the composite
+  flows in the intersection of the flow sets, and each subsystem in its jump set
+  jumps), keep the jumps each has alone.
 """
 
 import numpy as np
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from hybrid import HybridSystem, Inequalities, TerminationCause, simulate
+from hybrid import (
+    HybridSubsystem,
+    HybridSystem,
+    Inequalities,
+    TerminationCause,
+    interconnect,
+    simulate,
+)
 from tests.hybrid.examples import bouncing_ball
 from tests.hybrid.oracles import check_hybrid_time_domain, interval_reference
 
@@ -44,6 +54,12 @@ def _interval_system(c, d, reset) -> HybridSystem:
         Inequalities(lambda x: np.array([x[0] - c[0], c[1] - x[0]])),
         Inequalities(lambda x: np.array([x[0] - d[0], d[1] - x[0]])),
     )
+
+
+def _bounds_apart(points, bounds) -> bool:
+    """Each point on a bound or more than 1e-6 from it: points within boundary_tol of a
+    bound are classified by it (rule R1), which the exact solver does not model."""
+    return all(q == b or abs(q - b) > 1e-6 for q in points for b in bounds)
 
 
 def _agrees_with_the_reference(c0, cw, d0, dw, reset, p, v, priority, max_step, t0, j0):
@@ -102,11 +118,7 @@ def test_interval_sets_that_touch_agree_with_the_exact_solver(**case):
     **SPANS,
 )
 def test_generic_interval_sets_agree_with_the_exact_solver(c0, cw, d0, dw, reset, p, **rest):
-    # points within boundary_tol of a bound are classified by it (rule R1), which the
-    # exact solver does not model: keep them on a bound or well away from it
-    bounds = (c0, c0 + cw, d0, d0 + dw)
-    for q in (p, reset, c0, c0 + cw):
-        assume(all(q == b or abs(q - b) > 1e-6 for b in bounds))
+    assume(_bounds_apart((p, reset, c0, c0 + cw), (c0, c0 + cw, d0, d0 + dw)))
     _agrees_with_the_reference(c0, cw, d0, dw, reset, p, **rest)
 
 
@@ -200,3 +212,41 @@ def test_an_autonomous_arc_moves_with_t0_and_j0(h0, v0, shift, j0):
     np.testing.assert_allclose(
         moved.x[moved.jump_indices], base.x[base.jump_indices], rtol=0, atol=1e-9
     )
+
+
+INTERVAL_CASES = st.tuples(generic, generic_width, generic, generic_width, generic, generic)
+
+
+@PROPERTY
+@given(
+    cases=st.lists(st.tuples(INTERVAL_CASES, generic_speed), min_size=2, max_size=2),
+    max_step=st.sampled_from([np.inf, 0.1]),
+)
+def test_unconnected_subsystems_keep_the_jumps_they_have_alone(cases, max_step):
+    subsystems, alone = [], []
+    for name, ((c0, cw, d0, dw, reset, p), v) in zip("ab", cases):
+        c, d = (c0, c0 + cw), (d0, d0 + dw)
+        assume(_bounds_apart((p, reset, *c), (*c, *d)))
+        system = _interval_system(c, d, reset)
+        subsystems.append(
+            HybridSubsystem(
+                system.flow_map,
+                system.jump_map,
+                system.flow_set,
+                system.jump_set,
+                name=name,
+                states=2,
+                initial=[p, v],
+            )
+        )
+        alone.append(simulate(system, [p, v], (0.0, 3.0), 30, max_step=max_step))
+    composite = interconnect(subsystems)
+    arc = simulate(composite, composite.initial_state(), (0.0, 3.0), 60, max_step=max_step)
+    assume(arc.termination_cause is not TerminationCause.J_REACHED_END_OF_JSPAN)
+    for (name, own), single in zip(composite.split(arc).items(), alone):
+        # the composite ends where either subsystem ends: compare up to its end
+        expected = single.jump_times[single.jump_times <= arc.t_final + 1e-9]
+        at_end = np.abs(expected - arc.t_final) < 1e-9
+        n = own.n_jumps
+        assert n == expected.size or (at_end.any() and n >= expected.size - at_end.sum()), name
+        np.testing.assert_allclose(own.jump_times, expected[:n], rtol=0, atol=1e-9)
