@@ -124,6 +124,62 @@ def test_a_j_span_starting_above_zero_is_seen_by_j_dependent_sets():
     np.testing.assert_allclose(arc.jump_times, [3.0, 4.0], rtol=0, atol=1e-12)
 
 
+# -- Goebel, Sanfelice and Teel's Example 6.20 (HyEQ's example systems) ------------------
+def test_gst_example_6_20_a_j_dependent_flow_and_a_time_varying_jump_set():
+    """x' = j on C = R, x+ = 0 on D = {x >= 1 + t/2}, from x0 = 1: a jump at t = 0,
+    then x = j (t - t_j) meets 1 + t/2 at t_{j+1} = (1 + j t_j) / (j - 1/2)."""
+    system = HybridSystem(
+        lambda x, t, j: np.array([float(j)]),
+        lambda x: np.zeros(1),
+        Everywhere(),
+        Inequalities(lambda x, t: x[0] - 1.0 - 0.5 * t),
+    )
+    expected = [0.0]
+    for j in range(1, 12):
+        expected.append((1.0 + j * expected[-1]) / (j - 0.5))
+    arc = simulate(system, [1.0], (0.0, 10.0), 30)
+    np.testing.assert_allclose(arc.jump_times, expected, rtol=0, atol=1e-9)
+
+
+def _rotation() -> HybridSystem:
+    """HyEQ's 3-D variant of the same example: x' = (x2, -x1, 1) on C = {x2 >= 0},
+    x+ = (x2, -x1, x3) on D = {x2 <= 0}; C ∩ D is the plane x2 = 0."""
+    return HybridSystem(
+        lambda x: np.array([x[1], -x[0], 1.0]),
+        lambda x: np.array([x[1], -x[0], x[2]]),
+        Inequalities(lambda x: x[1]),
+        Inequalities(lambda x: -x[1]),
+    )
+
+
+def test_gst_example_6_20_in_3d_under_flow_priority_jumps_twice_then_flows_half_a_turn():
+    """From (0, 1, 0) the flow reaches (1, 0) at π/2 and leaves C: jumps to (0, -1)
+    (outside C) and on to (-1, 0), in C ∩ D, from which flow priority flows the half
+    turn back to (1, 0): two jumps at π/2 + k π."""
+    arc = simulate(_rotation(), [0.0, 1.0, 0.0], (0.0, 9.0), 30, priority="flow", **TIGHT)
+    expected = np.repeat(np.pi / 2 + np.pi * np.arange(3), 2)
+    np.testing.assert_allclose(arc.jump_times, expected, rtol=0, atol=1e-8)
+    np.testing.assert_allclose(arc.x[arc.jump_indices[1] + 1], [-1.0, 0.0, np.pi / 2], atol=1e-8)
+
+
+def test_gst_example_6_20_in_3d_under_jump_priority_lands_on_d_s_boundary():
+    """Under jump priority the exact solution jumps a third time at (-1, 0), on the
+    boundary of D; the computed (-1, x2) has x2 a rounding error on either side, and D's
+    membership is exact (rule R1), so it may flow instead. Both continuations are
+    solutions of H (the point is in C ∩ D): the user guide says so. What holds either
+    way: two jumps at π/2 to (-1, 0), then a third to (0, 1) and the next jumps at π,
+    or a half turn to the next jumps at 3π/2."""
+    arc = simulate(_rotation(), [0.0, 1.0, 0.0], (0.0, 5.0), 30, **TIGHT)
+    np.testing.assert_allclose(arc.jump_times[:2], [np.pi / 2] * 2, rtol=0, atol=1e-8)
+    np.testing.assert_allclose(arc.x[arc.jump_indices[1] + 1], [-1.0, 0.0, np.pi / 2], atol=1e-8)
+    if arc.jump_times[2] < 2.0:  # jumped on to (0, 1): a quarter turn to (1, 0) at π
+        assert arc.jump_times[2] == pytest.approx(np.pi / 2, abs=1e-8)
+        np.testing.assert_allclose(arc.x[arc.jump_indices[2] + 1, :2], [0.0, 1.0], atol=1e-8)
+        assert arc.jump_times[3] == pytest.approx(np.pi, abs=1e-8)
+    else:  # flowed the half turn
+        assert arc.jump_times[2] == pytest.approx(3 * np.pi / 2, abs=1e-8)
+
+
 # -- the thermostat with hysteresis ------------------------------------------------
 Z_OUT, Z_HEAT, Z_MIN, Z_MAX = 60.0, 30.0, 70.0, 80.0
 
