@@ -74,7 +74,10 @@ class SampledDataSystem:
     alive
         Optional ``m(xp, t)``: the member keeps running while ``m >= 0`` (a
         continuous margin, e.g. distance to an obstacle minus the robot
-        radius); it is part of the flow set of :meth:`hybrid_system`.
+        radius); it is part of the flow set of :meth:`hybrid_system`, where
+        :func:`~hybrid.simulate` locates its crossing, while
+        :func:`~hybrid.simulate_ensemble` tests it at the sample instants only
+        and stops a member at the first with ``m < 0`` (up to one period later).
     substeps
         RK4 steps per period when there is no ``plant_solution``.
     n_parameters

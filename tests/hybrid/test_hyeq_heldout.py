@@ -288,6 +288,27 @@ def test_a_sampled_pi_loop_matches_python_controls_closed_loop_in_both_engines()
     np.testing.assert_allclose(before, exact[:50], rtol=0, atol=1e-9)
 
 
+def test_alive_is_located_by_simulate_and_tested_at_the_samples_by_the_ensemble():
+    """x' = 1 from 0 with alive = 1 - x and T = 0.3: simulate ends at the crossing,
+    t = 1; the ensemble at the first sample with alive < 0, t = 1.2."""
+    loop = SampledDataSystem(
+        plant_flow=lambda x, u, t: np.ones_like(x),
+        controller=lambda xc, y, t, k: (xc, 0.0 * y),
+        period=0.3,
+        n_plant=1,
+        n_controller=0,
+        n_input=1,
+        plant_solution=lambda x, u, t, dt: x + dt,
+        alive=lambda x, t: 1.0 - x[..., 0],
+    )
+    run = simulate_ensemble(loop, np.zeros((1, 1)), np.zeros((1, 0)), n_samples=10)
+    assert run.termination_cause[0] is TerminationCause.STATE_NOT_IN_C_UNION_D
+    assert run.end_time[0] == pytest.approx(1.2, abs=1e-12)
+    arc = simulate(loop, loop.initial_state([0.0], []), (0.0, 3.0), 100)
+    assert arc.termination_cause is TerminationCause.STATE_NOT_IN_C_UNION_D
+    assert arc.t_final == pytest.approx(1.0, abs=1e-12)
+
+
 # -- time-varying sets ---------------------------------------------------------------
 def test_a_flow_set_boundary_moving_slower_than_the_state_is_left_where_they_meet():
     """x' = 2 on C = {x <= 1 + t/2}, D empty: x0 = 0 meets the boundary at t = 2/3."""
