@@ -27,8 +27,9 @@ class ZenoGuard:
     max_jumps
         Consecutive jumps without time advancing that are tolerated.
     min_flow
-        A flow shorter than ``min_flow * max(1, |t|)``, or than ten times the
-        event tolerance, does not advance time.
+        A flow no longer than ``min_flow`` (in the units of ``t``), or than ten
+        times the event tolerance (at least four float spacings of ``t``), does
+        not advance time.
     """
 
     max_jumps: int = 100

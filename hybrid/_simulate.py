@@ -43,8 +43,9 @@ R5 *Location.* Every solver step is searched for the earliest stop as
    C's exit boundary (the point ``{0}`` at the end of ``C = [0, 1]``) is not
    missed under flow priority.
 R6 *Zeno.* More than ``zeno.max_jumps`` consecutive jumps each preceded by a
-   flow no longer than ``zeno.min_flow * max(1, |t|)`` or ten event
-   tolerances end the solution with ``ZENO_SUSPECTED``.
+   flow no longer than ``zeno.min_flow`` or ten event tolerances (an event
+   tolerance being at least four float spacings of ``t``) end the solution
+   with ``ZENO_SUSPECTED``.
 R7 *Horizons.* The arc is the solution restricted to ``t_span x j_span``: it
    flows until ``t_end`` and jumps while ``j < j_end`` (jumps at ``t_end``
    included); a jump due at ``j_end`` ends it with ``J_REACHED_END_OF_JSPAN``.
@@ -455,9 +456,10 @@ class _Run:
 
     def is_instant(self, last_flow: float, t: float) -> bool:
         """Rule R6: whether the flow before a jump did not advance time."""
-        zeno = self.opts.zeno
+        # the float spacing of t scales the event tolerance at large |t|, so min_flow
+        # is absolute: a 1 kHz sampler at a Unix time (t ~ 1.7e9) is not Zeno
         tol = max(self.opts.event_tol, 4.0 * math.ulp(t))
-        return last_flow <= max(zeno.min_flow * max(1.0, abs(t)), 10.0 * tol)
+        return last_flow <= max(self.opts.zeno.min_flow, 10.0 * tol)
 
     def arc(self, cause: TerminationCause) -> HybridArc:
         return HybridArc(

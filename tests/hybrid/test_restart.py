@@ -4,6 +4,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from hybrid import (
     Everywhere,
@@ -162,3 +164,36 @@ def test_r7_jumps_at_t_end_are_taken():
     )
     arc = simulate(system, [0.0], (0.0, 1.0), 10)
     assert arc.n_jumps == 1 and arc.t_final == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize("period", [1e-3, 1e-4])
+def test_r6_a_fast_sampler_at_a_unix_time_is_not_zeno(period):
+    """Regression: the Zeno rule counted a flow shorter than 1e-12 |t| as instant, which
+    at t = 1.7e9 is 1.7 ms: a 1 kHz timer ended ZENO_SUSPECTED after 100 samples."""
+    t0 = 1.7e9
+    arc = simulate(timer(period), [0.0], (t0, t0 + 250.5 * period), 1000)
+    assert arc.termination_cause is TerminationCause.T_REACHED_END_OF_TSPAN
+    assert arc.n_jumps == 250
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    t0=st.sampled_from([0.0, -4.0e4, 3.0e6, 1.7e9, -6.0e9]),
+    flows=st.integers(20, 1000),  # flow length in float spacings of t0
+    restitution=st.floats(0.2, 0.8),
+)
+def test_r6_flows_of_many_float_spacings_are_never_zeno_and_a_zeno_ball_is_at_any_t0(
+    t0, flows, restitution
+):
+    """A timer whose period is ``flows`` float spacings of t0 (but at least 1 µs) runs
+    120 periods (more than max_jumps) without ZENO_SUSPECTED; a ball still ends with it,
+    at its Zeno time to the float resolution of t."""
+    period = max(1e-6, flows * 10.0 * 4.0 * np.spacing(abs(t0)))
+    arc = simulate(timer(period), [0.0], (t0, t0 + 120.5 * period), 1000)
+    assert arc.termination_cause is TerminationCause.T_REACHED_END_OF_TSPAN
+    assert arc.n_jumps == 120
+    ball = simulate(bouncing_ball(restitution), [1.0, 0.0], (t0, t0 + 60.0), 100_000)
+    assert ball.termination_cause is TerminationCause.ZENO_SUSPECTED
+    e = restitution
+    t_zeno = math.sqrt(2.0 / 9.81) * (1 + e) / (1 - e)
+    assert ball.t_final - t0 == pytest.approx(t_zeno, abs=1e-8 + 1e3 * np.spacing(abs(t0)))
