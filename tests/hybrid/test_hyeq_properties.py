@@ -9,22 +9,28 @@
   the flows' samples are in C, the dense interpolant passes through the samples, and
   the cause agrees with where the arc ends.
 - An autonomous system's arc does not depend on ``t0`` or ``j0`` but by the shift.
+- A sampled linear loop gives python-control's ZOH closed loop at every sample, in
+  the ensemble engine and in ``simulate`` of its hybrid form, from any ``t0``.
 - Subsystems without connections, interconnected (HyEQ's composite: the composite
   flows in the intersection of the flow sets, and each subsystem in its jump set
   jumps), keep the jumps each has alone.
 """
 
+import control
 import numpy as np
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
+from scipy.linalg import expm
 
 from hybrid import (
     HybridSubsystem,
     HybridSystem,
     Inequalities,
+    SampledDataSystem,
     TerminationCause,
     interconnect,
     simulate,
+    simulate_ensemble,
 )
 from tests.hybrid.examples import bouncing_ball
 from tests.hybrid.oracles import check_hybrid_time_domain, interval_reference
@@ -250,3 +256,62 @@ def test_unconnected_subsystems_keep_the_jumps_they_have_alone(cases, max_step):
         n = own.n_jumps
         assert n == expected.size or (at_end.any() and n >= expected.size - at_end.sum()), name
         np.testing.assert_allclose(own.jump_times, expected[:n], rtol=0, atol=1e-9)
+
+
+def _zoh_samples(A, B, K, period, x0, n):
+    """x(kT) from python-control: x+ = (Ad - Bd K) x with (Ad, Bd) = c2d(A, B, T, "zoh")."""
+    d = control.c2d(control.ss(A, B, np.eye(2), np.zeros((2, 1))), period, "zoh")
+    closed = np.asarray(d.A) - np.asarray(d.B) @ K
+    xs = [np.asarray(x0, dtype=float)]
+    for _ in range(n):
+        xs.append(closed @ xs[-1])
+    return np.array(xs)
+
+
+entry = st.floats(-1.5, 1.5)
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    a=st.lists(entry, min_size=4, max_size=4),
+    b=st.lists(entry, min_size=2, max_size=2),
+    k=st.lists(entry, min_size=2, max_size=2),
+    period=st.floats(0.01, 0.3),
+    x0=st.lists(entry, min_size=2, max_size=2),
+    t0=st.sampled_from([0.0, 2.5, 1e6]),
+    closed_form=st.booleans(),
+)
+def test_sampled_linear_loops_give_the_zoh_closed_loop_in_both_engines(
+    a, b, k, period, x0, t0, closed_form
+):
+    A, B, K = np.reshape(a, (2, 2)), np.reshape(b, (2, 1)), np.reshape(k, (1, 2))
+
+    def exact_flow(x, u, t, dt):  # the held-input flow from the augmented exponential
+        m = np.zeros((3, 3))
+        m[:2, :2], m[:2, 2:] = A, B
+        e = expm(m * dt)
+        return x @ e[:2, :2].T + u @ e[:2, 2:].T
+
+    loop = SampledDataSystem(
+        plant_flow=lambda x, u, t: x @ A.T + u @ B.T,
+        controller=lambda xc, y, t, k: (xc, -(y @ K.T)),
+        period=period,
+        n_plant=2,
+        n_controller=0,
+        n_input=1,
+        plant_solution=exact_flow if closed_form else None,
+        substeps=32,
+    )
+    n = 20
+    exact = _zoh_samples(A, B, K, period, x0, n)
+    scale = 1.0 + np.abs(exact).max()
+    run = simulate_ensemble(loop, np.array([x0]), np.zeros((1, 0)), n_samples=n, t0=t0)
+    # closed form: rounding; RK4 with 32 sub-steps of at most 9.4 ms on rates <= 3/s
+    np.testing.assert_allclose(run.plant[:, 0], exact, rtol=0, atol=1e-9 * scale)
+    arc = simulate(
+        loop.hybrid_system(t0, closed_form=closed_form), loop.initial_state(x0, []),
+        (t0, t0 + (n - 0.5) * period), 1000, rtol=1e-11, atol=1e-13,
+    )  # fmt: skip
+    np.testing.assert_allclose(arc.x[arc.jump_indices, :2], exact[:n], rtol=0, atol=1e-8 * scale)
+    instants = t0 + period * np.arange(n)
+    np.testing.assert_allclose(arc.jump_times, instants, rtol=0, atol=1e-9 + 4 * np.spacing(t0 + 1))
