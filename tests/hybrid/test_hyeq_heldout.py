@@ -370,6 +370,27 @@ def test_a_jump_set_touched_tangentially_is_found_once_it_is_thickened_and_resol
     assert arc.jump_times[0] == pytest.approx(math.pi / 2 - math.acos(1.0 - delta), abs=1e-8)
 
 
+# -- a flow along the boundary of C ---------------------------------------------------
+@pytest.mark.parametrize(
+    ("flow_map", "margin", "x0"),
+    [
+        # x = t on C = {x <= t}: the state stays on a moving boundary
+        (lambda x: np.ones(1), lambda x, t, eps: t - x[0] + eps, [0.0]),
+        # a rotation on the unit circle, the boundary of the closed disc C
+        (lambda x: np.array([-x[1], x[0]]), lambda x, t, eps: 1.0 + eps - x @ x, [1.0, 0.0]),
+    ],
+)
+def test_a_flow_along_the_boundary_of_c_runs_to_t_end_once_c_is_inflated(flow_map, margin, x0):
+    """The exact solution stays on ∂C forever; the computed one drifts a rounding or
+    truncation error across it and leaves C (the user guide's limitation, shared with
+    HyEQ). C inflated by 1e-9, with the solver's error below that, flows to t_end."""
+    C = Inequalities(lambda x, t: margin(x, t, 1e-9))
+    system = HybridSystem(flow_map, lambda x: x, C, Nowhere())
+    arc = simulate(system, x0, (0.0, 10.0), 5, **TIGHT)
+    assert arc.termination_cause is TerminationCause.T_REACHED_END_OF_TSPAN
+    assert all(abs(margin(x, t, 0.0)) < 1e-9 for x, t in zip(arc.x, arc.t))
+
+
 # -- leaving C ∪ D, and finite escape ----------------------------------------------------
 def test_a_nonlinear_flow_leaving_c_away_from_d_ends_outside_at_the_exit_time():
     """x' = x from 1 on C = {x <= e}, D = {x <= -1}: the exit is at t = 1; the last
