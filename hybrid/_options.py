@@ -117,7 +117,8 @@ def check_options(
                 f"`jac_sparsity` must be a square matrix, got shape {jac_sparsity.shape}"
             )
     if priority == "random":
-        rng = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
+        if not isinstance(rng, np.random.Generator):  # a seed; None is the default seed 0
+            rng = np.random.default_rng(0 if rng is None else rng)
     elif rng is not None:
         raise ValueError(f"`rng` is used only with priority='random', got priority={priority!r}")
     return Settings(

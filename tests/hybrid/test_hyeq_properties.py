@@ -4,6 +4,8 @@
   constant-rate flows between interval sets that overlap, share boundaries or lie
   apart, under each priority (the random one with the same coin sequence), from any
   ``t0`` and ``j0``.
+- ``simulate`` is a function of its arguments: the random priority without ``rng``
+  draws from the default seed 0, the same in every call.
 - Every arc lives on a hybrid time domain: ``t`` and ``j`` never decrease, ``j`` grows
   by exactly one at each jump and nowhere else, each jump starts in D and maps by g,
   the flows' samples are in C, the dense interpolant passes through the samples, and
@@ -126,6 +128,28 @@ def test_interval_sets_that_touch_agree_with_the_exact_solver(**case):
 def test_generic_interval_sets_agree_with_the_exact_solver(c0, cw, d0, dw, reset, p, **rest):
     assume(_bounds_apart((p, reset, c0, c0 + cw), (c0, c0 + cw, d0, d0 + dw)))
     _agrees_with_the_reference(c0, cw, d0, dw, reset, p, **rest)
+
+
+@PROPERTY
+@given(
+    c0=generic,
+    cw=generic_width,
+    d0=generic,
+    dw=generic_width,
+    reset=generic,
+    p=generic,
+    v=generic_speed,
+)
+def test_random_priority_without_rng_is_the_same_in_every_call(c0, cw, d0, dw, reset, p, v):
+    system = _interval_system((c0, c0 + cw), (d0, d0 + dw), reset)
+    runs = [
+        simulate(system, [p, v], (0.0, 4.0), 12, priority="random", rng=rng)
+        for rng in (None, None, 0)
+    ]
+    for run in runs[1:]:
+        np.testing.assert_array_equal(run.t, runs[0].t)
+        np.testing.assert_array_equal(run.x, runs[0].x)
+        np.testing.assert_array_equal(run.j, runs[0].j)
 
 
 def _check_arc(arc, system, priority, t_span, j_span, boundary_tol=1e-10):

@@ -43,6 +43,15 @@ def test_random_priority_is_determined_by_its_seed():
     np.testing.assert_array_equal(again.jump_times, runs[0].jump_times)
 
 
+def test_random_priority_without_rng_uses_the_default_seed_0():
+    """Regression: ``rng=None`` drew a fresh seed from the operating system, so two runs
+    of the same call differed; the documented default is seed 0."""
+    runs = [simulate(_overlap(), [0.0], (0.0, 60.0), 100, priority="random") for _ in range(3)]
+    seeded = simulate(_overlap(), [0.0], (0.0, 60.0), 100, priority="random", rng=0)
+    for run in runs:
+        np.testing.assert_array_equal(run.jump_times, seeded.jump_times)
+
+
 def test_rng_without_random_priority_is_refused():
     with pytest.raises(ValueError, match="`rng` is used only with priority='random'"):
         simulate(_overlap(), [0.0], (0.0, 1.0), 3, rng=1)
