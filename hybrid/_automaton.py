@@ -14,7 +14,10 @@ every mode) followed by the index ``q`` of the current mode in ``modes``
   (``-inf`` for a mode without edges).
 - ``g(x, q) = (reset_e(x), target_e)`` for the *first* edge ``e`` leaving
   ``q``, in the order of ``edges``, whose guard contains ``x``: overlapping
-  guards are resolved by edge order.
+  guards are resolved by edge order. Where none contains it (the solver
+  jumps where D's margin is within its grazing tolerance of 0, so a guard of
+  measure zero entered a rounding error short), the edge whose guard has the
+  largest margin, the first among equal ones.
 
 Invariants and guards are ordinary hybrid sets of ``x`` (functions of ``x``,
 ``(x, t)`` or ``(x, t, j)``, with ``j`` the automaton's jump count); where
@@ -261,13 +264,16 @@ class HybridAutomaton:
         def jump_map(x, t, j):
             q = int(x[-1] + 0.5)
             xc = x[:-1]
-            for guard, reset, target in outgoing[q]:
-                if guard.contains(xc, t, j):
-                    new = xc if reset is None else reset(xc, t, j)
-                    return np.concatenate((np.asarray(new, dtype=float).reshape(-1), [target]))
-            raise RuntimeError(  # pragma: no cover - D.contains and this loop agree
-                f"no guard of an edge leaving mode {names[q]!r} holds at t={t}"
-            )
+            edges = outgoing[q]
+            taken = next((e for e in edges if e[0].contains(xc, t, j)), None)
+            if taken is None:
+                # the solver jumps where D's margin (the largest guard margin) is within
+                # its grazing tolerance of 0: a guard of measure zero ({x = 1}) entered
+                # a rounding error short; the edge of that largest margin is taken
+                taken = max(edges, key=lambda e: _signed_margin(e[0], xc, t, j))
+            _, reset, target = taken
+            new = xc if reset is None else reset(xc, t, j)
+            return np.concatenate((np.asarray(new, dtype=float).reshape(-1), [target]))
 
         state_names = None
         if self.state_names is not None:

@@ -220,6 +220,12 @@ def _rates(w: _Writer) -> list[str]:
 
 
 def _jump(w: _Writer, check: bool) -> list[str]:
+    """The jump map: every subsystem in its jump set jumps (from the pre-jump inputs).
+    Where none is in it, the solver jumped because the composite's jump set, their
+    union, is within its grazing tolerance (a jump set of measure zero entered a
+    rounding error short): the subsystem of the largest jump-set margin jumps. The
+    check (``check_jump``, run once on the initial state) calls the jump maps of the
+    subsystems in their jump sets only."""
     plan, subs = w.plan, w.subs
     name = "check_jump" if check else "jump"
     jumping = [k for k, s in enumerate(subs) if not s.jump_set.is_nowhere]
@@ -227,14 +233,28 @@ def _jump(w: _Writer, check: bool) -> list[str]:
         return [f"def {name}(t, x):", "    return array(x, dtype=float)"]
     preamble = w.preamble(check=check, maps=("jump_map", "output_map"))
     lines = [f"def {name}(t, x):", *preamble, "    out = array(x, dtype=float)"]
-    for k in jumping:
-        s = subs[k]
-        w.ns[f"D{k}"] = s.jump_set.contains
-        lines.append(f"    if D{k}({w.x(k)}, {w.u(k)}, t):")
+    lines += [] if check else ["    hit = False"]
+
+    def take(k: int, indent: str) -> list[str]:
+        s, body = subs[k], []
         if s.jump_map is not None and s.n_states:
             sl = plan.state_slices[k]
-            lines.append(f"        out[{sl.start}:{sl.stop}] = {w.state_map('jump_map', k, check)}")
-        lines.append(f"        out[{plan.counter_index[k]}] += 1.0")
+            body.append(f"out[{sl.start}:{sl.stop}] = {w.state_map('jump_map', k, check)}")
+        body.append(f"out[{plan.counter_index[k]}] += 1.0")
+        return [indent + line for line in body]
+
+    for k in jumping:
+        w.ns[f"D{k}"] = subs[k].jump_set.contains
+        hit = [] if check else ["        hit = True"]
+        lines += [f"    if D{k}({w.x(k)}, {w.u(k)}, t):", *hit, *take(k, " " * 8)]
+    graded = [] if check else [k for k in jumping if subs[k].jump_set.has_margin]
+    if graded:
+        for k in graded:
+            w.ns[f"Dm{k}"] = subs[k].jump_set.margin
+        margins = ", ".join(f"Dm{k}({w.x(k)}, {w.u(k)}, t)" for k in graded)
+        lines += ["    if not hit:", f"        nearest = argmax(({margins},))"]
+        for i, k in enumerate(graded):
+            lines += [f"        {'if' if i == 0 else 'elif'} nearest == {i}:", *take(k, " " * 12)]
     return [*lines, "    return out"]
 
 
@@ -293,6 +313,7 @@ def compile_plan(plan: WiringPlan) -> CompiledPlan:
     ns: dict[str, Any] = {
         "zeros": np.zeros,
         "array": np.array,
+        "argmax": np.argmax,
         "asarray": np.asarray,
         "concatenate": np.concatenate,
         "EMPTY": EMPTY,

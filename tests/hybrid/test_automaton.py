@@ -159,3 +159,29 @@ def test_construction_errors_name_the_mode_or_edge():
     bad = HybridAutomaton([Mode("m", lambda x: np.zeros(3))])
     with pytest.raises(ValueError, match=r"flow_map of mode 'm' returned shape \(3,\)"):
         bad.initial_state("m", [0.0, 0.0])
+
+
+@pytest.mark.parametrize("priority", ["jump", "flow"])
+@pytest.mark.parametrize("max_step", [np.inf, 0.07, 0.01])
+def test_guards_of_measure_zero_at_the_invariants_ends_switch_the_mode(priority, max_step):
+    """Regression: "up" (x' = 1 on x <= 1) switches to "down" (x' = -1 on x >= 0) on
+    the guard {x = 1}, and back on {x = 0}, both written as two inequalities. The
+    solver jumps there within its grazing tolerance, where the located x is a rounding
+    error short of the guard; the jump map required exact membership and raised
+    RuntimeError ("no guard of an edge leaving mode 'down' holds")."""
+    automaton = HybridAutomaton(
+        [
+            Mode("up", lambda x: np.ones(1), Inequalities(lambda x: 1.0 - x[0])),
+            Mode("down", lambda x: -np.ones(1), Inequalities(lambda x: x[0])),
+        ],
+        [
+            Edge("up", "down", Inequalities(lambda x: np.array([x[0] - 1.0, 1.0 - x[0]]))),
+            Edge("down", "up", Inequalities(lambda x: np.array([x[0], -x[0]]))),
+        ],
+    )
+    arc = simulate(
+        automaton, automaton.initial_state("up", [0.0]), (0.0, 5.5), 50,
+        priority=priority, max_step=max_step,
+    )  # fmt: skip
+    np.testing.assert_allclose(arc.jump_times, [1.0, 2.0, 3.0, 4.0, 5.0], rtol=0, atol=1e-10)
+    assert automaton.mode_sequence(arc) == ("up", "down", "up", "down", "up", "down")

@@ -51,6 +51,10 @@ grid_width = st.integers(0, 16).map(lambda k: k / 8)
 grid_speed = st.sampled_from([-2.0, -1.0, -0.5, 0.0, 0.5, 1.0, 2.0])
 generic = st.floats(-2.0, 2.0)
 generic_width = st.floats(0.0, 2.0)
+# jump sets of measure zero (a point) as often as intervals: found within the solver's
+# grazing tolerance, which every part of the jump (an automaton's edge, a composite's
+# subsystems) must agree with
+generic_d_width = st.one_of(st.just(0.0), generic_width)
 generic_speed = st.one_of(st.just(0.0), st.floats(0.05, 3.0), st.floats(-3.0, -0.05))
 
 
@@ -119,7 +123,7 @@ def test_interval_sets_that_touch_agree_with_the_exact_solver(**case):
     c0=generic,
     cw=generic_width,
     d0=generic,
-    dw=generic_width,
+    dw=generic_d_width,
     reset=generic,
     p=generic,
     v=generic_speed,
@@ -244,7 +248,7 @@ def test_an_autonomous_arc_moves_with_t0_and_j0(h0, v0, shift, j0):
     )
 
 
-INTERVAL_CASES = st.tuples(generic, generic_width, generic, generic_width, generic, generic)
+INTERVAL_CASES = st.tuples(generic, generic_width, generic, generic_d_width, generic, generic)
 
 
 @PROPERTY

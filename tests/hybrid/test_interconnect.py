@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from hybrid import (
+    Everywhere,
     HybridSubsystem,
     Inequalities,
     TerminationCause,
@@ -379,3 +380,30 @@ def test_a_traceback_through_generated_code_shows_its_lines():
         loop.system.flow_map(np.zeros(2), 0.0, 0)
     text = "".join(traceback.format_exception(info.value))
     assert "<composite" in text and "out[0:1] = f0(x0, e0)" in text
+
+
+@pytest.mark.parametrize("max_step", [np.inf, 0.07, 0.01])
+def test_a_subsystem_whose_point_jump_set_is_crossed_jumps_in_the_composite(max_step):
+    """Regression: x' = 1, x+ = x + 10 on D = {x = 1/2} (two inequalities), from 0 and
+    -0.3. The solver jumps where the union of the jump sets is within its grazing
+    tolerance, the located x a rounding error short of 1/2; the composite's jump map
+    required exact membership, so (depending on max_step) no subsystem jumped and the
+    composite counted an empty jump."""
+
+    def crossing(name, x0):
+        return HybridSubsystem(
+            lambda x: np.ones(1),
+            lambda x: x + 10.0,
+            Everywhere(),
+            Inequalities(lambda x: np.array([x[0] - 0.5, 0.5 - x[0]])),
+            name=name,
+            states=1,
+            initial=[x0],
+        )
+
+    pair = interconnect([crossing("a", 0.0), crossing("b", -0.3)])
+    arc = simulate(pair, pair.initial_state(), (0.0, 1.0), 10, max_step=max_step)
+    np.testing.assert_allclose(arc.jump_times, [0.5, 0.8], rtol=0, atol=1e-10)
+    arcs = pair.split(arc)
+    assert arcs["a"].n_jumps == arcs["b"].n_jumps == 1
+    np.testing.assert_allclose(arc.x_final[:2], [11.0, 10.7], rtol=0, atol=1e-10)
