@@ -180,6 +180,24 @@ def test_gst_example_6_20_in_3d_under_jump_priority_lands_on_d_s_boundary():
         assert arc.jump_times[2] == pytest.approx(3 * np.pi / 2, abs=1e-8)
 
 
+def test_a_j_span_with_no_jump_left_flows_until_a_jump_is_due():
+    """j_span = (3, 3) allows no jump. From x0 in D the arc is x0 alone; from x0 in
+    C \\ D it flows until the jump is due (HyEQ, whose loop runs while j < JSPAN(end),
+    returns x0 alone in both cases; the user guide lists the difference)."""
+    tau = HybridSystem(
+        lambda x: np.ones(1),
+        lambda x: np.zeros(1),
+        Inequalities(lambda x: 1.0 - x[0]),
+        Inequalities(lambda x: x[0] - 1.0),
+    )
+    arc = simulate(tau, [1.0], (0.0, 5.0), (3, 3))
+    assert len(arc) == 1 and arc.j[0] == 3
+    assert arc.termination_cause is TerminationCause.J_REACHED_END_OF_JSPAN
+    arc = simulate(tau, [0.25], (0.0, 5.0), (3, 3))
+    assert arc.t_final == pytest.approx(0.75, abs=1e-12) and np.all(arc.j == 3)
+    assert arc.termination_cause is TerminationCause.J_REACHED_END_OF_JSPAN
+
+
 # -- the thermostat with hysteresis ------------------------------------------------
 Z_OUT, Z_HEAT, Z_MIN, Z_MAX = 60.0, 30.0, 70.0, 80.0
 
