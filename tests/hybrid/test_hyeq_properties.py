@@ -11,12 +11,16 @@
   the flows' samples are in C, the dense interpolant passes through the samples, and
   the cause agrees with where the arc ends.
 - An autonomous system's arc does not depend on ``t0`` or ``j0`` but by the shift.
+- A ball between a floor and a ceiling (a union of jump sets, quadratic components)
+  bounces at the roots of its parabolas, under jump and flow priority.
 - A sampled linear loop gives python-control's ZOH closed loop at every sample, in
   the ensemble engine and in ``simulate`` of its hybrid form, from any ``t0``.
 - Subsystems without connections, interconnected (HyEQ's composite: the composite
   flows in the intersection of the flow sets, and each subsystem in its jump set
   jumps), keep the jumps each has alone.
 """
+
+import math
 
 import control
 import numpy as np
@@ -34,7 +38,7 @@ from hybrid import (
     simulate,
     simulate_ensemble,
 )
-from tests.hybrid.examples import bouncing_ball
+from tests.hybrid.examples import GRAVITY, bouncing_ball
 from tests.hybrid.oracles import check_hybrid_time_domain, interval_reference
 
 PROPERTY = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -343,3 +347,49 @@ def test_sampled_linear_loops_give_the_zoh_closed_loop_in_both_engines(
     np.testing.assert_allclose(arc.x[arc.jump_indices, :2], exact[:n], rtol=0, atol=1e-8 * scale)
     instants = t0 + period * np.arange(n)
     np.testing.assert_allclose(arc.jump_times, instants, rtol=0, atol=1e-9 + 4 * np.spacing(t0 + 1))
+
+
+def _box_impacts(h, v, ceiling, restitution, t_end, n):
+    """The first ``n`` impacts before ``t_end`` of ``p = h + v s - g s²/2`` with the
+    floor (p = 0, falling) and the ceiling (p = ceiling, rising), by the roots."""
+    t, impacts = 0.0, []
+    while len(impacts) < n:
+        roots = [((v + math.sqrt(v * v + 2.0 * GRAVITY * h)) / GRAVITY, 0.0)]
+        rise = v * v - 2.0 * GRAVITY * (ceiling - h)
+        if v > 0.0 and rise >= 0.0:
+            roots.append(((v - math.sqrt(rise)) / GRAVITY, ceiling))
+        s, h = min(r for r in roots if r[0] > 1e-12)
+        if t + s > t_end:
+            break
+        t, v = t + s, -restitution * (v - GRAVITY * s)
+        impacts.append(t)
+    return np.array(impacts)
+
+
+@PROPERTY
+@given(
+    ceiling=st.floats(0.5, 3.0),
+    start=st.floats(0.05, 0.95),
+    v0=st.floats(-5.0, 10.0),
+    restitution=st.floats(0.3, 0.9),
+    priority=st.sampled_from(["jump", "flow"]),
+    max_step=st.sampled_from([np.inf, 0.05]),
+)
+def test_a_ball_in_a_box_bounces_at_the_roots_of_its_parabolas(
+    ceiling, start, v0, restitution, priority, max_step
+):
+    e = restitution
+    system = HybridSystem(
+        lambda x: np.array([x[1], -GRAVITY]),
+        lambda x: np.array([x[0], -e * x[1]]),
+        Inequalities(lambda x: np.array([x[0], ceiling - x[0]])),
+        Inequalities(lambda x: np.array([-x[0], -x[1]]))
+        | Inequalities(lambda x: np.array([x[0] - ceiling, x[1]])),
+    )
+    expected = _box_impacts(start * ceiling, v0, ceiling, e, 2.0, 12)
+    assume(expected.size == 0 or abs(expected[-1] - 2.0) > 1e-6)
+    arc = simulate(
+        system, [start * ceiling, v0], (0.0, 2.0), 12, priority=priority, max_step=max_step,
+        rtol=1e-10, atol=1e-12,
+    )  # fmt: skip
+    np.testing.assert_allclose(arc.jump_times, expected, rtol=0, atol=1e-8)
