@@ -162,8 +162,9 @@ def test_random_priority_without_rng_is_the_same_in_every_call(c0, cw, d0, dw, r
 
 def _check_arc(arc, system, priority, t_span, j_span, boundary_tol=1e-10):
     """The hybrid time domain and the cause; pre-jump states in D (within the grazing
-    tolerance of a jump set entered at a located crossing); flow samples in C within
-    what an exit located to event_tol allows; the interpolant through every sample."""
+    tolerance of a jump set entered at a located crossing); flow samples and the dense
+    flow between them in C within what an exit located to event_tol allows; the
+    interpolant through every sample."""
     check_hybrid_time_domain(arc, system, priority=priority, jump_tol=boundary_tol)
     t, j, x = arc.t, arc.j, arc.x
     assert t[0] == t_span[0] and j[0] == j_span[0]
@@ -178,6 +179,10 @@ def _check_arc(arc, system, priority, t_span, j_span, boundary_tol=1e-10):
         assert C.margin(x[i], t[i], j[i]) >= -1e-8, f"sample {i} outside C"
     for i in range(len(arc)):
         np.testing.assert_allclose(arc.interpolate(t[i], j[i]), x[i], rtol=1e-9, atol=1e-9)
+    for piece in arc.pieces:  # between the samples, the dense flow stays in C too
+        for s in np.linspace(piece.t0, piece.t1, 7)[1:-1]:
+            x_s = piece.interpolant(s)
+            assert C.margin(x_s, s, piece.j) >= -1e-8, f"the flow at t={s} is outside C"
     cause = arc.termination_cause
     assert t[-1] <= t_span[1] and j[-1] <= j_span[1]
     if cause is TerminationCause.T_REACHED_END_OF_TSPAN:
