@@ -146,10 +146,11 @@ def interval_reference(
             p, t = p + v * (t_end - t), t_end
             inside_c, inside_d = True, in_d(p)
             continue
-        t, p = t + s, p + v * s
+        t = t + s
         if enter <= leave:  # entered D (entering D wins a tie with leaving C)
+            p = d0 if v > 0 else d1  # the bound reached, exactly
             inside_c, inside_d = in_c(p), True
-        elif in_d(p) or in_d(p + math.copysign(1e-9, v)):
+        elif in_d(p := c1 if v > 0 else c0) or in_d(p + math.copysign(1e-9, v)):
             inside_c, inside_d = False, True  # the last point of C, or just past it, is in D
         else:
             return jumps, "outside", t

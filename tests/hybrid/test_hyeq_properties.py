@@ -343,8 +343,10 @@ def test_sampled_linear_loops_give_the_zoh_closed_loop_in_both_engines(
     exact = _zoh_samples(A, B, K, period, x0, n)
     scale = 1.0 + np.abs(exact).max()
     run = simulate_ensemble(loop, np.array([x0]), np.zeros((1, 0)), n_samples=n, t0=t0)
-    # closed form: rounding; RK4 with 32 sub-steps of at most 9.4 ms on rates <= 3/s
-    np.testing.assert_allclose(run.plant[:, 0], exact, rtol=0, atol=1e-9 * scale)
+    # closed form: rounding; RK4 with 32 sub-steps of at most 9.4 ms on |λ| <= 3/s:
+    # a relative error below (h λ)^5 / 120 < 1.5e-10 per sub-step, 640 of them
+    tol = (1e-9 if closed_form else 1e-7) * scale
+    np.testing.assert_allclose(run.plant[:, 0], exact, rtol=0, atol=tol)
     arc = simulate(
         loop.hybrid_system(t0, closed_form=closed_form), loop.initial_state(x0, []),
         (t0, t0 + (n - 0.5) * period), 1000, rtol=1e-11, atol=1e-13,
