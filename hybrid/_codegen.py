@@ -29,6 +29,7 @@ from typing import Any
 
 import numpy as np
 
+from hybrid._options import BOUNDARY_TOL
 from hybrid._reducer import INTERSECTION, UNION, Reducer
 from hybrid._signature import SUBSYSTEM_ARGUMENTS, arity
 from hybrid._subsystem import EMPTY
@@ -223,7 +224,8 @@ def _jump(w: _Writer, check: bool) -> list[str]:
     """The jump map: every subsystem in its jump set jumps (from the pre-jump inputs).
     Where none is in it, the solver jumped because the composite's jump set, their
     union, is within its grazing tolerance (a jump set of measure zero entered a
-    rounding error short): the subsystem of the largest jump-set margin jumps. The
+    rounding error short): the subsystems within the default ``boundary_tol`` of their
+    jump sets jump, or, if none is, those of the largest jump-set margin. The
     check (``check_jump``, run once on the initial state) calls the jump maps of the
     subsystems in their jump sets only."""
     plan, subs = w.plan, w.subs
@@ -252,9 +254,13 @@ def _jump(w: _Writer, check: bool) -> list[str]:
         for k in graded:
             w.ns[f"Dm{k}"] = subs[k].jump_set.margin
         margins = ", ".join(f"Dm{k}({w.x(k)}, {w.u(k)}, t)" for k in graded)
-        lines += ["    if not hit:", f"        nearest = argmax(({margins},))"]
+        lines += [
+            "    if not hit:",
+            f"        margins = ({margins},)",
+            "        floor = min(max(margins), -GRAZE)",
+        ]
         for i, k in enumerate(graded):
-            lines += [f"        {'if' if i == 0 else 'elif'} nearest == {i}:", *take(k, " " * 12)]
+            lines += [f"        if margins[{i}] >= floor:", *take(k, " " * 12)]
     return [*lines, "    return out"]
 
 
@@ -313,7 +319,7 @@ def compile_plan(plan: WiringPlan) -> CompiledPlan:
     ns: dict[str, Any] = {
         "zeros": np.zeros,
         "array": np.array,
-        "argmax": np.argmax,
+        "GRAZE": BOUNDARY_TOL,
         "asarray": np.asarray,
         "concatenate": np.concatenate,
         "EMPTY": EMPTY,

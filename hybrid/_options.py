@@ -13,9 +13,13 @@ from scipy.integrate import OdeSolver
 from hybrid import validate
 from hybrid._steppers import METHODS
 
-__all__ = ["PRIORITIES", "Settings", "ZenoGuard", "check_options", "check_spans"]
+__all__ = ["BOUNDARY_TOL", "PRIORITIES", "Settings", "ZenoGuard", "check_options", "check_spans"]
 
 PRIORITIES = ("jump", "flow", "random")
+
+#: The default ``boundary_tol`` of :func:`hybrid.simulate`: how far (in a set's margin)
+#: a point may be outside C and still flow, or outside D at a located crossing and jump.
+BOUNDARY_TOL = 1e-10
 
 
 @dataclass(frozen=True)

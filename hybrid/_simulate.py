@@ -30,14 +30,15 @@ R4 *Flows* watch only the stop conditions whose start is off the stop side:
    drops below its value at the start: at once if it moves outward, else at
    the crossing.
 R5 *Location.* Every solver step is searched for the earliest stop as
-   :mod:`hybrid._locate` describes (check points and a sign change of each
-   inequality component, so a bounded D that a long step passes through is
-   found), and located to ``event_tol`` in the offset from the step's start.
-   A flow that entered D ends at the first point in D. A flow that left C has
-   two candidates, the last point of C and the first point outside it: the
-   solution jumps from the first of them that is in D (the last point of C
-   when C and D share the exit boundary, as in ``C = [0, 2], D = [1, 2]``),
-   and otherwise ends with ``STATE_NOT_IN_C_UNION_D`` at the point outside C.
+   :mod:`hybrid._locate` describes (check points, at most a tenth of
+   ``t_span`` apart, and a sign change of each inequality component, so a
+   bounded D that a long step passes through is found), and located to
+   ``event_tol`` in the offset from the step's start. A flow that entered D
+   ends at the first point in D. A flow that left C has two candidates, the
+   last point of C and the first point outside it: the solution jumps from
+   the first of them that is in D (the last point of C when C and D share the
+   exit boundary, as in ``C = [0, 2], D = [1, 2]``), and otherwise ends with
+   ``STATE_NOT_IN_C_UNION_D`` at the point outside C.
    When neither is in D, the first within ``boundary_tol`` of D in D's margin
    is taken, as for a located entry into D, so a jump set of measure zero on
    C's exit boundary (the point ``{0}`` at the end of ``C = [0, 1]``) is not
@@ -71,7 +72,7 @@ from hybrid._arc import FlowPiece, HybridArc
 from hybrid._causes import diagnose_failure, non_finite_cause
 from hybrid._layout import as_index
 from hybrid._locate import Stop, Watch, first_stop
-from hybrid._options import Settings, ZenoGuard, check_options, check_spans
+from hybrid._options import BOUNDARY_TOL, Settings, ZenoGuard, check_options, check_spans
 from hybrid._sets import HybridSet, Inequalities, SetValueError
 from hybrid._signature import as_ode_rhs
 from hybrid._simulable import Simulable, as_hybrid_system
@@ -334,7 +335,7 @@ class _Run:
             if watches:
                 stop, components = first_stop(
                     watches, interpolant, t_prev, h, x_prev, x_new, components,
-                    opts.checks, opts.event_tol,
+                    self.checks_for(h), opts.event_tol,
                 )  # fmt: skip
             t_last = t_new if stop is None else t_prev + stop.b
             if opts.dense_output:
@@ -346,6 +347,17 @@ class _Run:
             if stepper.t < t_end:
                 self.record(t_new, j, x_new)
         return _FlowEnd(_T_END, stepper.t, stepper.x)
+
+    def checks_for(self, h: float) -> int:
+        """Rule R5's interior check points of a step of length ``h``: ``checks``, and
+        more where that leaves them further apart than a tenth of ``t_span`` (the
+        default ``MaxStep`` of MATLAB's ode45, which spaces the points HyEQ's event
+        search sees): a long step of a polynomial flow, which the error control does
+        not shorten, cannot fly through a set that the flow stays out of for that long."""
+        checks = self.opts.checks
+        if h > self.check_spacing * (checks + 1):
+            checks = math.ceil(h / self.check_spacing) - 1
+        return checks
 
     def failed(self, failure, stepper, t_prev, x_prev, j) -> _FlowEnd:
         """The cause of a failed solver step (rule R8)."""
@@ -376,6 +388,7 @@ class _Run:
 
     def _run(self, x0, t0, t_end, j0, j_end) -> HybridArc:
         opts, n = self.opts, self.n
+        self.check_spacing = 0.1 * (t_end - t0)  # R5
         C, D, g = self.C, self.D, self.system.g
         t, j, x = t0, j0, x0
         self.record(t, j, x)
@@ -501,7 +514,7 @@ def simulate(
     jac: Any = None,
     jac_sparsity: Any = None,
     event_tol: float = 1e-12,
-    boundary_tol: float = 1e-10,
+    boundary_tol: float = BOUNDARY_TOL,
     checks: int = 3,
     zeno: ZenoGuard = _DEFAULT_ZENO,
     dense_output: bool = True,

@@ -104,13 +104,14 @@ def _counted_chain(second_guard, first_as=Inequalities):
 def test_an_indicator_guard_elsewhere_leaves_the_other_guards_root_found():
     """Without a margin of its own, an Indicator edge must not turn the location of a
     linear guard (a secant step or two) into bisection to the event tolerance (about 40
-    halvings more, as the first guard takes when it is a boolean itself)."""
+    halvings more, as the first guard takes when it is a boolean itself; about 35 from
+    check points a tenth of the span apart)."""
     arc, calls = _counted_chain(Indicator(lambda x: bool(x[0] >= 1.2)))
     _, calls_without = _counted_chain(Inequalities(lambda x: x[0] - 1.2))
     _, calls_bisected = _counted_chain(Inequalities(lambda x: x[0] - 1.2), first_as=Indicator)
     np.testing.assert_allclose(arc.jump_times, [0.5, 1.2], atol=1e-9)
     assert calls == calls_without
-    assert calls + 30 < calls_bisected
+    assert calls + 25 < calls_bisected
 
 
 def test_time_dependent_flow_and_self_loop_repeat_the_mode():

@@ -65,6 +65,28 @@ def test_a_ball_on_the_ground_falling_jumps_at_t0(priority):
     np.testing.assert_allclose(arc.jump_times[1:], [1.6 / GRAVITY], rtol=0, atol=1e-9)
 
 
+@pytest.mark.parametrize("priority", ["jump", "flow"])
+def test_a_ball_thrown_at_a_ceiling_hits_it_under_the_default_step_control(priority):
+    """Regression: h0 = 0.375 m, v0 = 5 m/s up, ceiling at 1.5 m (C = [0, 1.5]), D
+    the floor falling or the ceiling rising. The flow is a parabola, so RK45's error
+    estimate is zero and a step ran 1.75 s: under flow priority none of its three
+    check points fell in the 0.35 s above the ceiling and the ball flew through it.
+    Check points are now at most a tenth of t_span apart (MATLAB's default MaxStep):
+    the ceiling is hit at t = (v0 - sqrt(v0² - 2 g (1.5 - h0))) / g."""
+    e, ceiling = 0.5, 1.5
+    system = HybridSystem(
+        lambda x: np.array([x[1], -GRAVITY]),
+        lambda x: np.array([x[0], -e * x[1]]),
+        Inequalities(lambda x: np.array([x[0], ceiling - x[0]])),
+        Inequalities(lambda x: np.array([-x[0], -x[1]]))
+        | Inequalities(lambda x: np.array([x[0] - ceiling, x[1]])),
+    )
+    arc = simulate(system, [0.375, 5.0], (0.0, 2.0), 1, priority=priority, **TIGHT)
+    hit = (5.0 - math.sqrt(25.0 - 2.0 * GRAVITY * (ceiling - 0.375))) / GRAVITY
+    np.testing.assert_allclose(arc.jump_times, [hit], rtol=0, atol=1e-9)
+    assert arc.x[arc.jump_indices[0], 0] == pytest.approx(ceiling, abs=1e-9)
+
+
 # -- jumps that land in D ----------------------------------------------------------
 def _countdown() -> HybridSystem:
     """x' = 1 on C = {x <= 0}, x+ = x - 1 on D = {x >= 0}."""

@@ -407,3 +407,8 @@ def test_a_subsystem_whose_point_jump_set_is_crossed_jumps_in_the_composite(max_
     arcs = pair.split(arc)
     assert arcs["a"].n_jumps == arcs["b"].n_jumps == 1
     np.testing.assert_allclose(arc.x_final[:2], [11.0, 10.7], rtol=0, atol=1e-10)
+    # both cross at the same instant: both jump, in one composite jump
+    pair = interconnect([crossing("a", 0.0), crossing("b", 0.0)])
+    arc = simulate(pair, pair.initial_state(), (0.0, 1.0), 10, max_step=max_step)
+    np.testing.assert_allclose(arc.jump_times, [0.5], rtol=0, atol=1e-10)
+    np.testing.assert_allclose(arc.x_final, [10.5 + 0.5, 11.0, 1.0, 1.0], rtol=0, atol=1e-10)
