@@ -13,9 +13,13 @@ from scipy.integrate import OdeSolver
 from hybrid import validate
 from hybrid._steppers import METHODS
 
-__all__ = ["PRIORITIES", "Settings", "ZenoGuard", "check_options", "check_spans"]
+__all__ = ["BOUNDARY_TOL", "PRIORITIES", "Settings", "ZenoGuard", "check_options", "check_spans"]
 
 PRIORITIES = ("jump", "flow", "random")
+
+#: The default ``boundary_tol`` of :func:`hybrid.simulate`: how far (in a set's margin)
+#: a point may be outside C and still flow, or outside D at a located crossing and jump.
+BOUNDARY_TOL = 1e-10
 
 
 @dataclass(frozen=True)
@@ -27,8 +31,9 @@ class ZenoGuard:
     max_jumps
         Consecutive jumps without time advancing that are tolerated.
     min_flow
-        A flow shorter than ``min_flow * max(1, |t|)``, or than ten times the
-        event tolerance, does not advance time.
+        A flow no longer than ``min_flow`` (in the units of ``t``), or than ten
+        times the event tolerance (at least four float spacings of ``t``), does
+        not advance time.
     """
 
     max_jumps: int = 100
@@ -116,7 +121,8 @@ def check_options(
                 f"`jac_sparsity` must be a square matrix, got shape {jac_sparsity.shape}"
             )
     if priority == "random":
-        rng = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
+        if not isinstance(rng, np.random.Generator):  # a seed; None is the default seed 0
+            rng = np.random.default_rng(0 if rng is None else rng)
     elif rng is not None:
         raise ValueError(f"`rng` is used only with priority='random', got priority={priority!r}")
     return Settings(

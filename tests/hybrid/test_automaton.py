@@ -104,13 +104,14 @@ def _counted_chain(second_guard, first_as=Inequalities):
 def test_an_indicator_guard_elsewhere_leaves_the_other_guards_root_found():
     """Without a margin of its own, an Indicator edge must not turn the location of a
     linear guard (a secant step or two) into bisection to the event tolerance (about 40
-    halvings more, as the first guard takes when it is a boolean itself)."""
+    halvings more, as the first guard takes when it is a boolean itself; about 35 from
+    check points a tenth of the span apart)."""
     arc, calls = _counted_chain(Indicator(lambda x: bool(x[0] >= 1.2)))
     _, calls_without = _counted_chain(Inequalities(lambda x: x[0] - 1.2))
     _, calls_bisected = _counted_chain(Inequalities(lambda x: x[0] - 1.2), first_as=Indicator)
     np.testing.assert_allclose(arc.jump_times, [0.5, 1.2], atol=1e-9)
     assert calls == calls_without
-    assert calls + 30 < calls_bisected
+    assert calls + 25 < calls_bisected
 
 
 def test_time_dependent_flow_and_self_loop_repeat_the_mode():
@@ -159,3 +160,29 @@ def test_construction_errors_name_the_mode_or_edge():
     bad = HybridAutomaton([Mode("m", lambda x: np.zeros(3))])
     with pytest.raises(ValueError, match=r"flow_map of mode 'm' returned shape \(3,\)"):
         bad.initial_state("m", [0.0, 0.0])
+
+
+@pytest.mark.parametrize("priority", ["jump", "flow"])
+@pytest.mark.parametrize("max_step", [np.inf, 0.07, 0.01])
+def test_guards_of_measure_zero_at_the_invariants_ends_switch_the_mode(priority, max_step):
+    """Regression: "up" (x' = 1 on x <= 1) switches to "down" (x' = -1 on x >= 0) on
+    the guard {x = 1}, and back on {x = 0}, both written as two inequalities. The
+    solver jumps there within its grazing tolerance, where the located x is a rounding
+    error short of the guard; the jump map required exact membership and raised
+    RuntimeError ("no guard of an edge leaving mode 'down' holds")."""
+    automaton = HybridAutomaton(
+        [
+            Mode("up", lambda x: np.ones(1), Inequalities(lambda x: 1.0 - x[0])),
+            Mode("down", lambda x: -np.ones(1), Inequalities(lambda x: x[0])),
+        ],
+        [
+            Edge("up", "down", Inequalities(lambda x: np.array([x[0] - 1.0, 1.0 - x[0]]))),
+            Edge("down", "up", Inequalities(lambda x: np.array([x[0], -x[0]]))),
+        ],
+    )
+    arc = simulate(
+        automaton, automaton.initial_state("up", [0.0]), (0.0, 5.5), 50,
+        priority=priority, max_step=max_step,
+    )  # fmt: skip
+    np.testing.assert_allclose(arc.jump_times, [1.0, 2.0, 3.0, 4.0, 5.0], rtol=0, atol=1e-10)
+    assert automaton.mode_sequence(arc) == ("up", "down", "up", "down", "up", "down")
