@@ -112,6 +112,15 @@ class AvoidanceRuns:
 def run_context(model: str, engine: str, sensing: str, tracking: bool, plant: str) -> str:
     """One line saying how a preset's runs are made, for tables and figure titles.
 
+    Parameters
+    ----------
+    model, engine, sensing : str
+        As :class:`AvoidanceRuns` has them.
+    tracking : bool
+        Whether the detections pass the Kalman tracker.
+    plant : str
+        ``"kinematic"`` or ``"drive"``.
+
     Examples
     --------
     >>> run_context("zoh", "ensemble", "analytic", True, "kinematic")
