@@ -56,12 +56,17 @@ __all__ = [
     "OutputFolder",
     "OutputLocationError",
     "check_location",
+    "check_name_lengths",
     "write_atomic",
 ]
 
 #: Name of the file that lists what a folder's run wrote (written last).
 MANIFEST = "manifest.json"
 MANIFEST_VERSION = 1
+#: Bytes the names beside an output folder add to its own (``.DIR.partial-TIME-RANDOM-PID``).
+SIBLING_BYTES = 48
+#: Bytes the paths in an output folder add to its own (``members/.part-00000.parquet.RANDOM.tmp``).
+INSIDE_BYTES = 64
 
 
 class OutputLocationError(ValueError):
@@ -155,8 +160,9 @@ def check_location(path: str | Path, flag: str = "--out") -> Path:
     ------
     OutputLocationError
         If ``path`` is empty, the filesystem root, a file, under a file,
-        not writable, or an existing folder holding files hybridkit did not
-        write (which replacing it would delete).
+        not writable, too long a name for the file system
+        (:func:`check_name_lengths`), or an existing folder holding files
+        hybridkit did not write (which replacing it would delete).
 
     Examples
     --------
@@ -170,16 +176,20 @@ def check_location(path: str | Path, flag: str = "--out") -> Path:
     target = Path(os.path.abspath(path))
     if target.parent == target:
         raise OutputLocationError(f"{flag} {path} is the filesystem root; name a folder in it")
-    if target.exists() and not target.is_dir():
-        raise OutputLocationError(f"{flag} {path} is a file, not a folder")
+    # os.path's tests, not Path's: they answer False for a name too long to look up
     ancestor = target.parent
-    while not ancestor.exists():
+    while not os.path.exists(ancestor):
         ancestor = ancestor.parent
-    if not ancestor.is_dir():
+    if not os.path.isdir(ancestor):
         raise OutputLocationError(f"{flag} {path} is under {ancestor}, which is a file")
+    if os.path.exists(target) and not os.path.isdir(target):
+        raise OutputLocationError(f"{flag} {path} is a file, not a folder")
     if not os.access(ancestor, os.W_OK | os.X_OK):
         raise OutputLocationError(f"{flag} {path}: the folder {ancestor} is not writable")
-    if target.exists():
+    check_name_lengths(target, ancestor, path, flag)
+    if os.path.isdir(target) and not os.access(target, os.W_OK | os.X_OK):
+        raise OutputLocationError(f"{flag} {path} is a folder that is not writable")
+    if os.path.isdir(target):
         _, foreign = _written_by_hybridkit(target)
         if foreign:
             shown = ", ".join(foreign[:5]) + (", ..." if len(foreign) > 5 else "")
@@ -188,6 +198,76 @@ def check_location(path: str | Path, flag: str = "--out") -> Path:
                 "replacing the folder would delete them: give a new or empty folder"
             )
     return target
+
+
+def _limit(folder: Path, name: str, default: int) -> int:
+    try:
+        return os.pathconf(folder, name)
+    except (AttributeError, OSError, ValueError):  # no pathconf (Windows), or no such limit
+        return default
+
+
+def check_name_lengths(target: Path, ancestor: Path, path: str | Path, flag: str = "--out") -> None:
+    """Refuse an output folder whose name, or whose files' paths, the file system cannot hold.
+
+    The folder's siblings (lock, staging and previous folders) take its name
+    plus up to :data:`SIBLING_BYTES` bytes, and its files' paths (with their
+    temporary names) up to :data:`INSIDE_BYTES` bytes more than the folder's
+    own, so the name may have at most ``NAME_MAX - SIBLING_BYTES`` bytes, every
+    folder to be created at most ``NAME_MAX``, and the whole path at most
+    ``PATH_MAX - 1 - SIBLING_BYTES - INSIDE_BYTES`` (the limits of the file
+    system of ``ancestor``, else 255 and 4096; ``PATH_MAX`` counts the
+    terminating NUL).
+
+    Parameters
+    ----------
+    target : pathlib.Path
+        The folder, absolute.
+    ancestor : pathlib.Path
+        Its nearest existing ancestor.
+    path : str or pathlib.Path
+        The folder as the user named it, for the message.
+    flag : str
+        Option named in messages; default ``"--out"``.
+
+    Raises
+    ------
+    OutputLocationError
+        Naming the part that is too long, its length and the limit.
+
+    Examples
+    --------
+    >>> check_name_lengths(Path("/tmp") / ("a" * 240), Path("/tmp"), "a" * 240)
+    Traceback (most recent call last):
+    ...
+    analysis.output.OutputLocationError: --out aaa...aaa: its name is 240 bytes long, ...
+    """
+    name_max = _limit(ancestor, "PC_NAME_MAX", 255)
+    path_max = _limit(ancestor, "PC_PATH_MAX", 4096)
+    shown = str(path) if len(str(path)) <= 60 else f"{str(path)[:3]}...{str(path)[-3:]}"
+    name = len(os.fsencode(target.name))
+    if name > name_max - SIBLING_BYTES:
+        raise OutputLocationError(
+            f"{flag} {shown}: its name is {name} bytes long, more than the "
+            f"{name_max - SIBLING_BYTES} hybridkit can use there (the file system takes "
+            f"{name_max} bytes per name, and the folder's lock and staging names add "
+            f"{SIBLING_BYTES}): give a shorter name"
+        )
+    for part in target.relative_to(ancestor).parts[:-1]:
+        if len(os.fsencode(part)) > name_max:
+            raise OutputLocationError(
+                f"{flag} {shown}: the folder name {part[:20]}... is "
+                f"{len(os.fsencode(part))} bytes long, more than the file system's "
+                f"{name_max}: give a shorter name"
+            )
+    whole, usable = len(os.fsencode(str(target))), path_max - 1 - SIBLING_BYTES - INSIDE_BYTES
+    if whole > usable:
+        raise OutputLocationError(
+            f"{flag} {shown}: its path is {whole} bytes long, more than the {usable} "
+            f"hybridkit can use (the file system takes {path_max - 1} bytes per path, and the "
+            f"staging folder and the files in it add up to {SIBLING_BYTES + INSIDE_BYTES}): "
+            "give a shorter path"
+        )
 
 
 @dataclass

@@ -27,10 +27,11 @@ ValueError: `n` must be an integer >= 1, got 0
 
 from __future__ import annotations
 
+import difflib
 import math
 import numbers
 import sys
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from typing import Any, TypeVar
 
 if sys.version_info >= (3, 11):
@@ -43,6 +44,7 @@ T = TypeVar("T")
 __all__ = [
     "ParameterTypeError",
     "count",
+    "did_you_mean",
     "finite",
     "in_range",
     "named",
@@ -260,8 +262,42 @@ def packaged_toml(package: str, name: str) -> dict[str, Any]:
     return parse_toml(text, name)
 
 
+def did_you_mean(name: str, choices: Iterable[str]) -> str:
+    """``" (did you mean 'x'?)"`` for the choice closest to a mistyped ``name``, else ``""``.
+
+    The comparison ignores case (``Fig3-8`` suggests ``fig3-8``); a choice is
+    close when :func:`difflib.get_close_matches` finds it with its default cut-off (0.6).
+
+    Parameters
+    ----------
+    name : str
+        What was asked for.
+    choices : iterable of str
+        The valid names.
+
+    Returns
+    -------
+    str
+        The hint, to append to a message, or ``""`` when no choice is close.
+
+    Examples
+    --------
+    >>> did_you_mean("fig3-9", ["fig3-7", "fig3-8", "figA-1"])
+    " (did you mean 'fig3-8'?)"
+    >>> did_you_mean("Fig3-8", ["fig3-7", "fig3-8"])
+    " (did you mean 'fig3-8'?)"
+    >>> did_you_mean("zzz", ["fig3-7", "fig3-8"])
+    ''
+    """
+    choices = [str(c) for c in choices]
+    folded = {c.casefold(): c for c in choices}
+    close = difflib.get_close_matches(str(name).casefold(), list(folded), n=1)
+    return f" (did you mean {folded[close[0]]!r}?)" if close else ""
+
+
 def named(kind: str, name: str, table: Mapping[str, T]) -> T:
-    """``table[name]``, or a ValueError naming the ``kind`` of thing and the valid names.
+    """``table[name]``, or a ValueError naming the ``kind`` of thing, the closest
+    name (:func:`did_you_mean`) and the valid names.
 
     Examples
     --------
@@ -271,8 +307,13 @@ def named(kind: str, name: str, table: Mapping[str, T]) -> T:
     Traceback (most recent call last):
     ...
     ValueError: unknown avoidance preset 'c'; valid: a, b
+    >>> named("preset", "fig4-13x", {"fig4-12": 1, "fig4-13": 2})
+    Traceback (most recent call last):
+    ...
+    ValueError: unknown preset 'fig4-13x' (did you mean 'fig4-13'?); valid: fig4-12, fig4-13
     """
     try:
         return table[name]
     except (KeyError, TypeError):
-        raise ValueError(f"unknown {kind} {name!r}; valid: {', '.join(table)}") from None
+        hint = did_you_mean(name, table) if isinstance(name, str) else ""
+        raise ValueError(f"unknown {kind} {name!r}{hint}; valid: {', '.join(table)}") from None

@@ -43,7 +43,7 @@ def test_unknown_scenario_is_a_clear_error(tmp_path):
         text=True,
     )
     assert result.returncode == 2
-    assert "unknown scenario 'fig9-9'; choose from" in result.stderr
+    assert "unknown scenario 'fig9-9'" in result.stderr and "; choose from" in result.stderr
 
 
 def test_benchmarks_run_as_a_smoke_test():

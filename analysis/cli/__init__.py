@@ -3,13 +3,18 @@
 Each subcommand lives in its own module (``run``, ``listing``,
 ``discretisation``, ``gains``, ``basin``) and exposes ``register(subparsers)`` and
 ``handle(args)``; this module only assembles them and maps outcomes to exit
-statuses, the same for every subcommand:
+statuses, the same for every subcommand (and makes the process fit for a
+batch job: figures are rendered with Agg whatever ``MPLBACKEND`` says, and
+text that the terminal's encoding cannot show is printed escaped):
 
 ====  ==============================================================
 0     done
 1     a check failed (a gain condition), the results could not be
-      written (disk full, I/O error), or a simulation failed (its
-      traceback is printed): the previous results are untouched
+      written (disk full, I/O error), a simulation failed (its
+      traceback is printed, then one line saying what was kept): the
+      previous results are untouched (a study keeps its finished
+      chunks); or standard output was closed before all was printed
+      (``hybridkit list | head -1``: nothing is said)
 2     bad input: a bad option or value, an unusable ``--out``, a folder
       another run holds, a run too large for the memory; nothing was run
       and nothing written
@@ -29,13 +34,17 @@ fig3-7           ...
 from __future__ import annotations
 
 import argparse
+import contextlib
+import os
 import signal
 import sys
 import threading
+import traceback
 from collections.abc import Sequence
 
 from analysis import __version__
 from analysis.cli import basin, discretisation, gains, listing, run
+from analysis.cli._job import WorkFailed
 
 __all__ = [
     "EXIT_FAILED",
@@ -84,6 +93,34 @@ def _raise_terminated(signum, frame):
     raise _Terminated
 
 
+def _batch_process() -> None:
+    """Figures are files: render them with Agg, whatever ``MPLBACKEND`` names (a misspelt
+    backend fails matplotlib's import, an interactive one needs a display); print what the
+    output's encoding cannot hold (``LC_ALL=C``) as escapes instead of failing."""
+    if os.environ.get("MPLBACKEND", "agg").lower() != "agg":
+        os.environ["MPLBACKEND"] = "agg"
+        if "matplotlib" in sys.modules:
+            sys.modules["matplotlib"].use("agg")
+    for stream in (sys.stdout, sys.stderr):
+        if hasattr(stream, "reconfigure"):
+            stream.reconfigure(errors="backslashreplace")
+
+
+def _stdout_closed() -> bool:
+    """Whether standard output's reader has gone (``| head``); if so, send the rest of
+    the output (Python's final flush too) to the null device."""
+    try:
+        sys.stdout.flush()
+        return False
+    except BrokenPipeError:
+        # no descriptor to replace when standard output was replaced in-process
+        with contextlib.suppress(OSError, ValueError):
+            null = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(null, sys.stdout.fileno())
+            os.close(null)
+        return True
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``hybridkit`` console script; returns the exit status.
 
@@ -98,6 +135,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         The exit status (see the module docstring).
     """
     argv = list(sys.argv[1:] if argv is None else argv)
+    _batch_process()
+    try:
+        return _dispatch(argv)
+    except BrokenPipeError:
+        if _stdout_closed():
+            return EXIT_FAILED
+        raise
+
+
+def _dispatch(argv: list[str]) -> int:
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
@@ -111,9 +158,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     previous = signal.signal(signal.SIGTERM, _raise_terminated) if main_thread else None
     try:
         return int(args.handler(args) or 0)
+    except WorkFailed as failure:
+        traceback.print_exception(failure.__cause__, file=sys.stderr)
+        print(f"{prefix}: error: {failure}", file=sys.stderr)
+        return EXIT_FAILED
     except ValueError as error:
         print(f"{prefix}: error: {error}", file=sys.stderr)
         return EXIT_USAGE
+    except BrokenPipeError:
+        if _stdout_closed():
+            return EXIT_FAILED
+        raise
     except OSError as error:
         print(f"{prefix}: error: could not write the results: {error}", file=sys.stderr)
         return EXIT_FAILED

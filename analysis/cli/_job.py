@@ -7,18 +7,53 @@ bar, and its files are committed together (:mod:`analysis.output`).
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from pathlib import Path
 
 from analysis.cli._progress import progress_bar
 from analysis.cli._resources import check_memory
-from analysis.output import OutputFolder, check_location
+from analysis.output import FolderBusyError, OutputFolder, OutputLocationError, check_location
 from analysis.scenarios import Progress, Workload
 
-__all__ = ["run_job"]
+__all__ = ["WorkFailed", "run_job", "working"]
 
 #: The work: given a progress callback (None: report none), the text to print and the files.
 Work = Callable[[Progress | None], tuple[str, Mapping[str, bytes]]]
+
+
+class WorkFailed(Exception):
+    """The work raised after every check had passed: a failure, not bad input (exit status 1).
+
+    Its ``__cause__`` is the error the work raised; its message says what was kept.
+    """
+
+
+@contextmanager
+def working(kept: str) -> Iterator[None]:
+    """Mark the work: an error raised in it (but an ``OSError``, a busy or unusable folder)
+    becomes :class:`WorkFailed`, so that a ``ValueError`` from deep in a run is not
+    reported as bad input.
+
+    Parameters
+    ----------
+    kept : str
+        What a failure leaves, for the message (``"the previous results are untouched"``).
+
+    Examples
+    --------
+    >>> with working("nothing was written"):
+    ...     raise ValueError("x must be > 0, got -1")
+    Traceback (most recent call last):
+    ...
+    analysis.cli._job.WorkFailed: the run failed (ValueError: x must be > 0, got -1); ...
+    """
+    try:
+        yield
+    except (OSError, FolderBusyError, OutputLocationError):
+        raise
+    except Exception as error:
+        raise WorkFailed(f"the run failed ({type(error).__name__}: {error}); {kept}") from error
 
 
 def run_job(
@@ -61,11 +96,14 @@ def run_job(
         Memory, output location, busy folder (before any work).
     OSError
         If the files could not be written (previous results untouched).
+    WorkFailed
+        If ``work`` raised (previous results untouched).
     """
     check_memory(workload, asked)
     folder = check_location(out)
     with OutputFolder(folder, command) as output:
-        with progress_bar(workload, label=label, quiet=quiet) as progress:
+        kept = f"the previous results in {out} are untouched"
+        with progress_bar(workload, label=label, quiet=quiet) as progress, working(kept):
             text, files = work(progress)
         written = output.commit(files)
     print(text)

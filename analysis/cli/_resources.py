@@ -41,18 +41,22 @@ def available_memory(meminfo: Path = Path("/proc/meminfo")) -> int:
 
 
 def format_bytes(n: float) -> str:
-    """``n`` bytes in the largest binary unit below it, e.g. ``"4.8 TiB"``.
+    """``n`` bytes in the largest binary unit below it, e.g. ``"4.8 TiB"``; beyond
+    1024 EiB in EiB with three significant digits.
 
     Examples
     --------
     >>> format_bytes(15361280)
     '14.6 MiB'
+    >>> format_bytes(1e300)
+    '8.67e+281 EiB'
     """
-    for unit in ("B", "KiB", "MiB", "GiB", "TiB"):
-        if n < 1024 or unit == "TiB":
+    units = ("B", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB")
+    for unit in units[:-1]:
+        if n < 1024:
             return f"{n:.1f} {unit}" if unit != "B" else f"{int(n)} B"
         n /= 1024
-    raise AssertionError("unreachable")  # pragma: no cover
+    return f"{n:.1f} EiB" if n < 1024 else f"{n:.3g} EiB"
 
 
 def check_memory(

@@ -13,14 +13,17 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import math
+import sys
 from pathlib import Path
 
 from analysis.avoidance import DEFAULT_SENSING, SENSING_MODELS
 from analysis.cli._arguments import add_command, count, finite_positive, folder, seed
+from analysis.cli._job import working
 from analysis.cli._progress import chunk_bar
 from analysis.cli._resources import check_memory
 from analysis.cli._results import encode_json, png, provenance
 from analysis.scenarios import Workload
+from analysis.seeking import MAX_SAMPLES
 
 __all__ = ["balanced_chunk", "handle", "register"]
 
@@ -316,14 +319,21 @@ def handle(args: argparse.Namespace) -> int:
         advice="use a smaller --chunk-size or fewer --workers",
     )
     out = args.out if args.out is not None else Path("hybridkit-out") / f"{args.preset}-basin"
-    StudyFolder(out, config, resume=args.resume)  # refuse the folder before any work
+    folder = StudyFolder(out, config, resume=args.resume)  # refuse the folder before any work
     executor = executor_for(args.scheduler, args.workers)
-    pending = len(StudyFolder(out, config, resume=True).pending()) if args.resume else None
-    chunks = config.n_chunks if pending is None else pending
+    for index, problem in folder.damaged().items():
+        print(
+            f"note: {Path(out) / 'members' / folder.part(index).name} is damaged ({problem}); "
+            f"chunk {index} runs again",
+            file=sys.stderr,
+        )
+    chunks = len(folder.pending())
     members = round(config.n_members * chunks / config.n_chunks)
-    with chunk_bar(chunks, members, label=args.preset, quiet=args.quiet) as progress:
-        table = run_study(config, out, resume=args.resume, executor=executor, progress=progress)
-    text, files = _summary(table, model, config, args.command_line)
+    kept = f"every finished chunk is kept in {Path(out) / 'members'}: --resume continues"
+    with working(kept):
+        with chunk_bar(chunks, members, label=args.preset, quiet=args.quiet) as progress:
+            table = run_study(config, out, resume=args.resume, executor=executor, progress=progress)
+        text, files = _summary(table, model, config, args.command_line)
     with StudyFolder(out, config, resume=True) as study:
         for name, data in files.items():
             study.write_file(name, data)
@@ -344,16 +354,23 @@ def _workload(model, config, workers: int) -> Workload:
         system = model.build({"noise_std": 0.0}, None, config.backend, sensing_model(config))
         width = system.n_plant + system.n_controller + system.n_input
     else:
-        width = 3 * round(config.t_final / 0.01)  # an arc of ~100 points per second
+        # an arc of ~100 points per second; past MAX_SAMPLES points no run could hold it, and
+        # round() of the ratio of a horizon near 1e308 would overflow
+        width = 3 * round(min(config.t_final / 0.01, MAX_SAMPLES))
     per_member = STATE_COPIES * 8 * width
     memory = min(workers, config.n_chunks) * chunk * per_member + config.n_members * ROW_BYTES
     return Workload(
         total=config.n_chunks,
         unit="chunks",
         memory=memory,
-        memory_basis=f"{min(workers, config.n_chunks)} chunks of {chunk} members x "
-        f"{per_member} bytes at once, and a table of {config.n_members} rows",
+        memory_basis=f"{_plural(min(workers, config.n_chunks), 'chunk')} of "
+        f"{_plural(chunk, 'member')} x "
+        f"{per_member} bytes at once, and a table of {_plural(config.n_members, 'row')}",
     )
+
+
+def _plural(n: int, noun: str) -> str:
+    return f"{n} {noun}{'s' if n != 1 else ''}"
 
 
 def _summary(table, model, config, command):
@@ -364,8 +381,7 @@ def _summary(table, model, config, command):
 
     by = ["point", "noise_std", *(name for name, _ in config.sweep)]
     fractions = outcome_fractions(table, by=by)
-    chunks = f"{config.n_chunks} chunk{'s' if config.n_chunks != 1 else ''}"
-    lines = [f"{model.name}: {len(table)} members, {chunks}"]
+    lines = [f"{model.name}: {len(table)} members, {_plural(config.n_chunks, 'chunk')}"]
     wide = fractions.pivot_table(
         index=by, columns="outcome", values="count", aggfunc="sum", fill_value=0
     )[[o for o in OUTCOMES]]

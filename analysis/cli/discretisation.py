@@ -23,6 +23,7 @@ from analysis.scenarios.formation import check as formation_workload
 from analysis.scenarios.formation import preset_for as formation_preset_for
 from analysis.scenarios.source_seeking import preset_for, workload
 from analysis.seeking import DEFAULT_PERIODS, SUMMARY_KEYS, compare_discretisation
+from hybrid.validate import did_you_mean
 from models.presets import list_presets
 
 __all__ = ["handle", "register"]
@@ -103,7 +104,9 @@ def handle(args: argparse.Namespace) -> int:
         return _handle_formation(args)
     if args.preset not in list_presets():
         raise ValueError(
-            f"unknown preset {args.preset!r}; choose a Chapter 3 preset "
+            f"unknown preset {args.preset!r}"
+            f"{did_you_mean(args.preset, (*list_presets(), *formation_presets()))}; "
+            "choose a Chapter 3 preset "
             f"({', '.join(list_presets())}) or a formation preset "
             f"({', '.join(formation_presets())})"
         )

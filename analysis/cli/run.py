@@ -12,6 +12,7 @@ from analysis.cli._results import result_files
 from analysis.formation import FORMATS, check_animation_format
 from analysis.scenarios import SCENARIOS, RunOptions
 from analysis.seeking import ENGINES, MODELS
+from hybrid.validate import did_you_mean
 
 __all__ = ["DEFAULT_SCENARIO", "handle", "register"]
 
@@ -133,7 +134,10 @@ def handle(args: argparse.Namespace) -> int:
         For an unknown scenario or an option it cannot take (before any work).
     """
     if args.scenario not in SCENARIOS:
-        raise ValueError(f"unknown scenario {args.scenario!r}; choose from {', '.join(SCENARIOS)}")
+        raise ValueError(
+            f"unknown scenario {args.scenario!r}{did_you_mean(args.scenario, SCENARIOS)}; "
+            f"choose from {', '.join(SCENARIOS)}"
+        )
     scenario = SCENARIOS[args.scenario]
     if args.animate is not None and not scenario.animates:
         animated = ", ".join(name for name, s in SCENARIOS.items() if s.animates)

@@ -16,22 +16,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from analysis.formation._presets import FormationPreset
+from analysis.seeking import sample_count
 from hybrid import simulate_ensemble
 from models.formation import VIEW_NAMES, FormationGroup
 from models.sensing import Sensing
 
 __all__ = ["FormationRun", "run_formation", "sample_count"]
-
-
-def sample_count(t_final: float, period: float) -> int:
-    """Whole controller periods in ``t_final``, at least one (as Chapter 3's runs).
-
-    Examples
-    --------
-    >>> sample_count(120.0, 0.025)
-    4800
-    """
-    return max(1, round(t_final / period))
 
 
 @dataclass(frozen=True)

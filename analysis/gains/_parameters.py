@@ -11,8 +11,8 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from hybrid.validate import did_you_mean, parse_toml
 from hybrid.validate import finite as _require_finite
-from hybrid.validate import parse_toml
 
 __all__ = [
     "PARAMETER_NAMES",
@@ -420,6 +420,7 @@ def load_parameters(source: str | Path) -> GainParameters:
         if not path.is_file():
             raise ValueError(
                 f"{str(source)!r} is neither a preset ({', '.join(presets)}) nor a file"
+                f"{did_you_mean(str(source), presets)}"
             )
         text, name = path.read_text(encoding="utf-8"), str(path)
     data = parse_toml(text, name)

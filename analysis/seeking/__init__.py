@@ -20,6 +20,7 @@ from analysis.seeking._plots import plot_distances as plot_distances
 from analysis.seeking._plots import plot_mean_trajectory as plot_mean_trajectory
 from analysis.seeking._plots import plot_trajectories as plot_trajectories
 from analysis.seeking._runs import ENGINES as ENGINES
+from analysis.seeking._runs import MAX_SAMPLES as MAX_SAMPLES
 from analysis.seeking._runs import MODELS as MODELS
 from analysis.seeking._runs import SeekingRuns as SeekingRuns
 from analysis.seeking._runs import resolve_engine as resolve_engine
@@ -36,6 +37,7 @@ __all__ = [
     "DEFAULT_PERIODS",
     "ENGINES",
     "MAX_LEGEND_RUNS",
+    "MAX_SAMPLES",
     "MODELS",
     "SUMMARY_KEYS",
     "DiscretisationComparison",

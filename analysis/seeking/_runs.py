@@ -108,6 +108,10 @@ def resolve_engine(model: str, engine: str | None) -> str:
     return engine
 
 
+#: Samples a horizon may hold: float64 counts integers exactly up to 2**53.
+MAX_SAMPLES = 2**53
+
+
 def sample_count(t_final: float, period: float) -> int:
     """Controller periods in a horizon: ``round(t_final / period)``, at least 1.
 
@@ -128,18 +132,36 @@ def sample_count(t_final: float, period: float) -> int:
     int
         ``n >= 1``.
 
+    Raises
+    ------
+    ValueError
+        For a horizon or period that is not finite and > 0, or a ratio of
+        :data:`MAX_SAMPLES` or more (where ``round`` of an infinite ratio would
+        overflow).
+
     Examples
     --------
     >>> sample_count(20.0, 0.025)
     800
     >>> sample_count(0.01, 0.025)
     1
+    >>> sample_count(1e300, 0.025)
+    Traceback (most recent call last):
+    ...
+    ValueError: t_final / period must be below 2**53 samples ...
     """
     if not (t_final > 0 and math.isfinite(t_final)):
         raise ValueError(f"t_final must be a finite number > 0 s, got {t_final!r}")
     if not (period > 0 and math.isfinite(period)):
         raise ValueError(f"period must be a finite number > 0 s, got {period!r}")
-    return max(1, round(t_final / period))
+    n = t_final / period
+    if not n < MAX_SAMPLES:
+        raise ValueError(
+            f"t_final / period must be below 2**53 samples (the sample instants k T are "
+            f"exact float64 counts only that far), got t_final={t_final:g} s over "
+            f"period={period:g} s ({n:.3g} samples)"
+        )
+    return max(1, round(n))
 
 
 def states_at_samples(arc, n_samples: int, period: float):

@@ -40,6 +40,7 @@ import numpy as np
 import pandas as pd
 
 from analysis.metrics import RADIUS, Outcome, classify_outcome, time_to_source
+from analysis.seeking import sample_count
 from analysis.studies._clearance import clearance
 from analysis.studies._config import StudyConfig
 from analysis.studies._models import (
@@ -153,7 +154,7 @@ def _ensemble(model, members, values, streams, config):
     system = model.build(values, streams, config.backend, sensing)
     starts = members[["x0", "y0", "theta0"]].to_numpy()
     plant0, controller0 = model.initial(system, starts, values, sensing)
-    n_samples = max(1, round(config.t_final / system.period))
+    n_samples = sample_count(config.t_final, system.period)
     tracker = _Tracker(model, len(members), n_samples * system.period)
     result = simulate_ensemble(
         system,

@@ -41,8 +41,10 @@ from analysis.output import (
     FolderBusyError,
     OutputLocationError,
     check_location,
+    check_name_lengths,
     write_atomic,
 )
+from analysis.studies._chunks import RESULT_COLUMNS
 from analysis.studies._config import StudyConfig
 
 __all__ = ["CONFIG_FILE", "MEMBERS", "StudyFolder"]
@@ -99,8 +101,10 @@ class StudyFolder:
     """
 
     def __init__(self, path: str | Path, config: StudyConfig, *, resume: bool = False) -> None:
-        existing = Path(path).is_dir() and str(path).strip()
+        existing = os.path.isdir(path) and str(path).strip()  # False for too long a name
         self.path = Path(path).absolute() if existing else check_location(path)
+        if existing:
+            check_name_lengths(self.path, self.path.parent, path)
         self.config = config
         self.resume = resume
         self._lock: FileLock | None = None
@@ -127,6 +131,8 @@ class StudyFolder:
             return
         try:
             stored = json.loads((self.path / CONFIG_FILE).read_text(encoding="utf-8"))
+            if not isinstance(stored, dict) or not isinstance(stored.get("config"), dict):
+                raise ValueError("not an object with a 'config' object")
         except (OSError, ValueError) as error:
             raise OutputLocationError(
                 f"--out {self.path}: its {CONFIG_FILE} cannot be read ({error}); "
@@ -134,7 +140,7 @@ class StudyFolder:
             ) from None
         wanted = _document(self.config)
         differences = _differences(
-            {"hybridkit": stored.get("hybridkit"), **(stored.get("config") or {})},
+            {"hybridkit": stored.get("hybridkit"), **stored["config"]},
             {"hybridkit": wanted["hybridkit"], **wanted["config"]},
         )
         if differences:
@@ -187,12 +193,42 @@ class StudyFolder:
         """The file of chunk ``index``."""
         return self.members_path / f"part-{index:05d}.parquet"
 
-    def finished(self) -> set[int]:
-        """The chunks whose files are in the dataset."""
+    def _stored(self) -> dict[int, Path]:
+        """The chunk files in the dataset, by chunk index."""
         if not self.members_path.is_dir():
-            return set()
-        found = (_PART.match(p.name) for p in self.members_path.iterdir())
-        return {int(m[1]) for m in found if m and int(m[1]) < self.config.n_chunks}
+            return {}
+        found = ((_PART.match(p.name), p) for p in self.members_path.iterdir())
+        return {int(m[1]): p for m, p in found if m and int(m[1]) < self.config.n_chunks}
+
+    def damaged(self) -> dict[int, str]:
+        """The chunks whose files are not their tables (truncated, not Parquet, other rows
+        or columns), each with what is wrong: they are run again, their files replaced."""
+        return {
+            index: problem
+            for index, path in sorted(self._stored().items())
+            if (problem := self._problem(index, path)) is not None
+        }
+
+    def _problem(self, index: int, path: Path) -> str | None:
+        """What is wrong with chunk ``index``'s file (its Parquet footer), or None."""
+        import pyarrow.parquet as pq
+
+        try:
+            metadata = pq.read_metadata(path)
+        except (OSError, ValueError) as error:  # pyarrow's ArrowInvalid is a ValueError
+            return f"not a readable Parquet file: {error}"
+        _, first, stop = self.config.chunk(index)
+        if metadata.num_rows != stop - first:
+            return f"{metadata.num_rows} rows where the chunk has {stop - first} members"
+        missing = [c for c in ("member", *RESULT_COLUMNS) if c not in metadata.schema.names]
+        if missing:
+            return f"no column {missing[0]!r}"
+        return None
+
+    def finished(self) -> set[int]:
+        """The chunks whose files are in the dataset, whole (not :meth:`damaged`)."""
+        stored = self._stored()
+        return {i for i, path in stored.items() if self._problem(i, path) is None}
 
     def pending(self) -> list[int]:
         """The chunks still to run, in order."""

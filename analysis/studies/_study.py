@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from analysis.seeking import sample_count
 from analysis.studies._config import StudyConfig
 from analysis.studies._executors import DaskExecutor, LocalExecutor
 from analysis.studies._models import BasinModel, get_basin_model, with_default_sensing
@@ -37,7 +38,8 @@ def check_study(config: StudyConfig, models: Mapping[str, BasinModel] | None = N
     ValueError
         For an unknown model, a swept parameter the model does not have, noise
         for a model without noise, a sensing or backend it lacks (or numba
-        missing), or a horizon shorter than one controller period.
+        missing), or a horizon shorter than one controller period or of 2**53
+        periods or more (:func:`analysis.seeking.sample_count`).
 
     Examples
     --------
@@ -91,6 +93,7 @@ def check_study(config: StudyConfig, models: Mapping[str, BasinModel] | None = N
                 f"t_final must be at least one controller period ({period:g} s), "
                 f"got {config.t_final:g}"
             )
+        sample_count(config.t_final, period)  # refuses a horizon of 2**53 periods or more
     return model
 
 

@@ -89,7 +89,7 @@ def test_inferred_tables_change_one_parameter(name):
 
 
 def test_unknown_preset_lists_valid_names():
-    with pytest.raises(ValueError, match=r"unknown preset 'fig3-9'; valid: fig3-7, figA-1"):
+    with pytest.raises(ValueError, match=r"unknown preset 'fig3-9' .*; valid: fig3-7, figA-1"):
         get_preset("fig3-9")
 
 

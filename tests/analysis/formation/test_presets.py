@@ -68,5 +68,5 @@ def test_k_obs_of_fig5_7_brackets_table_5_1():
 
 
 def test_an_unknown_preset_is_refused_naming_the_known_ones():
-    with pytest.raises(ValueError, match=r"unknown formation preset 'figC-9'; valid: .*fig6-1"):
+    with pytest.raises(ValueError, match=r"unknown formation preset 'figC-9' .*; valid: .*fig6-1"):
         formation_preset("figC-9")
