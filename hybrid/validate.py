@@ -266,7 +266,8 @@ def did_you_mean(name: str, choices: Iterable[str]) -> str:
     """``" (did you mean 'x'?)"`` for the choice closest to a mistyped ``name``, else ``""``.
 
     The comparison ignores case (``Fig3-8`` suggests ``fig3-8``); a choice is
-    close when :func:`difflib.get_close_matches` finds it with its default cut-off (0.6).
+    close when :func:`difflib.get_close_matches` rates it 0.7 or more (one or two
+    characters off in a name like ``fig3-8``).
 
     Parameters
     ----------
@@ -291,7 +292,7 @@ def did_you_mean(name: str, choices: Iterable[str]) -> str:
     """
     choices = [str(c) for c in choices]
     folded = {c.casefold(): c for c in choices}
-    close = difflib.get_close_matches(str(name).casefold(), list(folded), n=1)
+    close = difflib.get_close_matches(str(name).casefold(), list(folded), n=1, cutoff=0.7)
     return f" (did you mean {folded[close[0]]!r}?)" if close else ""
 
 

@@ -34,8 +34,8 @@ fig3-7           ...
 from __future__ import annotations
 
 import argparse
-import contextlib
 import os
+import select
 import signal
 import sys
 import threading
@@ -96,7 +96,19 @@ def _raise_terminated(signum, frame):
 def _batch_process() -> None:
     """Figures are files: render them with Agg, whatever ``MPLBACKEND`` names (a misspelt
     backend fails matplotlib's import, an interactive one needs a display); print what the
-    output's encoding cannot hold (``LC_ALL=C``) as escapes instead of failing."""
+    output's encoding cannot hold (``LC_ALL=C``) as escapes instead of failing; a standard
+    stream the process was started without (``>&- 2>&-``) is the null device, so that
+    neither a message nor a worker's output lands in a file that took its descriptor."""
+    for number, name in enumerate(("stdin", "stdout", "stderr")):
+        try:
+            os.fstat(number)
+        except OSError:  # closed: hold the descriptor with the null device
+            null = os.open(os.devnull, os.O_RDWR)
+            if null != number:
+                os.dup2(null, number)
+                os.close(null)
+        if getattr(sys, name) is None:
+            setattr(sys, name, open(os.devnull, "r" if number == 0 else "w"))  # noqa: SIM115
     if os.environ.get("MPLBACKEND", "agg").lower() != "agg":
         os.environ["MPLBACKEND"] = "agg"
         if "matplotlib" in sys.modules:
@@ -107,18 +119,20 @@ def _batch_process() -> None:
 
 
 def _stdout_closed() -> bool:
-    """Whether standard output's reader has gone (``| head``); if so, send the rest of
-    the output (Python's final flush too) to the null device."""
+    """Whether standard output is a pipe whose reader has gone (``| head``); if so, send
+    the rest of the output (Python's final flush too) to the null device."""
     try:
-        sys.stdout.flush()
+        fd = sys.stdout.fileno()
+        poll = select.poll()
+    except (AttributeError, OSError, ValueError):  # replaced in-process, or no poll (Windows)
         return False
-    except BrokenPipeError:
-        # no descriptor to replace when standard output was replaced in-process
-        with contextlib.suppress(OSError, ValueError):
-            null = os.open(os.devnull, os.O_WRONLY)
-            os.dup2(null, sys.stdout.fileno())
-            os.close(null)
-        return True
+    poll.register(fd, select.POLLOUT)
+    if not any(events & select.POLLERR for _, events in poll.poll(0)):
+        return False  # the broken pipe was another one (a worker's)
+    null = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(null, fd)
+    os.close(null)
+    return True
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -137,7 +151,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     _batch_process()
     try:
-        return _dispatch(argv)
+        status = _dispatch(argv)
+        if sys.stdout is not None:  # None: started with standard output closed (>&-)
+            sys.stdout.flush()  # here, where a reader that has left can still be answered
+        return status
     except BrokenPipeError:
         if _stdout_closed():
             return EXIT_FAILED

@@ -174,6 +174,29 @@ CASES = [
     (["gains", "tableC-1", "--set", "foo=1"], 2, ["'foo'"]),
     (["gains", "tableC-1", "--reading", "sideways"], 2, ["--reading", "'sideways'"]),
     (["gains", "tableC-1", "--js"], 2, ["--js"]),
+    # horizons and periods so long or short that t_final / period overflows a count
+    (["run", "fig3-7", "--t-final", "1e308", "--runs", "1"], 2, ["t_final=1e+308", "2**53"]),
+    (["run", "fig4-14", "--t-final", "1e308"], 2, ["t_final=1e+308", "2**53"]),
+    (["run", "fig6-1", "--t-final", "1e308"], 2, ["t_final=1e+308", "2**53"]),
+    (["run", "pointmass-apf", "--t-final", "1e308"], 2, ["t_final=1e+308", "2**53"]),
+    (["compare-discretisation", "fig3-8", "--periods", "5e-324"], 2, ["period=4.94066e-324"]),
+    (["compare-discretisation", "fig6-1", "--t-final", "1e300"], 2, ["t_final=1e+300"]),
+    (["basin", "fig4-13", "--t-final", "1e308"], 2, ["t_final=1e+308", "2**53"]),
+    (["basin", "pointmass-apf", "--t-final", "1e300"], 2, ["memory", "EiB"]),
+    (["run", "fig3-7", "--runs", "1" + "0" * 25], 2, ["--runs 1" + "0" * 25, "EiB"]),
+    # did you mean?
+    (["run", "fig3_8"], 2, ["'fig3_8'", "did you mean 'fig3-8'?", "fig6-1"]),
+    (["run", "Fig6-1"], 2, ["did you mean 'fig6-1'?"]),
+    (["basin", "fig4-13x"], 2, ["'fig4-13x'", "did you mean 'fig4-13'?"]),
+    (["compare-discretisation", "fig6_1"], 2, ["did you mean 'fig6-1'?"]),
+    (["gains", "tablec-1"], 2, ["did you mean 'tableC-1'?"]),
+    # names the file system cannot hold, with the lock and staging names beside them
+    (["run", "bouncing-ball", "--out", "a" * 220], 2, ["--out", "220 bytes", "207"]),
+    (["run", "bouncing-ball", "--out", "é" * 110], 2, ["--out", "220 bytes"]),
+    (["run", "bouncing-ball", "--out", "a" * 300 + "/x"], 2, ["300 bytes", "255"]),
+    (["basin", "fig3-8", "--out", "a" * 300], 2, ["--out", "300 bytes"]),
+    (["compare-discretisation", "fig3-8", "--out", "b" * 250], 2, ["--out", "250 bytes"]),
+    (["run", "bouncing-ball", "--out", "/".join(["c" * 200] * 21)], 2, ["path is", "bytes long"]),
 ]
 
 

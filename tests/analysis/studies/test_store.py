@@ -12,7 +12,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from analysis.studies import LocalExecutor, StudyConfig, run_study
+from analysis.studies import LocalExecutor, StudyConfig, StudyFolder, run_study
 
 from .toy import MODELS
 
@@ -166,4 +166,46 @@ def test_a_folder_of_another_study_or_of_other_files_is_refused_untouched(tmp_pa
     before = _snapshot(tmp_path)
     with pytest.raises(ValueError, match=r"not a basin study \(mine\.txt\)"):
         run_study(config, tmp_path / "notes")
+    assert _snapshot(tmp_path) == before
+
+
+def _whole_and_damaged(tmp_path):
+    config = StudyConfig("toy", region=(-12.0, 4.0, -4.5, 4.5), grid=(4, 3), chunk_size=3)
+    whole = run_study(config, tmp_path / "whole", models=MODELS)
+    return config, whole
+
+
+DAMAGE = {
+    "truncated": lambda part: part.write_bytes(part.read_bytes()[:100]),
+    "empty": lambda part: part.write_bytes(b""),
+    "not parquet": lambda part: part.write_text("garbage\n"),
+    "another table": lambda part: pd.DataFrame({"a": [1]}).to_parquet(part),
+    "rows missing": lambda part: pd.read_parquet(part).iloc[:1].to_parquet(part, index=False),
+}
+
+
+@pytest.mark.parametrize("damage", DAMAGE, ids=list(DAMAGE))
+def test_a_damaged_chunk_file_is_run_again_on_resume_to_the_identical_table(tmp_path, damage):
+    config, whole = _whole_and_damaged(tmp_path)
+    study = tmp_path / "study"
+    run_study(config, study, models=MODELS)
+    part = study / "members" / "part-00002.parquet"
+    DAMAGE[damage](part)
+    folder = StudyFolder(study, config, resume=True)
+    assert list(folder.damaged()) == [2] and folder.pending() == [2]
+    pd.testing.assert_frame_equal(run_study(config, study, resume=True, models=MODELS), whole)
+    assert StudyFolder(study, config, resume=True).damaged() == {}
+
+
+@pytest.mark.parametrize(
+    "text",
+    ["[1, 2, 3]", '{"format": 2, "config": [1]}', '"study"', '{"format": 2, "hybr'],
+)
+def test_a_study_json_of_another_shape_is_refused_naming_it(tmp_path, text):
+    config = StudyConfig("toy", region=(-1.0, 1.0, -1.0, 1.0), grid=(1, 1))
+    run_study(config, tmp_path / "study", models=MODELS)
+    (tmp_path / "study" / "study.json").write_text(text)
+    before = _snapshot(tmp_path)
+    with pytest.raises(ValueError, match=r"study\.json cannot be read"):
+        run_study(config, tmp_path / "study", resume=True, models=MODELS)
     assert _snapshot(tmp_path) == before
