@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable, Mapping
 from pathlib import Path
 
@@ -36,10 +37,11 @@ def check_study(config: StudyConfig, models: Mapping[str, BasinModel] | None = N
     Raises
     ------
     ValueError
-        For an unknown model, a swept parameter the model does not have, noise
-        for a model without noise, a sensing or backend it lacks (or numba
-        missing), or a horizon shorter than one controller period or of 2**53
-        periods or more (:func:`analysis.seeking.sample_count`).
+        For an unknown model, a swept parameter the model does not have or a
+        swept value outside its range, noise for a model without noise, a
+        sensing or backend it lacks (or numba missing), or a horizon shorter
+        than one controller period or of 2**53 periods or more
+        (:func:`analysis.seeking.sample_count`).
 
     Examples
     --------
@@ -55,6 +57,7 @@ def check_study(config: StudyConfig, models: Mapping[str, BasinModel] | None = N
                 f"{model.name} has no parameter {name!r} to sweep; "
                 f"it has {', '.join(model.parameters)}"
             )
+    _check_sweep_values(model, config)
     if not model.noisy and max(config.noise) > 0:
         raise ValueError(
             f"{model.name} takes no measurement noise (a continuous model), "
@@ -95,6 +98,22 @@ def check_study(config: StudyConfig, models: Mapping[str, BasinModel] | None = N
             )
         sample_count(config.t_final, period)  # refuses a horizon of 2**53 periods or more
     return model
+
+
+def _check_sweep_values(model: BasinModel, config: StudyConfig) -> None:
+    """Build the model at every combination of swept values, so that a value outside a
+    parameter's range (``mu=0.5`` where the HAF needs ``mu > 1``) is refused before any chunk
+    runs, naming the sweep point."""
+    names = [name for name, _ in config.sweep]
+    for combination in itertools.product(*(values for _, values in config.sweep)):
+        values = dict(zip(names, combination))
+        if not values:
+            continue
+        try:
+            model.build({"noise_std": 0.0, **values}, None)
+        except ValueError as error:
+            shown = ", ".join(f"{k}={v:g}" for k, v in values.items())
+            raise ValueError(f"--sweep {shown}: {error}") from None
 
 
 def run_study(

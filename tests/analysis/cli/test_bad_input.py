@@ -184,6 +184,9 @@ CASES = [
     (["basin", "fig4-13", "--t-final", "1e308"], 2, ["t_final=1e+308", "2**53"]),
     (["basin", "pointmass-apf", "--t-final", "1e300"], 2, ["memory", "EiB"]),
     (["run", "fig3-7", "--runs", "1" + "0" * 25], 2, ["--runs 1" + "0" * 25, "EiB"]),
+    # swept values outside a parameter's range, refused before a chunk runs
+    (["basin", "fig4-13", "--sweep", "mu=2,0.5"], 2, ["--sweep mu=0.5", "`mu` must be > 1"]),
+    (["basin", "fig3-8", "--sweep", "h=1", "--sweep", "omega=-1"], 2, ["--sweep h=1, omega=-1"]),
     # did you mean?
     (["run", "fig3_8"], 2, ["'fig3_8'", "did you mean 'fig3-8'?", "fig6-1"]),
     (["run", "Fig6-1"], 2, ["did you mean 'fig6-1'?"]),
