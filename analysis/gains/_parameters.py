@@ -422,6 +422,9 @@ def load_parameters(source: str | Path) -> GainParameters:
                 f"{str(source)!r} is neither a preset ({', '.join(presets)}) nor a file"
                 f"{did_you_mean(str(source), presets)}"
             )
-        text, name = path.read_text(encoding="utf-8"), str(path)
+        try:
+            text, name = path.read_text(encoding="utf-8"), str(path)
+        except (OSError, UnicodeDecodeError) as error:  # unreadable, or not UTF-8 text
+            raise ValueError(f"{path}: cannot be read as a TOML file ({error})") from None
     data = parse_toml(text, name)
     return GainParameters.from_mapping(data, name=name)

@@ -129,6 +129,11 @@ class StudyFolder:
                     "give a new or empty folder"
                 )
             return
+        if self.members_path.exists() and not self.members_path.is_dir():
+            raise OutputLocationError(
+                f"--out {self.path}: its {MEMBERS} is a file, not the folder of the study's "
+                "chunks; give another folder"
+            )
         try:
             stored = json.loads((self.path / CONFIG_FILE).read_text(encoding="utf-8"))
             if not isinstance(stored, dict) or not isinstance(stored.get("config"), dict):

@@ -13,6 +13,7 @@ import pytest
 from analysis.cli import main
 
 FILE = "a-file"
+NOT_TEXT = "latin1.toml"
 FOREIGN = "notes"
 PREVIOUS = "previous"
 
@@ -174,6 +175,7 @@ CASES = [
     (["gains", "tableC-1", "--set", "foo=1"], 2, ["'foo'"]),
     (["gains", "tableC-1", "--reading", "sideways"], 2, ["--reading", "'sideways'"]),
     (["gains", "tableC-1", "--js"], 2, ["--js"]),
+    (["gains", NOT_TEXT], 2, [NOT_TEXT, "cannot be read", "utf-8"]),
     # horizons and periods so long or short that t_final / period overflows a count
     (["run", "fig3-7", "--t-final", "1e308", "--runs", "1"], 2, ["t_final=1e+308", "2**53"]),
     (["run", "fig4-14", "--t-final", "1e308"], 2, ["t_final=1e+308", "2**53"]),
@@ -217,6 +219,7 @@ def _snapshot(root):
 @pytest.fixture
 def workdir(tmp_path, monkeypatch):
     (tmp_path / FILE).write_text("not a folder\n")
+    (tmp_path / NOT_TEXT).write_bytes("k_z = 0.02 # \u00b0".encode("latin-1"))
     (tmp_path / FOREIGN).mkdir()
     (tmp_path / FOREIGN / "mine.txt").write_text("the user's own notes\n")
     monkeypatch.chdir(tmp_path)

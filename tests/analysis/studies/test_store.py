@@ -3,6 +3,7 @@ nothing."""
 
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -207,5 +208,16 @@ def test_a_study_json_of_another_shape_is_refused_naming_it(tmp_path, text):
     (tmp_path / "study" / "study.json").write_text(text)
     before = _snapshot(tmp_path)
     with pytest.raises(ValueError, match=r"study\.json cannot be read"):
+        run_study(config, tmp_path / "study", resume=True, models=MODELS)
+    assert _snapshot(tmp_path) == before
+
+
+def test_a_study_whose_members_is_a_file_is_refused_before_any_work(tmp_path):
+    config = StudyConfig("toy", region=(-1.0, 1.0, -1.0, 1.0), grid=(1, 1))
+    run_study(config, tmp_path / "study", models=MODELS)
+    shutil.rmtree(tmp_path / "study" / "members")
+    (tmp_path / "study" / "members").write_text("not a folder")
+    before = _snapshot(tmp_path)
+    with pytest.raises(ValueError, match=r"its members is a file"):
         run_study(config, tmp_path / "study", resume=True, models=MODELS)
     assert _snapshot(tmp_path) == before
