@@ -24,7 +24,8 @@ __all__ = [
 #: The exit statuses of every subcommand, printed in each one's help.
 EXIT_STATUSES = (
     "exit status: 0 done; 1 a check failed (a gain condition), the results could not be "
-    "written, or a simulation failed (previous results untouched); 2 bad input (nothing run, "
+    "written, or the run failed (previous results untouched; a study keeps its finished "
+    "chunks), or standard output closed early (| head); 2 bad input (nothing run, "
     "nothing written); "
     "130 interrupted (Ctrl-C), 143 terminated (SIGTERM): the output folder keeps its previous "
     "results, or the new ones if they were complete"
