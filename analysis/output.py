@@ -57,6 +57,7 @@ __all__ = [
     "OutputLocationError",
     "check_location",
     "check_name_lengths",
+    "signals_deferred",
     "write_atomic",
 ]
 
@@ -407,7 +408,7 @@ class OutputFolder:
         write_atomic(staging / MANIFEST, (json.dumps(manifest, indent=2) + "\n").encode())
         _fsync_folder(staging)
         previous = None
-        with _signals_deferred():  # Ctrl-C or SIGTERM between the renames waits for both
+        with signals_deferred():  # Ctrl-C or SIGTERM between the renames waits for both
             if self.path.exists():
                 previous = self.path.parent / f".{self.path.name}.previous-{time.time_ns():x}"
                 os.rename(self.path, previous)
@@ -431,8 +432,16 @@ class OutputFolder:
 
 
 @contextmanager
-def _signals_deferred() -> Iterator[None]:
-    """Hold SIGINT and SIGTERM back for the duration (where the platform can)."""
+def signals_deferred() -> Iterator[None]:
+    """Hold SIGINT and SIGTERM back for the duration (where the platform can): they are
+    delivered when it ends. Processes forked meanwhile inherit the mask, and must
+    unblock the two themselves.
+
+    Examples
+    --------
+    >>> with signals_deferred():
+    ...     pass  # a SIGTERM here is raised after the block
+    """
     if not hasattr(signal, "pthread_sigmask"):  # pragma: no cover - Windows
         yield
         return

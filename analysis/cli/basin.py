@@ -320,7 +320,6 @@ def handle(args: argparse.Namespace) -> int:
     )
     out = args.out if args.out is not None else Path("hybridkit-out") / f"{args.preset}-basin"
     folder = StudyFolder(out, config, resume=args.resume)  # refuse the folder before any work
-    executor = executor_for(args.scheduler, args.workers)
     for index, problem in folder.damaged().items():
         print(
             f"note: {Path(out) / 'members' / folder.part(index).name} is damaged ({problem}); "
@@ -328,6 +327,8 @@ def handle(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
     chunks = len(folder.pending())
+    # no more processes than chunks to run (a LocalCluster would start every one asked for)
+    executor = executor_for(args.scheduler, max(1, min(args.workers, chunks)))
     members = round(config.n_members * chunks / config.n_chunks)
     kept = f"every finished chunk is kept in {Path(out) / 'members'}: --resume continues"
     with working(kept):

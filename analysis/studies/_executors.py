@@ -26,6 +26,7 @@ from typing import Any
 
 import pandas as pd
 
+from analysis.output import signals_deferred
 from analysis.studies._chunks import run_chunk
 from analysis.studies._config import StudyConfig
 from analysis.studies._models import BasinModel
@@ -51,9 +52,12 @@ def _compile_before_forking(config: StudyConfig, models) -> None:
 def _worker_signals() -> None:
     """In a worker: leave Ctrl-C (SIGINT, sent to the whole process group) to the parent,
     which stops the workers (SIGTERM) and keeps the chunks stored so far; SIGTERM ends
-    the worker at once (not the parent's handler, inherited by the fork)."""
+    the worker at once (not the parent's handler, inherited by the fork); both unblocked
+    (the parent forks with them held back)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    if hasattr(signal, "pthread_sigmask"):
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT, signal.SIGTERM})
 
 
 def _run_forked(index: int) -> tuple[int, pd.DataFrame]:
@@ -103,7 +107,11 @@ class LocalExecutor:
         _JOB = (config, models)
         try:
             context = multiprocessing.get_context("fork")
-            with context.Pool(min(self.workers, len(indices)), _worker_signals) as pool:
+            # a signal handled while forking would run inside the fork hooks, which swallow
+            # its exception (the SIGTERM lost): hold signals back until the workers exist
+            with signals_deferred():
+                pool = context.Pool(min(self.workers, len(indices)), _worker_signals)
+            with pool:
                 yield from pool.imap_unordered(_run_forked, indices)
         finally:
             _JOB = None

@@ -125,3 +125,20 @@ def test_started_with_every_standard_stream_closed_it_still_writes_the_results(t
     assert (tmp_path / "status").read_text().strip() == "0"
     assert (tmp_path / ".results.lock").read_bytes() == b""
     assert (tmp_path / "results" / "bouncing_ball.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_no_more_workers_start_than_there_are_chunks(tmp_path, monkeypatch):
+    """``--workers 100000 --scheduler local`` starts a LocalCluster of as many processes as
+    chunks to run (4), not 100,000."""
+    import analysis.studies
+
+    asked = []
+
+    def recording(scheduler, workers):
+        asked.append((scheduler, workers))
+        return executors.LocalExecutor(1)
+
+    monkeypatch.setattr(analysis.studies, "executor_for", recording)
+    args = ["--workers", "100000", "--scheduler", "local", "--out", str(tmp_path / "s")]
+    assert main([*BASIN, *args]) == 0
+    assert asked == [("local", 4)]
