@@ -155,7 +155,8 @@ def check_location(path: str | Path, flag: str = "--out") -> Path:
     Returns
     -------
     pathlib.Path
-        ``path`` made absolute.
+        ``path`` made absolute, with symbolic links resolved (a link to a folder, or
+        a dangling one, leads to the folder that is written).
 
     Raises
     ------
@@ -174,7 +175,8 @@ def check_location(path: str | Path, flag: str = "--out") -> Path:
     """
     if not str(path).strip():
         raise OutputLocationError(f"{flag} must name a folder, got {str(path)!r}")
-    target = Path(os.path.abspath(path))
+    # a symbolic link is followed: its target is the folder replaced, and the link kept
+    target = Path(os.path.realpath(path))
     if target.parent == target:
         raise OutputLocationError(f"{flag} {path} is the filesystem root; name a folder in it")
     # os.path's tests, not Path's: they answer False for a name too long to look up

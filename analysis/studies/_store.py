@@ -102,7 +102,8 @@ class StudyFolder:
 
     def __init__(self, path: str | Path, config: StudyConfig, *, resume: bool = False) -> None:
         existing = os.path.isdir(path) and str(path).strip()  # False for too long a name
-        self.path = Path(path).absolute() if existing else check_location(path)
+        # links resolved as check_location does, so that one folder has one lock
+        self.path = Path(os.path.realpath(path)) if existing else check_location(path)
         if existing:
             check_name_lengths(self.path, self.path.parent, path)
         self.config = config

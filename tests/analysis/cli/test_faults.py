@@ -142,3 +142,20 @@ def test_no_more_workers_start_than_there_are_chunks(tmp_path, monkeypatch):
     args = ["--workers", "100000", "--scheduler", "local", "--out", str(tmp_path / "s")]
     assert main([*BASIN, *args]) == 0
     assert asked == [("local", 4)]
+
+
+def test_a_symbolic_link_as_out_writes_the_folder_it_names_and_keeps_the_link(tmp_path):
+    (tmp_path / "real").mkdir()
+    (tmp_path / "link").symlink_to("real")
+    (tmp_path / "dangling").symlink_to("later")
+    for _ in range(2):  # the second replaces the first set, through the link
+        assert main(["run", "bouncing-ball", "--out", str(tmp_path / "link")]) == 0
+    assert main([*BASIN, "--out", str(tmp_path / "dangling")]) == 0
+    assert main([*BASIN, "--out", str(tmp_path / "dangling"), "--resume"]) == 0
+    assert (tmp_path / "link").is_symlink() and (tmp_path / "dangling").is_symlink()
+    assert sorted(p.name for p in (tmp_path / "real").iterdir()) == [
+        "bouncing_ball.png", "manifest.json", "metrics.json"
+    ]  # fmt: skip
+    assert (tmp_path / "later" / "summary.json").is_file()
+    locks = sorted(p.name for p in tmp_path.iterdir() if p.name.endswith(".lock"))
+    assert locks == [".later.lock", ".real.lock"]  # one lock per folder, whatever its name
