@@ -19,6 +19,7 @@ configuration and its index, so every executor gives the same tables.
 from __future__ import annotations
 
 import dataclasses
+import logging
 import multiprocessing
 import signal
 from collections.abc import Iterator, Mapping, Sequence
@@ -163,6 +164,10 @@ class DaskExecutor:
                     threads_per_worker=1,
                     processes=True,
                     dashboard_address=None,
+                    # a chunk's error reaches the study as an exception; what the workers
+                    # log as they are stopped (Ctrl-C, SIGTERM: cancelled tasks, closed
+                    # streams, with tracebacks) is noise on the user's terminal
+                    silence_logs=logging.CRITICAL,
                 )
                 self._client = distributed.Client(self._cluster)
             else:
