@@ -159,3 +159,28 @@ def test_a_symbolic_link_as_out_writes_the_folder_it_names_and_keeps_the_link(tm
     assert (tmp_path / "later" / "summary.json").is_file()
     locks = sorted(p.name for p in tmp_path.iterdir() if p.name.endswith(".lock"))
     assert locks == [".later.lock", ".real.lock"]  # one lock per folder, whatever its name
+
+
+def test_a_disk_that_fills_mid_study_keeps_the_chunks_before_it(tmp_path, monkeypatch, capsys):
+    """The stand-in for a full disk: the third chunk's write fails with ENOSPC. Exit status
+    1, the two finished chunks stored whole, no temporary file left, and a resume completes."""
+    import errno
+
+    from analysis.studies import StudyFolder
+
+    real_write, out = StudyFolder.write, tmp_path / "study"
+
+    def fills_at_chunk_2(self, index, table):
+        if index == 2:
+            raise OSError(errno.ENOSPC, "No space left on device")
+        real_write(self, index, table)
+
+    monkeypatch.setattr(StudyFolder, "write", fills_at_chunk_2)
+    assert main([*BASIN, "--out", str(out)]) == 1
+    assert "No space left on device" in capsys.readouterr().err
+    assert sorted(p.name for p in (out / "members").iterdir()) == [
+        "part-00000.parquet", "part-00001.parquet"
+    ]  # fmt: skip
+    monkeypatch.undo()
+    assert main([*BASIN, "--out", str(out), "--resume"]) == 0
+    assert len(pd.read_parquet(out / "members")) == 4
