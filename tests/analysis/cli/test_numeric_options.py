@@ -137,3 +137,30 @@ def test_any_horizon_of_a_study_is_sized_or_refused_before_it_runs(t_final):
             continue
         work = basin._workload(model, config, workers=1)
         assert 0 < work.memory < math.inf, name
+
+
+GAIN_KEYS = ["k_z", "k_psi", "v_F", "omega_F", "beta_z", "z_d", "psi_range", "k_obs", "v_L"]
+
+
+@settings(max_examples=150, deadline=None)
+@given(key=st.sampled_from(GAIN_KEYS), text=NUMBERS)
+def test_any_gains_set_value_is_taken_or_refused_naming_the_key(key, text):
+    """``gains --set KEY=VALUE``, the gains' numeric input: a parameter set, or a ValueError
+    that names the key (the command line's exit status 2)."""
+    from analysis.gains import load_parameters
+
+    try:
+        params = load_parameters("tableC-3").with_overrides([f"{key}={text}"])
+    except ValueError as error:
+        assert key in str(error) or "psi_" in str(error) or "--set" in str(error), error
+    else:
+        assert all(math.isfinite(getattr(params, k)) for k in GAIN_KEYS if k != "psi_range")
+
+
+@pytest.mark.parametrize("value", ["1e300", "1e-320"])
+@pytest.mark.parametrize("key", ["k_z", "k_psi", "k_obs"])
+def test_extreme_gains_are_checked_without_a_traceback(key, value, capsys):
+    from analysis.cli import main
+
+    assert main(["gains", "tableC-3", "--set", f"{key}={value}", "--json"]) in (0, 1)
+    assert "Traceback" not in capsys.readouterr().err
