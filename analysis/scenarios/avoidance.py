@@ -74,8 +74,8 @@ def check(name: str, options: RunOptions) -> Workload:
     Raises
     ------
     ValueError
-        Naming the flag: ``--t-final`` under one controller period (40 Hz
-        model), a model or engine the preset cannot run (the point mass is
+        Naming the flag: ``--t-final`` under one controller period (every
+        model, as Chapter 3's), a model or engine the preset cannot run (the point mass is
         continuous), ``--runs`` or ``--seed`` for the point mass (one noise-free
         run from its start on line M: more runs would repeat it), or
         ``--sensing`` or ``--tracking`` where the law knows the circle, or
@@ -101,7 +101,7 @@ def check(name: str, options: RunOptions) -> Workload:
                 f"it takes no {flag} (got {value}): more runs would repeat it"
             )
     T = preset.seeking.T
-    if model == "zoh" and options.t_final is not None and options.t_final < T:
+    if options.t_final is not None and options.t_final < T:  # every model, as in Chapter 3
         raise ValueError(
             f"--t-final must be at least one controller period T = {T:g} s "
             f"(the metrics need two samples), got {options.t_final:g}"

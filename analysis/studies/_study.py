@@ -16,6 +16,9 @@ from analysis.studies._store import StudyFolder
 
 __all__ = ["check_study", "run_study"]
 
+#: The shortest horizon of a continuous model's study [s]: one period of the thesis's 40 Hz
+#: controllers, as the sampled models' (shorter ones are below the solver's tolerances).
+SHORTEST_HORIZON = 0.025
 #: Called after each stored chunk with ``(chunks, members)`` just finished.
 ChunkProgress = Callable[[int, int], None]
 
@@ -97,6 +100,11 @@ def check_study(config: StudyConfig, models: Mapping[str, BasinModel] | None = N
                 f"got {config.t_final:g}"
             )
         sample_count(config.t_final, period)  # refuses a horizon of 2**53 periods or more
+    elif config.t_final < SHORTEST_HORIZON:
+        raise ValueError(
+            f"t_final must be at least {SHORTEST_HORIZON:g} s (one period of the thesis's "
+            f"40 Hz controllers, the shortest horizon of every model), got {config.t_final:g}"
+        )
     return model
 
 

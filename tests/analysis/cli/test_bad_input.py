@@ -186,6 +186,11 @@ CASES = [
     (["basin", "fig4-13", "--t-final", "1e308"], 2, ["t_final=1e+308", "2**53"]),
     (["basin", "pointmass-apf", "--t-final", "1e300"], 2, ["memory", "EiB"]),
     (["run", "fig3-7", "--runs", "1" + "0" * 25], 2, ["--runs 1" + "0" * 25, "EiB"]),
+    # horizons shorter than one 40 Hz period, for the continuous models too (below the
+    # solver's event tolerance they failed inside the run)
+    (["run", "fig4-13", "--model", "continuous", "--t-final", "1e-300"], 2, ["--t-final", "0.025"]),
+    (["run", "pointmass-apf", "--t-final", "0.01"], 2, ["--t-final", "0.025", "0.01"]),
+    (["basin", "pointmass-apf", "--t-final", "1e-300"], 2, ["t_final", "0.025", "1e-300"]),
     # swept values outside a parameter's range, refused before a chunk runs
     (["basin", "fig4-13", "--sweep", "mu=2,0.5"], 2, ["--sweep mu=0.5", "`mu` must be > 1"]),
     (["basin", "fig3-8", "--sweep", "h=1", "--sweep", "omega=-1"], 2, ["--sweep h=1, omega=-1"]),
