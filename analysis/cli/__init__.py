@@ -152,8 +152,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     _batch_process()
     try:
         status = _dispatch(argv)
-        if sys.stdout is not None:  # None: started with standard output closed (>&-)
-            sys.stdout.flush()  # here, where a reader that has left can still be answered
+        sys.stdout.flush()  # here, where a reader that has left can still be answered
         return status
     except BrokenPipeError:
         if _stdout_closed():
