@@ -117,13 +117,14 @@ def finite_positive(text: str) -> float:
 
 
 def folder(text: str) -> Path:
-    """A non-empty path (``--out``); whether it can be written is checked before any run.
+    """A non-empty path without NUL (``--out``); whether it can be written is checked
+    before any run.
 
     Examples
     --------
     >>> folder("out/fig3-8").name
     'fig3-8'
     """
-    if not text.strip():
+    if not text.strip() or "\0" in text:  # no file system takes a NUL in a name
         raise argparse.ArgumentTypeError(f"must name a folder, got {text!r}")
     return Path(text)

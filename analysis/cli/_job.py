@@ -30,15 +30,18 @@ class WorkFailed(Exception):
 
 
 @contextmanager
-def working(kept: str) -> Iterator[None]:
-    """Mark the work: an error raised in it (but an ``OSError``, a busy or unusable folder)
-    becomes :class:`WorkFailed`, so that a ``ValueError`` from deep in a run is not
-    reported as bad input.
+def working(kept: str, bad_input: tuple[type[Exception], ...] = ()) -> Iterator[None]:
+    """Mark the work: an error raised in it (but an ``OSError``, a busy or unusable folder,
+    or one of ``bad_input``) becomes :class:`WorkFailed`, so that a ``ValueError`` from
+    deep in a run is not reported as bad input.
 
     Parameters
     ----------
     kept : str
         What a failure leaves, for the message (``"the previous results are untouched"``).
+    bad_input : tuple of exception types
+        Errors that stay bad input though raised in the work (a scheduler found
+        unreachable as the study starts).
 
     Examples
     --------
@@ -50,7 +53,7 @@ def working(kept: str) -> Iterator[None]:
     """
     try:
         yield
-    except (OSError, FolderBusyError, OutputLocationError):
+    except (OSError, FolderBusyError, OutputLocationError, *bad_input):
         raise
     except Exception as error:
         raise WorkFailed(f"the run failed ({type(error).__name__}: {error}); {kept}") from error

@@ -303,6 +303,7 @@ def handle(args: argparse.Namespace) -> int:
         ``--scheduler`` (before any work or any file is written).
     """
     from analysis.studies import (
+        SchedulerError,
         StudyFolder,
         check_study,
         executor_for,
@@ -331,7 +332,7 @@ def handle(args: argparse.Namespace) -> int:
     executor = executor_for(args.scheduler, max(1, min(args.workers, chunks)))
     members = round(config.n_members * chunks / config.n_chunks)
     kept = f"every finished chunk is kept in {Path(out) / 'members'}: --resume continues"
-    with working(kept):
+    with working(kept, bad_input=(SchedulerError,)):
         with chunk_bar(chunks, members, label=args.preset, quiet=args.quiet) as progress:
             table = run_study(config, out, resume=args.resume, executor=executor, progress=progress)
         text, files = _summary(table, model, config, args.command_line)

@@ -32,7 +32,7 @@ from analysis.studies._chunks import run_chunk
 from analysis.studies._config import StudyConfig
 from analysis.studies._models import BasinModel
 
-__all__ = ["DaskExecutor", "LocalExecutor", "executor_for"]
+__all__ = ["DaskExecutor", "LocalExecutor", "SchedulerError", "executor_for"]
 
 Results = Iterator[tuple[int, pd.DataFrame]]
 
@@ -64,6 +64,11 @@ def _worker_signals() -> None:
 def _run_forked(index: int) -> tuple[int, pd.DataFrame]:
     config, models = _JOB
     return index, run_chunk(config, index, models)
+
+
+class SchedulerError(ValueError):
+    """The Dask scheduler cannot be reached: bad input (the command line's exit status 2),
+    though found only when the study starts."""
 
 
 class LocalExecutor:
@@ -134,7 +139,8 @@ class DaskExecutor:
     ------
     ValueError
         If Dask is not installed (the message names the extra to install),
-        or the address is not ``local`` or ``tcp://HOST:PORT``.
+        or the address is not ``local`` or ``tcp://HOST:PORT``;
+        :class:`SchedulerError` when it is entered and the scheduler cannot be reached.
     """
 
     def __init__(self, address: str, workers: int = 1) -> None:
@@ -174,7 +180,9 @@ class DaskExecutor:
                 self._client = distributed.Client(self.address, timeout="10s")
         except (OSError, TimeoutError) as error:
             self.__exit__()
-            raise ValueError(f"--scheduler {self.address}: could not connect ({error})") from None
+            raise SchedulerError(
+                f"--scheduler {self.address}: could not connect ({error})"
+            ) from None
         return self
 
     def __exit__(self, *exc_info: Any) -> None:

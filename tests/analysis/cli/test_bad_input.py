@@ -48,6 +48,7 @@ CASES = [
         ["--engine ensemble", "--model continuous"],
     ),
     (["run", "fig3-7", "--out", ""], 2, ["--out", "''"]),
+    (["run", "fig3-7", "--out", "a\0b"], 2, ["--out", "'a\\x00b'"]),
     (["run", "fig3-7", "--out", FILE], 2, ["--out", FILE, "is a file"]),
     (["run", "fig3-7", "--out", f"{FILE}/sub"], 2, ["--out", FILE, "which is a file"]),
     (["run", "fig3-7", "--out", "/proc/1/out"], 2, ["--out", "/proc/1", "not writable"]),

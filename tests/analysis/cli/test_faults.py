@@ -184,3 +184,20 @@ def test_a_disk_that_fills_mid_study_keeps_the_chunks_before_it(tmp_path, monkey
     monkeypatch.undo()
     assert main([*BASIN, "--out", str(out), "--resume"]) == 0
     assert len(pd.read_parquet(out / "members")) == 4
+
+
+def test_an_unreachable_scheduler_is_bad_input_and_writes_nothing(tmp_path, monkeypatch, capsys):
+    """Found only when the study starts, yet bad input: status 2, no folder (the connection
+    is refused at once here instead of after Dask's 10 s)."""
+    distributed = pytest.importorskip("distributed", reason='needs pip install "hybridkit[dask]"')
+
+    def refused(*args, **kwargs):
+        raise OSError("Connection refused")
+
+    monkeypatch.setattr(distributed, "Client", refused)
+    out = tmp_path / "study"
+    assert main([*BASIN, "--scheduler", "tcp://127.0.0.1:1", "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    assert err.strip().splitlines()[-1].endswith("could not connect (Connection refused)")
+    assert list(tmp_path.iterdir()) == []
