@@ -341,7 +341,9 @@ class StudyConfig:
         start = stream // self.repeats
         frame = {
             "member": point * self.members_per_point + stream,
-            "chunk": point * self.chunks_per_point + stream // self.chunk_size,
+            # the same quotient (stream < members_per_point), in numpy's integers for any size
+            "chunk": point * self.chunks_per_point
+            + stream // min(self.chunk_size, self.members_per_point),
             "point": np.full(stream.size, point),
             "stream": stream,
             "start": start,

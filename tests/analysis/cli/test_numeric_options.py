@@ -12,7 +12,7 @@ import io
 import math
 
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from analysis.cli import basin, build_parser
@@ -164,3 +164,29 @@ def test_extreme_gains_are_checked_without_a_traceback(key, value, capsys):
 
     assert main(["gains", "tableC-3", "--set", f"{key}={value}", "--json"]) in (0, 1)
     assert "Traceback" not in capsys.readouterr().err
+
+
+@settings(max_examples=40, deadline=None)
+@example(chunk=2**63, counts=(1, 1, 1, 1))  # the first size past numpy's int64
+@given(
+    chunk=st.one_of(st.integers(1, 50), st.integers(1, 10**30)),
+    counts=st.tuples(st.integers(1, 6), st.integers(1, 6), st.integers(1, 3), st.integers(1, 3)),
+)
+def test_any_study_size_that_passes_the_checks_lays_out_its_chunks(chunk, counts):
+    """Every count of ``basin`` as the command line checks it (parser, configuration,
+    memory), then the layout of the first and last chunks: no integer overflows numpy's."""
+    from analysis.cli._resources import check_memory
+    from analysis.studies import get_basin_model
+
+    nx, ny, headings, repeats = counts
+    argv = ["basin", "fig4-13", "--grid", str(nx), str(ny), "--headings", str(headings)]
+    argv += ["--repeats", str(repeats), "--chunk-size", str(chunk), "--noise", "0", "0.1"]
+    args, _ = _parse(argv)
+    model = get_basin_model(args.preset)
+    config = with_default_sensing(
+        basin._config(args, model), check_study(basin._config(args, model))
+    )
+    check_memory(basin._workload(model, config, 1), "")
+    for index in (0, config.n_chunks - 1):
+        members = config.chunk_members(index, model.source)
+        assert members["chunk"].eq(index).all() and len(members) <= chunk

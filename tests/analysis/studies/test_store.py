@@ -221,3 +221,14 @@ def test_a_study_whose_members_is_a_file_is_refused_before_any_work(tmp_path):
     with pytest.raises(ValueError, match=r"its members is a file"):
         run_study(config, tmp_path / "study", resume=True, models=MODELS)
     assert _snapshot(tmp_path) == before
+
+
+def test_a_chunk_size_beyond_numpys_integers_is_one_chunk_per_point(tmp_path):
+    """``--chunk-size 99999999999999999999``: larger than any sweep point, so one chunk each
+    (the chunk column was computed in int64 and overflowed)."""
+    fields = dict(region=(-12.0, 4.0, -4.5, 4.5), grid=(2, 2), noise=(0.0, 0.02))
+    huge = StudyConfig("toy", **fields, chunk_size=10**20)
+    table = run_study(huge, tmp_path / "huge", models=MODELS)
+    one = run_study(StudyConfig("toy", **fields, chunk_size=4), tmp_path / "four", models=MODELS)
+    pd.testing.assert_frame_equal(table, one)
+    assert table["chunk"].tolist() == [0, 0, 0, 0, 1, 1, 1, 1]
