@@ -39,7 +39,8 @@ from analysis.scenarios._contract import (
 __all__ = ["BYTES_PER_SAMPLE", "check", "preset_for", "run", "scenarios"]
 
 #: Memory per sample of one run: the poses of three robots and the two followers'
-#: held views (9 + 24 float64), with copies for the metrics and the figure (x4).
+#: held views (9 + 24 float64), with copies for the metrics and the figure (x4); every
+#: run is kept until the last one ends.
 BYTES_PER_SAMPLE = 4 * 33 * 8
 _PERIOD = 0.025  # the group's controller period (40 Hz, Section 3-2)
 
@@ -71,7 +72,8 @@ def check(name: str, options: RunOptions) -> Workload:
     ------
     ValueError
         ``--engine simulate``, ``--sensing`` (the followers always ray-cast their LiDARs),
-        or ``--t-final`` below one period.
+        or ``--t-final`` below one period. (The memory, every run kept, is checked by
+        the command line against the machine's.)
 
     Examples
     --------
@@ -107,8 +109,11 @@ def check(name: str, options: RunOptions) -> Workload:
     return Workload(
         total=models * preset.runs * preset.t_final,
         unit="s",
-        memory=samples * BYTES_PER_SAMPLE,
-        memory_basis=f"1 run at a time x {samples} samples x {BYTES_PER_SAMPLE} bytes",
+        # every run is kept until the metrics and the figure are made (twice as many with
+        # the continuous followers): --runs sizes the memory, not only the time
+        memory=models * preset.runs * samples * BYTES_PER_SAMPLE,
+        memory_basis=f"{models * preset.runs} run{'s' if models * preset.runs != 1 else ''} "
+        f"kept x {samples} samples x {BYTES_PER_SAMPLE} bytes",
     )
 
 

@@ -195,6 +195,9 @@ CASES = [
     # swept values outside a parameter's range, refused before a chunk runs
     (["basin", "fig4-13", "--sweep", "mu=2,0.5"], 2, ["--sweep mu=0.5", "`mu` must be > 1"]),
     (["basin", "fig3-8", "--sweep", "h=1", "--sweep", "omega=-1"], 2, ["--sweep h=1, omega=-1"]),
+    # every formation run is kept until the last ends: --runs sizes the memory
+    (["run", "fig6-1", "--runs", "10000000"], 2, ["--runs 10000000", "runs kept", "TiB"]),
+    (["run", "figC-1", "--runs", "1" + "0" * 20, "--t-final", "0.05"], 2, ["EiB"]),
     # did you mean?
     (["run", "fig3_8"], 2, ["'fig3_8'", "did you mean 'fig3-8'?", "fig6-1"]),
     (["run", "Fig6-1"], 2, ["did you mean 'fig6-1'?"]),
