@@ -125,7 +125,16 @@ def handle(args: argparse.Namespace) -> int:
             )
     periods = tuple(args.periods)
     zoh = workload(preset, "zoh", periods)
-    cost = dataclasses.replace(zoh, total=zoh.total + preset.n_runs * preset.t_final)
+    # every model's runs are kept for the comparison: the memory is the sum over the periods
+    # (each distinct one) and the continuous runs, not the largest of them
+    kept = [workload(preset, "zoh", (T,)) for T in dict.fromkeys(periods)]
+    kept.append(workload(preset, "continuous"))
+    cost = dataclasses.replace(
+        zoh,
+        total=zoh.total + preset.n_runs * preset.t_final,
+        memory=sum(w.memory for w in kept),
+        memory_basis=f"{len(kept)} models kept: " + ", ".join(w.memory_basis for w in kept),
+    )
 
     def compare(progress):
         comparison = compare_discretisation(preset, periods, progress=progress)

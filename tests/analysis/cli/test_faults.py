@@ -201,3 +201,24 @@ def test_an_unreachable_scheduler_is_bad_input_and_writes_nothing(tmp_path, monk
     assert "Traceback" not in err
     assert err.strip().splitlines()[-1].endswith("could not connect (Connection refused)")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_compare_discretisation_counts_the_memory_of_every_model_it_keeps(
+    tmp_path, monkeypatch, capsys
+):
+    """16 periods of about 0.3 M samples: each fits in 8 GiB, all of them (kept together
+    for the comparison) do not; the estimate was the largest one alone."""
+    import analysis.cli._resources as resources
+    import analysis.cli.discretisation as discretisation
+
+    def never(*args, **kwargs):
+        raise AssertionError("the comparison ran")
+
+    monkeypatch.setattr(resources, "available_memory", lambda: 8 * 2**30)
+    monkeypatch.setattr(discretisation, "compare_discretisation", never)
+    periods = [f"{0.001 + 0.00001 * k:.5f}" for k in range(16)]
+    argv = ["compare-discretisation", "fig3-8", "--runs", "10", "--periods", *periods]
+    assert main([*argv, "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert "17 models kept" in err and "more than half of the 8.0 GiB available" in err
+    assert list(tmp_path.iterdir()) == []
