@@ -74,8 +74,14 @@ def _interruptible() -> None:
     signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
-def test_ctrl_c_keeps_the_finished_chunks_exits_130_and_a_resume_completes(tmp_path):
-    """SIGINT to the whole process group, as a terminal's Ctrl-C sends it, on 2 workers."""
+@pytest.mark.parametrize(
+    ("signum", "status", "word"),
+    [(signal.SIGINT, 130, "interrupted"), (signal.SIGTERM, 143, "terminated")],
+    ids=["ctrl-c", "sigterm"],
+)
+def test_a_signal_keeps_the_finished_chunks_and_a_resume_completes(tmp_path, signum, status, word):
+    """SIGINT to the whole process group, as a terminal's Ctrl-C sends it, or SIGTERM to
+    the command (as a batch system stops it), on 2 workers."""
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     whole, stopped = tmp_path / "whole", tmp_path / "stopped"
     done = subprocess.run(
@@ -91,10 +97,13 @@ def test_ctrl_c_keeps_the_finished_chunks_exits_130_and_a_resume_completes(tmp_p
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline and len(list(members.glob("part-*.parquet"))) < 2:
         time.sleep(0.01)
-    os.killpg(process.pid, signal.SIGINT)
+    if signum == signal.SIGINT:
+        os.killpg(process.pid, signum)
+    else:
+        process.send_signal(signum)
     _, err = process.communicate(timeout=60)
-    assert process.returncode == 130
-    assert err.decode().strip() == "hybridkit basin: interrupted"  # no worker's traceback
+    assert process.returncode == status
+    assert err.decode().strip() == f"hybridkit basin: {word}"  # no worker's traceback
     kept = sorted(members.glob("part-*.parquet"))
     assert 2 <= len(kept) < 8, "the interrupt came too late to test a resume"
     assert not list(members.glob(".*"))  # no partial file left
