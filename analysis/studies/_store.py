@@ -220,7 +220,8 @@ class StudyFolder:
         import pyarrow.parquet as pq
 
         try:
-            metadata = pq.read_metadata(path)
+            with open(path, "rb") as file:  # opened here: the path may not be UTF-8
+                metadata = pq.read_metadata(file)
         except (OSError, ValueError) as error:  # pyarrow's ArrowInvalid is a ValueError
             return f"not a readable Parquet file: {error}"
         _, first, stop = self.config.chunk(index)
@@ -257,8 +258,13 @@ class StudyFolder:
         return self.path / name
 
     def table(self) -> pd.DataFrame:
-        """Every finished member, in member order."""
-        table = pd.read_parquet(self.members_path)
+        """Every finished member, in member order (the chunks' files, opened here: pyarrow
+        takes only UTF-8 paths, and a path from a C locale's command line may not be)."""
+        frames = []
+        for index in sorted(self.finished()):
+            with open(self.part(index), "rb") as file:
+                frames.append(pd.read_parquet(file))
+        table = pd.concat(frames, ignore_index=True)
         return table.sort_values("member", kind="stable").reset_index(drop=True)
 
 

@@ -241,3 +241,14 @@ def test_a_chunk_size_beyond_numpys_integers_is_one_chunk_per_point(tmp_path):
     one = run_study(StudyConfig("toy", **fields, chunk_size=4), tmp_path / "four", models=MODELS)
     pd.testing.assert_frame_equal(table, one)
     assert table["chunk"].tolist() == [0, 0, 0, 0, 1, 1, 1, 1]
+
+
+def test_a_study_in_a_folder_whose_name_is_not_utf8_runs_and_resumes(tmp_path):
+    """A Latin-1 name typed under ``LC_ALL=C`` reaches Python as lone surrogates; pyarrow
+    takes only UTF-8 paths, so the chunk files are opened by Python."""
+    out = tmp_path / os.fsdecode(b"b\xe4sin")
+    config = StudyConfig("toy", region=(-12.0, 4.0, -4.5, 4.5), grid=(2, 2), chunk_size=1)
+    table = run_study(config, out, models=MODELS)
+    (out / "members" / "part-00001.parquet").unlink()
+    pd.testing.assert_frame_equal(run_study(config, out, resume=True, models=MODELS), table)
+    assert len(table) == 4 and StudyFolder(out, config, resume=True).damaged() == {}
