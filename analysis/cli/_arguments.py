@@ -24,7 +24,8 @@ __all__ = [
 #: The exit statuses of every subcommand, printed in each one's help.
 EXIT_STATUSES = (
     "exit status: 0 done; 1 a check failed (a gain condition), the results could not be "
-    "written, or a simulation failed (previous results untouched); 2 bad input (nothing run, "
+    "written, or the run failed (previous results untouched; a study keeps its finished "
+    "chunks), or standard output closed early (| head); 2 bad input (nothing run, "
     "nothing written); "
     "130 interrupted (Ctrl-C), 143 terminated (SIGTERM): the output folder keeps its previous "
     "results, or the new ones if they were complete"
@@ -116,13 +117,14 @@ def finite_positive(text: str) -> float:
 
 
 def folder(text: str) -> Path:
-    """A non-empty path (``--out``); whether it can be written is checked before any run.
+    """A non-empty path without NUL (``--out``); whether it can be written is checked
+    before any run.
 
     Examples
     --------
     >>> folder("out/fig3-8").name
     'fig3-8'
     """
-    if not text.strip():
+    if not text.strip() or "\0" in text:  # no file system takes a NUL in a name
         raise argparse.ArgumentTypeError(f"must name a folder, got {text!r}")
     return Path(text)

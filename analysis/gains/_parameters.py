@@ -11,8 +11,8 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from hybrid.validate import did_you_mean, parse_toml
 from hybrid.validate import finite as _require_finite
-from hybrid.validate import parse_toml
 
 __all__ = [
     "PARAMETER_NAMES",
@@ -420,7 +420,11 @@ def load_parameters(source: str | Path) -> GainParameters:
         if not path.is_file():
             raise ValueError(
                 f"{str(source)!r} is neither a preset ({', '.join(presets)}) nor a file"
+                f"{did_you_mean(str(source), presets)}"
             )
-        text, name = path.read_text(encoding="utf-8"), str(path)
+        try:
+            text, name = path.read_text(encoding="utf-8"), str(path)
+        except (OSError, UnicodeDecodeError) as error:  # unreadable, or not UTF-8 text
+            raise ValueError(f"{path}: cannot be read as a TOML file ({error})") from None
     data = parse_toml(text, name)
     return GainParameters.from_mapping(data, name=name)

@@ -19,6 +19,7 @@ configuration and its index, so every executor gives the same tables.
 from __future__ import annotations
 
 import dataclasses
+import logging
 import multiprocessing
 import signal
 from collections.abc import Iterator, Mapping, Sequence
@@ -26,11 +27,12 @@ from typing import Any
 
 import pandas as pd
 
+from analysis.output import signals_deferred
 from analysis.studies._chunks import run_chunk
 from analysis.studies._config import StudyConfig
 from analysis.studies._models import BasinModel
 
-__all__ = ["DaskExecutor", "LocalExecutor", "executor_for"]
+__all__ = ["DaskExecutor", "LocalExecutor", "SchedulerError", "executor_for"]
 
 Results = Iterator[tuple[int, pd.DataFrame]]
 
@@ -51,14 +53,22 @@ def _compile_before_forking(config: StudyConfig, models) -> None:
 def _worker_signals() -> None:
     """In a worker: leave Ctrl-C (SIGINT, sent to the whole process group) to the parent,
     which stops the workers (SIGTERM) and keeps the chunks stored so far; SIGTERM ends
-    the worker at once (not the parent's handler, inherited by the fork)."""
+    the worker at once (not the parent's handler, inherited by the fork); both unblocked
+    (the parent forks with them held back)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    if hasattr(signal, "pthread_sigmask"):
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT, signal.SIGTERM})
 
 
 def _run_forked(index: int) -> tuple[int, pd.DataFrame]:
     config, models = _JOB
     return index, run_chunk(config, index, models)
+
+
+class SchedulerError(ValueError):
+    """The Dask scheduler cannot be reached: bad input (the command line's exit status 2),
+    though found only when the study starts."""
 
 
 class LocalExecutor:
@@ -103,7 +113,11 @@ class LocalExecutor:
         _JOB = (config, models)
         try:
             context = multiprocessing.get_context("fork")
-            with context.Pool(min(self.workers, len(indices)), _worker_signals) as pool:
+            # a signal handled while forking would run inside the fork hooks, which swallow
+            # its exception (the SIGTERM lost): hold signals back until the workers exist
+            with signals_deferred():
+                pool = context.Pool(min(self.workers, len(indices)), _worker_signals)
+            with pool:
                 yield from pool.imap_unordered(_run_forked, indices)
         finally:
             _JOB = None
@@ -125,7 +139,8 @@ class DaskExecutor:
     ------
     ValueError
         If Dask is not installed (the message names the extra to install),
-        or the address is not ``local`` or ``tcp://HOST:PORT``.
+        or the address is not ``local`` or ``tcp://HOST:PORT``;
+        :class:`SchedulerError` when it is entered and the scheduler cannot be reached.
     """
 
     def __init__(self, address: str, workers: int = 1) -> None:
@@ -155,13 +170,19 @@ class DaskExecutor:
                     threads_per_worker=1,
                     processes=True,
                     dashboard_address=None,
+                    # a chunk's error reaches the study as an exception; what the workers
+                    # log as they are stopped (Ctrl-C, SIGTERM: cancelled tasks, closed
+                    # streams, with tracebacks) is noise on the user's terminal
+                    silence_logs=logging.CRITICAL,
                 )
                 self._client = distributed.Client(self._cluster)
             else:
                 self._client = distributed.Client(self.address, timeout="10s")
         except (OSError, TimeoutError) as error:
             self.__exit__()
-            raise ValueError(f"--scheduler {self.address}: could not connect ({error})") from None
+            raise SchedulerError(
+                f"--scheduler {self.address}: could not connect ({error})"
+            ) from None
         return self
 
     def __exit__(self, *exc_info: Any) -> None:

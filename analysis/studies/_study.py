@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable, Mapping
 from pathlib import Path
 
 import pandas as pd
 
+from analysis.seeking import sample_count
 from analysis.studies._config import StudyConfig
 from analysis.studies._executors import DaskExecutor, LocalExecutor
 from analysis.studies._models import BasinModel, get_basin_model, with_default_sensing
@@ -14,6 +16,9 @@ from analysis.studies._store import StudyFolder
 
 __all__ = ["check_study", "run_study"]
 
+#: The shortest horizon of a continuous model's study [s]: one period of the thesis's 40 Hz
+#: controllers, as the sampled models' (shorter ones are below the solver's tolerances).
+SHORTEST_HORIZON = 0.025
 #: Called after each stored chunk with ``(chunks, members)`` just finished.
 ChunkProgress = Callable[[int, int], None]
 
@@ -35,9 +40,11 @@ def check_study(config: StudyConfig, models: Mapping[str, BasinModel] | None = N
     Raises
     ------
     ValueError
-        For an unknown model, a swept parameter the model does not have, noise
-        for a model without noise, a sensing or backend it lacks (or numba
-        missing), or a horizon shorter than one controller period.
+        For an unknown model, a swept parameter the model does not have or a
+        swept value outside its range, noise for a model without noise, a
+        sensing or backend it lacks (or numba missing), or a horizon shorter
+        than one controller period or of 2**53 periods or more
+        (:func:`analysis.seeking.sample_count`).
 
     Examples
     --------
@@ -53,6 +60,7 @@ def check_study(config: StudyConfig, models: Mapping[str, BasinModel] | None = N
                 f"{model.name} has no parameter {name!r} to sweep; "
                 f"it has {', '.join(model.parameters)}"
             )
+    _check_sweep_values(model, config)
     if not model.noisy and max(config.noise) > 0:
         raise ValueError(
             f"{model.name} takes no measurement noise (a continuous model), "
@@ -91,7 +99,29 @@ def check_study(config: StudyConfig, models: Mapping[str, BasinModel] | None = N
                 f"t_final must be at least one controller period ({period:g} s), "
                 f"got {config.t_final:g}"
             )
+        sample_count(config.t_final, period)  # refuses a horizon of 2**53 periods or more
+    elif config.t_final < SHORTEST_HORIZON:
+        raise ValueError(
+            f"t_final must be at least {SHORTEST_HORIZON:g} s (one period of the thesis's "
+            f"40 Hz controllers, the shortest horizon of every model), got {config.t_final:g}"
+        )
     return model
+
+
+def _check_sweep_values(model: BasinModel, config: StudyConfig) -> None:
+    """Build the model at every combination of swept values, so that a value outside a
+    parameter's range (``mu=0.5`` where the HAF needs ``mu > 1``) is refused before any chunk
+    runs, naming the sweep point."""
+    names = [name for name, _ in config.sweep]
+    for combination in itertools.product(*(values for _, values in config.sweep)):
+        values = dict(zip(names, combination))
+        if not values:
+            continue
+        try:
+            model.build({"noise_std": 0.0, **values}, None)
+        except ValueError as error:
+            shown = ", ".join(f"{k}={v:g}" for k, v in values.items())
+            raise ValueError(f"--sweep {shown}: {error}") from None
 
 
 def run_study(

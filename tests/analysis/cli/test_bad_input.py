@@ -13,6 +13,7 @@ import pytest
 from analysis.cli import main
 
 FILE = "a-file"
+NOT_TEXT = "latin1.toml"
 FOREIGN = "notes"
 PREVIOUS = "previous"
 
@@ -47,6 +48,7 @@ CASES = [
         ["--engine ensemble", "--model continuous"],
     ),
     (["run", "fig3-7", "--out", ""], 2, ["--out", "''"]),
+    (["run", "fig3-7", "--out", "a\0b"], 2, ["--out", "'a\\x00b'"]),
     (["run", "fig3-7", "--out", FILE], 2, ["--out", FILE, "is a file"]),
     (["run", "fig3-7", "--out", f"{FILE}/sub"], 2, ["--out", FILE, "which is a file"]),
     (["run", "fig3-7", "--out", "/proc/1/out"], 2, ["--out", "/proc/1", "not writable"]),
@@ -174,6 +176,41 @@ CASES = [
     (["gains", "tableC-1", "--set", "foo=1"], 2, ["'foo'"]),
     (["gains", "tableC-1", "--reading", "sideways"], 2, ["--reading", "'sideways'"]),
     (["gains", "tableC-1", "--js"], 2, ["--js"]),
+    (["gains", NOT_TEXT], 2, [NOT_TEXT, "cannot be read", "utf-8"]),
+    # horizons and periods so long or short that t_final / period overflows a count
+    (["run", "fig3-7", "--t-final", "1e308", "--runs", "1"], 2, ["t_final=1e+308", "2**53"]),
+    (["run", "fig4-14", "--t-final", "1e308"], 2, ["t_final=1e+308", "2**53"]),
+    (["run", "fig6-1", "--t-final", "1e308"], 2, ["t_final=1e+308", "2**53"]),
+    (["run", "pointmass-apf", "--t-final", "1e308"], 2, ["t_final=1e+308", "2**53"]),
+    (["compare-discretisation", "fig3-8", "--periods", "5e-324"], 2, ["period=4.94066e-324"]),
+    (["compare-discretisation", "fig6-1", "--t-final", "1e300"], 2, ["t_final=1e+300"]),
+    (["basin", "fig4-13", "--t-final", "1e308"], 2, ["t_final=1e+308", "2**53"]),
+    (["basin", "pointmass-apf", "--t-final", "1e300"], 2, ["memory", "EiB"]),
+    (["run", "fig3-7", "--runs", "1" + "0" * 25], 2, ["--runs 1" + "0" * 25, "EiB"]),
+    # horizons shorter than one 40 Hz period, for the continuous models too (below the
+    # solver's event tolerance they failed inside the run)
+    (["run", "fig4-13", "--model", "continuous", "--t-final", "1e-300"], 2, ["--t-final", "0.025"]),
+    (["run", "pointmass-apf", "--t-final", "0.01"], 2, ["--t-final", "0.025", "0.01"]),
+    (["basin", "pointmass-apf", "--t-final", "1e-300"], 2, ["t_final", "0.025", "1e-300"]),
+    # swept values outside a parameter's range, refused before a chunk runs
+    (["basin", "fig4-13", "--sweep", "mu=2,0.5"], 2, ["--sweep mu=0.5", "`mu` must be > 1"]),
+    (["basin", "fig3-8", "--sweep", "h=1", "--sweep", "omega=-1"], 2, ["--sweep h=1, omega=-1"]),
+    # every formation run is kept until the last ends: --runs sizes the memory
+    (["run", "fig6-1", "--runs", "10000000"], 2, ["--runs 10000000", "runs kept", "TiB"]),
+    (["run", "figC-1", "--runs", "1" + "0" * 20, "--t-final", "0.05"], 2, ["EiB"]),
+    # did you mean?
+    (["run", "fig3_8"], 2, ["'fig3_8'", "did you mean 'fig3-8'?", "fig6-1"]),
+    (["run", "Fig6-1"], 2, ["did you mean 'fig6-1'?"]),
+    (["basin", "fig4-13x"], 2, ["'fig4-13x'", "did you mean 'fig4-13'?"]),
+    (["compare-discretisation", "fig6_1"], 2, ["did you mean 'fig6-1'?"]),
+    (["gains", "tablec-1"], 2, ["did you mean 'tableC-1'?"]),
+    # names the file system cannot hold, with the lock and staging names beside them
+    (["run", "bouncing-ball", "--out", "a" * 220], 2, ["--out", "220 bytes", "207"]),
+    (["run", "bouncing-ball", "--out", "é" * 110], 2, ["--out", "220 bytes"]),
+    (["run", "bouncing-ball", "--out", "a" * 300 + "/x"], 2, ["300 bytes", "255"]),
+    (["basin", "fig3-8", "--out", "a" * 300], 2, ["--out", "300 bytes"]),
+    (["compare-discretisation", "fig3-8", "--out", "b" * 250], 2, ["--out", "250 bytes"]),
+    (["run", "bouncing-ball", "--out", "/".join(["c" * 200] * 21)], 2, ["path is", "bytes long"]),
 ]
 
 
@@ -191,6 +228,7 @@ def _snapshot(root):
 @pytest.fixture
 def workdir(tmp_path, monkeypatch):
     (tmp_path / FILE).write_text("not a folder\n")
+    (tmp_path / NOT_TEXT).write_bytes("k_z = 0.02 # \u00b0".encode("latin-1"))
     (tmp_path / FOREIGN).mkdir()
     (tmp_path / FOREIGN / "mine.txt").write_text("the user's own notes\n")
     monkeypatch.chdir(tmp_path)

@@ -3,6 +3,7 @@ nothing."""
 
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -12,7 +13,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from analysis.studies import LocalExecutor, StudyConfig, run_study
+from analysis.studies import LocalExecutor, StudyConfig, StudyFolder, run_study
 
 from .toy import MODELS
 
@@ -73,8 +74,14 @@ def _interruptible() -> None:
     signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
-def test_ctrl_c_keeps_the_finished_chunks_exits_130_and_a_resume_completes(tmp_path):
-    """SIGINT to the whole process group, as a terminal's Ctrl-C sends it, on 2 workers."""
+@pytest.mark.parametrize(
+    ("signum", "status", "word"),
+    [(signal.SIGINT, 130, "interrupted"), (signal.SIGTERM, 143, "terminated")],
+    ids=["ctrl-c", "sigterm"],
+)
+def test_a_signal_keeps_the_finished_chunks_and_a_resume_completes(tmp_path, signum, status, word):
+    """SIGINT to the whole process group, as a terminal's Ctrl-C sends it, or SIGTERM to
+    the command (as a batch system stops it), on 2 workers."""
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     whole, stopped = tmp_path / "whole", tmp_path / "stopped"
     done = subprocess.run(
@@ -90,10 +97,13 @@ def test_ctrl_c_keeps_the_finished_chunks_exits_130_and_a_resume_completes(tmp_p
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline and len(list(members.glob("part-*.parquet"))) < 2:
         time.sleep(0.01)
-    os.killpg(process.pid, signal.SIGINT)
+    if signum == signal.SIGINT:
+        os.killpg(process.pid, signum)
+    else:
+        process.send_signal(signum)
     _, err = process.communicate(timeout=60)
-    assert process.returncode == 130
-    assert err.decode().strip() == "hybridkit basin: interrupted"  # no worker's traceback
+    assert process.returncode == status
+    assert err.decode().strip() == f"hybridkit basin: {word}"  # no worker's traceback
     kept = sorted(members.glob("part-*.parquet"))
     assert 2 <= len(kept) < 8, "the interrupt came too late to test a resume"
     assert not list(members.glob(".*"))  # no partial file left
@@ -167,3 +177,78 @@ def test_a_folder_of_another_study_or_of_other_files_is_refused_untouched(tmp_pa
     with pytest.raises(ValueError, match=r"not a basin study \(mine\.txt\)"):
         run_study(config, tmp_path / "notes")
     assert _snapshot(tmp_path) == before
+
+
+def _whole_and_damaged(tmp_path):
+    config = StudyConfig("toy", region=(-12.0, 4.0, -4.5, 4.5), grid=(4, 3), chunk_size=3)
+    whole = run_study(config, tmp_path / "whole", models=MODELS)
+    return config, whole
+
+
+DAMAGE = {
+    "truncated": lambda part: part.write_bytes(part.read_bytes()[:100]),
+    "empty": lambda part: part.write_bytes(b""),
+    "not parquet": lambda part: part.write_text("garbage\n"),
+    "another table": lambda part: pd.DataFrame({"a": [1]}).to_parquet(part),
+    "rows missing": lambda part: pd.read_parquet(part).iloc[:1].to_parquet(part, index=False),
+}
+
+
+@pytest.mark.parametrize("damage", DAMAGE, ids=list(DAMAGE))
+def test_a_damaged_chunk_file_is_run_again_on_resume_to_the_identical_table(tmp_path, damage):
+    config, whole = _whole_and_damaged(tmp_path)
+    study = tmp_path / "study"
+    run_study(config, study, models=MODELS)
+    part = study / "members" / "part-00002.parquet"
+    DAMAGE[damage](part)
+    folder = StudyFolder(study, config, resume=True)
+    assert list(folder.damaged()) == [2] and folder.pending() == [2]
+    pd.testing.assert_frame_equal(run_study(config, study, resume=True, models=MODELS), whole)
+    assert StudyFolder(study, config, resume=True).damaged() == {}
+
+
+@pytest.mark.parametrize(
+    "text",
+    ["[1, 2, 3]", '{"format": 2, "config": [1]}', '"study"', '{"format": 2, "hybr'],
+)
+def test_a_study_json_of_another_shape_is_refused_naming_it(tmp_path, text):
+    config = StudyConfig("toy", region=(-1.0, 1.0, -1.0, 1.0), grid=(1, 1))
+    run_study(config, tmp_path / "study", models=MODELS)
+    (tmp_path / "study" / "study.json").write_text(text)
+    before = _snapshot(tmp_path)
+    with pytest.raises(ValueError, match=r"study\.json cannot be read"):
+        run_study(config, tmp_path / "study", resume=True, models=MODELS)
+    assert _snapshot(tmp_path) == before
+
+
+def test_a_study_whose_members_is_a_file_is_refused_before_any_work(tmp_path):
+    config = StudyConfig("toy", region=(-1.0, 1.0, -1.0, 1.0), grid=(1, 1))
+    run_study(config, tmp_path / "study", models=MODELS)
+    shutil.rmtree(tmp_path / "study" / "members")
+    (tmp_path / "study" / "members").write_text("not a folder")
+    before = _snapshot(tmp_path)
+    with pytest.raises(ValueError, match=r"its members is a file"):
+        run_study(config, tmp_path / "study", resume=True, models=MODELS)
+    assert _snapshot(tmp_path) == before
+
+
+def test_a_chunk_size_beyond_numpys_integers_is_one_chunk_per_point(tmp_path):
+    """``--chunk-size 99999999999999999999``: larger than any sweep point, so one chunk each
+    (the chunk column was computed in int64 and overflowed)."""
+    fields = dict(region=(-12.0, 4.0, -4.5, 4.5), grid=(2, 2), noise=(0.0, 0.02))
+    huge = StudyConfig("toy", **fields, chunk_size=10**20)
+    table = run_study(huge, tmp_path / "huge", models=MODELS)
+    one = run_study(StudyConfig("toy", **fields, chunk_size=4), tmp_path / "four", models=MODELS)
+    pd.testing.assert_frame_equal(table, one)
+    assert table["chunk"].tolist() == [0, 0, 0, 0, 1, 1, 1, 1]
+
+
+def test_a_study_in_a_folder_whose_name_is_not_utf8_runs_and_resumes(tmp_path):
+    """A Latin-1 name typed under ``LC_ALL=C`` reaches Python as lone surrogates; pyarrow
+    takes only UTF-8 paths, so the chunk files are opened by Python."""
+    out = tmp_path / os.fsdecode(b"b\xe4sin")
+    config = StudyConfig("toy", region=(-12.0, 4.0, -4.5, 4.5), grid=(2, 2), chunk_size=1)
+    table = run_study(config, out, models=MODELS)
+    (out / "members" / "part-00001.parquet").unlink()
+    pd.testing.assert_frame_equal(run_study(config, out, resume=True, models=MODELS), table)
+    assert len(table) == 4 and StudyFolder(out, config, resume=True).damaged() == {}
