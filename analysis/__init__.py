@@ -7,4 +7,12 @@ One room per concept: ``cli/`` (one module per subcommand), ``scenarios/``
 of Section 3-3 that every chapter's scenarios share.
 """
 
-from hybrid import __version__ as __version__
+
+def __getattr__(name: str):
+    # the version is read on first use, so that importing the package (as the
+    # console script does before anything else) loads none of the libraries
+    if name == "__version__":
+        from hybrid import __version__
+
+        return __version__
+    raise AttributeError(f"module 'analysis' has no attribute {name!r}")
