@@ -1,7 +1,8 @@
-"""Collection of the package modules' doctests: a module of an optional extra whose
-dependency is not installed is not imported."""
+"""Collection of the package modules' doctests: without numba, the compiled modules
+(``_compiled.py``, ``_*_compiled.py``, the ones :func:`models._backends.compiled`
+imports) are not imported."""
 
 try:
     import numba  # noqa: F401
 except ImportError:
-    collect_ignore = ["models/avoidance/_haf_compiled.py", "models/sensing/_compiled.py"]
+    collect_ignore_glob = ["models/*/_compiled.py", "models/*/_*_compiled.py"]

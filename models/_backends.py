@@ -3,6 +3,8 @@
 ``"numba"`` is the optional extra ``hybridkit[numba]``; its modules are
 imported only when asked for, through :func:`compiled`, so a machine without
 numba runs everything on ``"numpy"`` and is told what to install otherwise.
+The compiled modules, the only ones that import numba, are named
+``_compiled.py`` or ``_*_compiled.py``.
 """
 
 from __future__ import annotations

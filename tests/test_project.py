@@ -1,5 +1,6 @@
 """Project-level gates: the layer contracts, the CLI entry point, the benchmarks."""
 
+import fnmatch
 import json
 import shutil
 import subprocess
@@ -86,3 +87,23 @@ def test_an_option_a_scenario_does_not_use_is_refused(tmp_path):
     )
     assert result.returncode == 2
     assert "the bouncing-ball scenario takes no --model, got model='zoh'" in result.stderr
+
+
+def test_only_the_compiled_modules_import_numba_at_their_top():
+    # conftest.py leaves the modules named so out of doctest collection without numba
+    # (and models._backends.compiled imports them only on request)
+    import conftest
+
+    globs = ["models/*/_compiled.py", "models/*/_*_compiled.py"]
+    importing = sorted(
+        path.relative_to(ROOT).as_posix()
+        for package in ("hybrid", "models", "analysis")
+        for path in (ROOT / package).rglob("*.py")
+        if any(
+            line.startswith(("import numba", "from numba"))
+            for line in path.read_text(encoding="utf-8").splitlines()
+        )
+    )
+    assert len(importing) >= 3
+    assert all(any(fnmatch.fnmatch(p, g) for g in globs) for p in importing), importing
+    assert getattr(conftest, "collect_ignore_glob", globs) == globs
