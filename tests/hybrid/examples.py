@@ -22,6 +22,18 @@ def bouncing_ball(restitution: float = 0.8) -> HybridSystem:
     )
 
 
+def ball_in_a_box(ceiling: float, restitution: float) -> HybridSystem:
+    """A bouncing ball between the floor and a ceiling at ``ceiling``: ``C = [0, ceiling]``,
+    D the floor while falling or the ceiling while rising."""
+    return HybridSystem(
+        lambda x: np.array([x[1], -GRAVITY]),
+        lambda x: np.array([x[0], -restitution * x[1]]),
+        Inequalities(lambda x: np.array([x[0], ceiling - x[0]])),
+        Inequalities(lambda x: np.array([-x[0], -x[1]]))
+        | Inequalities(lambda x: np.array([x[0] - ceiling, x[1]])),
+    )
+
+
 def ball_jump_times(n: int, restitution: float = 0.8, height: float = 1.0) -> np.ndarray:
     """The first ``n`` bounce times of a ball dropped at rest from ``height``."""
     t = [math.sqrt(2.0 * height / GRAVITY)]

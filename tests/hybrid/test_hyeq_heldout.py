@@ -29,7 +29,7 @@ from hybrid import (
     simulate,
     simulate_ensemble,
 )
-from tests.hybrid.examples import GRAVITY, bouncing_ball
+from tests.hybrid.examples import GRAVITY, ball_in_a_box, bouncing_ball
 
 PRIORITIES = ["jump", "flow", "random"]
 TIGHT = {"rtol": 1e-10, "atol": 1e-12}
@@ -74,13 +74,7 @@ def test_a_ball_thrown_at_a_ceiling_hits_it_under_the_default_step_control(prior
     Check points are now at most a tenth of t_span apart (MATLAB's default MaxStep):
     the ceiling is hit at t = (v0 - sqrt(v0² - 2 g (1.5 - h0))) / g."""
     e, ceiling = 0.5, 1.5
-    system = HybridSystem(
-        lambda x: np.array([x[1], -GRAVITY]),
-        lambda x: np.array([x[0], -e * x[1]]),
-        Inequalities(lambda x: np.array([x[0], ceiling - x[0]])),
-        Inequalities(lambda x: np.array([-x[0], -x[1]]))
-        | Inequalities(lambda x: np.array([x[0] - ceiling, x[1]])),
-    )
+    system = ball_in_a_box(ceiling, e)
     arc = simulate(system, [0.375, 5.0], (0.0, 2.0), 1, priority=priority, **TIGHT)
     hit = (5.0 - math.sqrt(25.0 - 2.0 * GRAVITY * (ceiling - 0.375))) / GRAVITY
     np.testing.assert_allclose(arc.jump_times, [hit], rtol=0, atol=1e-9)

@@ -38,7 +38,7 @@ from hybrid import (
     simulate,
     simulate_ensemble,
 )
-from tests.hybrid.examples import GRAVITY, bouncing_ball
+from tests.hybrid.examples import GRAVITY, ball_in_a_box, bouncing_ball
 from tests.hybrid.oracles import check_hybrid_time_domain, interval_reference
 
 PROPERTY = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -386,13 +386,7 @@ def test_a_ball_in_a_box_bounces_at_the_roots_of_its_parabolas(
     ceiling, start, v0, restitution, priority, max_step
 ):
     e = restitution
-    system = HybridSystem(
-        lambda x: np.array([x[1], -GRAVITY]),
-        lambda x: np.array([x[0], -e * x[1]]),
-        Inequalities(lambda x: np.array([x[0], ceiling - x[0]])),
-        Inequalities(lambda x: np.array([-x[0], -x[1]]))
-        | Inequalities(lambda x: np.array([x[0] - ceiling, x[1]])),
-    )
+    system = ball_in_a_box(ceiling, e)
     expected = _box_impacts(start * ceiling, v0, ceiling, e, 2.0, 12)
     assume(expected.size == 0 or abs(expected[-1] - 2.0) > 1e-6)
     arc = simulate(

@@ -44,6 +44,17 @@ def test_a_value_error_inside_a_run_is_a_failure_not_bad_input(tmp_path, monkeyp
     assert _state(out) == before
 
 
+def _two_chunks_kept_then_resumed(out, monkeypatch):
+    """The study at ``out`` stopped at its third chunk: the first two are stored, and with
+    the fault undone ``--resume`` completes the four."""
+    assert sorted(p.name for p in (out / "members").iterdir()) == [
+        "part-00000.parquet", "part-00001.parquet"
+    ]  # fmt: skip
+    monkeypatch.undo()
+    assert main([*BASIN, "--out", str(out), "--resume"]) == 0
+    assert len(pd.read_parquet(out / "members")) == 4
+
+
 def test_a_study_failing_part_way_keeps_its_chunks_and_a_resume_completes(
     tmp_path, monkeypatch, capsys
 ):
@@ -59,12 +70,7 @@ def test_a_study_failing_part_way_keeps_its_chunks_and_a_resume_completes(
     assert main([*BASIN, "--out", str(out)]) == 1
     last = capsys.readouterr().err.strip().splitlines()[-1]
     assert "the run failed (ValueError: a chunk failed)" in last and "--resume" in last
-    assert sorted(p.name for p in (out / "members").iterdir()) == [
-        "part-00000.parquet", "part-00001.parquet"
-    ]  # fmt: skip
-    monkeypatch.undo()
-    assert main([*BASIN, "--out", str(out), "--resume"]) == 0
-    assert len(pd.read_parquet(out / "members")) == 4
+    _two_chunks_kept_then_resumed(out, monkeypatch)
 
 
 def test_an_existing_read_only_folder_is_refused_not_replaced(tmp_path, monkeypatch, capsys):
@@ -178,12 +184,7 @@ def test_a_disk_that_fills_mid_study_keeps_the_chunks_before_it(tmp_path, monkey
     monkeypatch.setattr(StudyFolder, "write", fills_at_chunk_2)
     assert main([*BASIN, "--out", str(out)]) == 1
     assert "No space left on device" in capsys.readouterr().err
-    assert sorted(p.name for p in (out / "members").iterdir()) == [
-        "part-00000.parquet", "part-00001.parquet"
-    ]  # fmt: skip
-    monkeypatch.undo()
-    assert main([*BASIN, "--out", str(out), "--resume"]) == 0
-    assert len(pd.read_parquet(out / "members")) == 4
+    _two_chunks_kept_then_resumed(out, monkeypatch)
 
 
 def test_an_unreachable_scheduler_is_bad_input_and_writes_nothing(tmp_path, monkeypatch, capsys):
