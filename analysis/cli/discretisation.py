@@ -117,7 +117,9 @@ def handle(args: argparse.Namespace) -> int:
     if args.periods is None:
         args.periods = list(DEFAULT_PERIODS)
     preset = preset_for(args.preset, RunOptions(runs=args.runs, seed=args.seed))
-    for T in args.periods:
+    for i, T in enumerate(args.periods):
+        if T in args.periods[:i]:
+            raise ValueError(f"--periods {T:g} is given twice; each period is compared once")
         if preset.t_final < T:
             raise ValueError(
                 f"--periods {T:g} is longer than the horizon of {args.preset} "
@@ -126,8 +128,8 @@ def handle(args: argparse.Namespace) -> int:
     periods = tuple(args.periods)
     zoh = workload(preset, "zoh", periods)
     # every model's runs are kept for the comparison: the memory is the sum over the periods
-    # (each distinct one) and the continuous runs, not the largest of them
-    kept = [workload(preset, "zoh", (T,)) for T in dict.fromkeys(periods)]
+    # and the continuous runs, not the largest of them
+    kept = [workload(preset, "zoh", (T,)) for T in periods]
     kept.append(workload(preset, "continuous"))
     cost = dataclasses.replace(
         zoh,

@@ -117,6 +117,11 @@ CASES = [
     (["compare-discretisation", "fig3-8", "--periods", "-0.01"], 2, ["--periods", "'-0.01'"]),
     (["compare-discretisation", "fig3-8", "--periods"], 2, ["--periods", "at least one"]),
     (["compare-discretisation", "fig3-8", "--periods", "1000"], 2, ["--periods 1000", "300"]),
+    (
+        ["compare-discretisation", "fig3-8", "--periods", "0.01", "0.02", "0.01"],
+        2,
+        ["--periods 0.01", "twice"],
+    ),
     (["compare-discretisation", "fig6-1", "--periods", "0.01"], 2, ["--periods", "fig6-1"]),
     (["compare-discretisation", "fig6-1", "--runs", "2"], 2, ["--runs", "fig6-1", "run 0"]),
     (["compare-discretisation", "fig3-8", "--t-final", "5"], 2, ["--t-final", "fig3-8"]),
