@@ -56,6 +56,20 @@ def _reference(config, row):
     return outcome.value, arrival, gap.min(), np.count_nonzero(np.diff(near)), poses[-1]
 
 
+def _member_preset(base, row, config, **model):
+    """``base`` as a study member's run: its start, the study's seed and horizon, run
+    ``row.stream`` of ``row.stream + 1`` without heading jitter, ``model`` replaced."""
+    return dataclasses.replace(
+        base,
+        **model,
+        initial_position=(row.x0, row.y0),
+        heading_jitter_std=0.0,
+        n_runs=row.stream + 1,
+        seed=config.seed,
+        t_final=config.t_final,
+    )
+
+
 @pytest.mark.parametrize("noise", [0.0, 0.02])
 def test_running_metrics_equal_the_shared_metrics_on_recorded_runs(noise):
     config = StudyConfig(
@@ -92,15 +106,8 @@ def test_a_grid_study_reproduces_individual_preset_runs_member_for_member(noise)
     assert len(rows) == 4
     base = get_preset("fig3-8")
     for row in rows:
-        preset = dataclasses.replace(
-            base,
-            params=dataclasses.replace(base.params, noise_std=row.noise_std),
-            initial_position=(row.x0, row.y0),
-            heading_jitter_std=0.0,
-            n_runs=row.stream + 1,
-            seed=config.seed,
-            t_final=config.t_final,
-        )
+        params = dataclasses.replace(base.params, noise_std=row.noise_std)
+        preset = _member_preset(base, row, config, params=params)
         assert preset.initial_poses()[row.stream, 2] == pytest.approx(row.theta0, abs=1e-15)
         t, poses = run_preset(preset, engine="ensemble").runs[row.stream]
         metrics = run_metrics(t, poses, preset.params.field.source)
@@ -135,15 +142,8 @@ def test_a_sensing_leader_study_reproduces_individual_avoidance_runs_member_for_
     base = get_avoidance_preset("fig4-13")
     switched = 0
     for row in rows:
-        preset = dataclasses.replace(
-            base,
-            seeking=dataclasses.replace(base.seeking, noise_std=row.noise_std),
-            initial_position=(row.x0, row.y0),
-            heading_jitter_std=0.0,
-            n_runs=row.stream + 1,
-            seed=config.seed,
-            t_final=config.t_final,
-        )
+        seeking = dataclasses.replace(base.seeking, noise_std=row.noise_std)
+        preset = _member_preset(base, row, config, seeking=seeking)
         assert preset.initial_poses()[row.stream, 2] == pytest.approx(row.theta0, abs=1e-15)
         runs = run_avoidance(preset, sensing="analytic")
         assert (runs.model, runs.engine, runs.sensing) == ("zoh", "ensemble", "analytic")

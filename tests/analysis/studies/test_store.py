@@ -32,13 +32,19 @@ def _basin(*args, cwd):
     return [sys.executable, "-m", "analysis.cli", "basin", *ARGS, *args]
 
 
-def test_a_study_killed_by_sigkill_resumes_to_the_identical_table(tmp_path):
-    env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    whole, killed = tmp_path / "whole", tmp_path / "killed"
+def _uninterrupted(tmp_path, env):
+    """The study run whole, in ``tmp_path / "whole"``, to compare a resumed one with."""
+    whole = tmp_path / "whole"
     done = subprocess.run(
         _basin("--out", str(whole), cwd=tmp_path), cwd=tmp_path, env=env, capture_output=True
     )
     assert done.returncode == 0, done.stderr.decode()
+    return whole
+
+
+def test_a_study_killed_by_sigkill_resumes_to_the_identical_table(tmp_path):
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    whole, killed = _uninterrupted(tmp_path, env), tmp_path / "killed"
     process = subprocess.Popen(
         _basin("--out", str(killed), cwd=tmp_path), cwd=tmp_path, env=env,
         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
@@ -83,11 +89,7 @@ def test_a_signal_keeps_the_finished_chunks_and_a_resume_completes(tmp_path, sig
     """SIGINT to the whole process group, as a terminal's Ctrl-C sends it, or SIGTERM to
     the command (as a batch system stops it), on 2 workers."""
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    whole, stopped = tmp_path / "whole", tmp_path / "stopped"
-    done = subprocess.run(
-        _basin("--out", str(whole), cwd=tmp_path), cwd=tmp_path, env=env, capture_output=True
-    )
-    assert done.returncode == 0, done.stderr.decode()
+    whole, stopped = _uninterrupted(tmp_path, env), tmp_path / "stopped"
     process = subprocess.Popen(
         _basin("--out", str(stopped), "--workers", "2", cwd=tmp_path), cwd=tmp_path, env=env,
         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True,
