@@ -6,20 +6,25 @@ signed distance, ``R_pq = {c_p >= (mu - lambda) c_q}``)::
 
     0 -> 2   K n (not O1  U  {z1 <= z2})     (entry="mode-1": K n not O1)
     0 -> 1   K
-    1 -> 0   {sqrt(z) > kappa}
+    1 -> 0   not K
     1 -> 2   K n (not O1  U  (O2 n R_12))
-    2 -> 0   {sqrt(z) > kappa}
+    2 -> 0   not K
     2 -> 1   K n O1 n (not O2  U  R_21)
 
 which is Algorithm 1 branch by branch (:func:`~models.avoidance.mode_update`):
 a jump is taken exactly where the law would change ``q``, to the mode it
-would choose. All guards but the exits from the perimeter are closed sets
-given by continuous margins, so :func:`hybrid.simulate` locates each switch
-on its boundary; the exit is the strict ``sqrt(z) > kappa`` of the algorithm
-(an :class:`hybrid.Indicator`, bisected), so that a state entering the
-perimeter exactly on it is not sent straight back. Sampled implementations
-call :func:`~models.avoidance.mode_update` at their samples on the same
-:class:`~models.avoidance.ModeInputs`.
+would choose. Every guard is a closed set given by continuous margins, so
+:func:`hybrid.simulate` locates each switch on its boundary. ``K`` and
+``O_q`` are closed, as the algorithm tests them (``sqrt(z) <= kappa``,
+``r in O_q``); their complements, where the algorithm's test is strict, begin
+:data:`~models._boundary.OPEN_SIDE` beyond the boundary (``not K`` is
+``sqrt(z) >= kappa + OPEN_SIDE``, ``not O_q`` a signed distance
+``<= -OPEN_SIDE``), so a state that enters the perimeter or an ``O_q``
+exactly on its boundary is not sent straight back, and a switch on a shared
+boundary is never undone at the same instant (the ratio tests need no such
+split: ``mu - lambda > 1`` keeps ``R_12`` and ``R_21`` apart). Sampled
+implementations call :func:`~models.avoidance.mode_update` at their samples
+on the same :class:`~models.avoidance.ModeInputs`.
 """
 
 from __future__ import annotations
@@ -28,7 +33,8 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from hybrid import Edge, HybridAutomaton, Indicator, Inequalities, Mode
+from hybrid import Edge, HybridAutomaton, Inequalities, Mode
+from models._boundary import OPEN_SIDE
 
 from ._haf import HafParameters, ModeInputs
 
@@ -123,7 +129,7 @@ def haf_automaton(
     >>> haf = haf_automaton([move] * 3, law, p)
     >>> x0 = haf.initial_state("0", [-2.0])
     >>> arc = simulate(haf.system, x0, (0.0, 4.0), 10, max_step=0.1)  # the disc: two crossings
-    >>> haf.mode_sequence(arc), np.round(arc.jump_times, 9).tolist()
+    >>> haf.mode_sequence(arc), np.round(arc.jump_times, 6).tolist()
     (('0', '1', '0'), [1.0, 3.0])
     """
     if len(flows) != 3:
@@ -135,28 +141,30 @@ def haf_automaton(
         return kappa - np.sqrt(law(x, t).z)
 
     def outside(x, t):
-        return bool(law(x, t).z > kappa * kappa)
+        return -inside(x, t) - OPEN_SIDE
 
     def zero_to_two(x, t):
         v = law(x, t)
         if params.entry == "mode-1":
-            return min(inside(x, t), -v.signed1)
-        return min(inside(x, t), max(-v.signed1, v.z2 - v.z1))
+            return min(inside(x, t), -v.signed1 - OPEN_SIDE)
+        return min(inside(x, t), max(-v.signed1 - OPEN_SIDE, v.z2 - v.z1))
 
     def one_to_two(x, t):
         v = law(x, t)
-        return min(inside(x, t), max(-v.signed1, min(v.signed2, ratio_margin(v.c1, v.c2, params))))
+        ratio = ratio_margin(v.c1, v.c2, params)
+        return min(inside(x, t), max(-v.signed1 - OPEN_SIDE, min(v.signed2, ratio)))
 
     def two_to_one(x, t):
         v = law(x, t)
-        return min(inside(x, t), v.signed1, max(-v.signed2, ratio_margin(v.c2, v.c1, params)))
+        ratio = ratio_margin(v.c2, v.c1, params)
+        return min(inside(x, t), v.signed1, max(-v.signed2 - OPEN_SIDE, ratio))
 
     edges = [
         Edge("0", "2", Inequalities(zero_to_two)),
         Edge("0", "1", Inequalities(inside)),
-        Edge("1", "0", Indicator(outside)),
+        Edge("1", "0", Inequalities(outside)),
         Edge("1", "2", Inequalities(one_to_two)),
-        Edge("2", "0", Indicator(outside)),
+        Edge("2", "0", Inequalities(outside)),
         Edge("2", "1", Inequalities(two_to_one)),
     ]
     modes = [Mode(name, flow) for name, flow in zip(MODE_NAMES, flows)]

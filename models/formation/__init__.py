@@ -7,7 +7,7 @@
   its detected objects (:func:`follower_view`, :class:`FollowerView`): its
   target, possibly the wrong robot (Fig. 5-7b), the nearest obstacle and robot;
 * the regions of Eq. (5-2.7) (:class:`Region`, :func:`region_of`,
-  :func:`region_margins`, :data:`REGION_CROSSINGS`) and the commands:
+  :func:`region_margins`, :func:`exit_width`, :data:`REGION_CROSSINGS`) and the commands:
   :func:`tracking_command` (5-2.5), :func:`avoidance_command` (Algorithm 2,
   Eq. 5-2.8), :func:`collision_command` (Section 5-2-2),
   :func:`follower_command` (all of them);
@@ -35,6 +35,7 @@ from models.formation._leaders import straight_line_leader as straight_line_lead
 from models.formation._parameters import FollowerParameters as FollowerParameters
 from models.formation._regions import REGION_CROSSINGS as REGION_CROSSINGS
 from models.formation._regions import Region as Region
+from models.formation._regions import exit_width as exit_width
 from models.formation._regions import region_margins as region_margins
 from models.formation._regions import region_of as region_of
 from models.formation._shapes import SNAKE as SNAKE
@@ -64,6 +65,7 @@ __all__ = [
     "Region",
     "avoidance_command",
     "collision_command",
+    "exit_width",
     "follower_command",
     "follower_view",
     "range_bearing",

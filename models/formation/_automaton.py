@@ -8,7 +8,12 @@ from hybrid import Edge, HybridAutomaton, Inequalities, Mode
 from models.formation._control import follower_command
 from models.formation._leaders import LeaderMotion
 from models.formation._parameters import FollowerParameters
-from models.formation._regions import REGION_CROSSINGS, Region, region_margins, true_obstacle
+from models.formation._regions import (
+    REGION_CROSSINGS,
+    Region,
+    region_margins,
+    true_obstacle,
+)
 from models.formation._tracking import range_bearing, relative_position
 from models.unicycle import unicycle_rates
 
@@ -34,9 +39,10 @@ def region_automaton(
     :data:`REGION_CROSSINGS`'s region, its guard the crossed margin ``<= 0``.
     Simulate with ``priority="flow"``: the switch is then where the flow
     leaves its region, on Eq. (5-2.7)'s boundary to ``event_tol`` (with
-    ``params.hysteresis = 0``). Neighbouring regions share their boundary, so
-    under jump priority a switch would be undone at once; with
-    ``params.hysteresis > 0`` both priorities give the same solution.
+    ``params.hysteresis = 0``). Neighbouring regions share their boundary; the
+    region entered holds it and is left :func:`~models.formation.exit_width`
+    beyond it, so a switch is never undone at the same instant, under jump
+    priority either.
 
     Parameters
     ----------

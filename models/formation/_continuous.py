@@ -13,6 +13,7 @@ from models.formation._leaders import LeaderMotion
 from models.formation._regions import (
     Region,
     crossed_region,
+    exit_width,
     region_margins,
     region_of,
     true_obstacle,
@@ -76,7 +77,8 @@ def continuous_system(group) -> HybridSystem:
         for i, (_, _, z_obs, _, x_obs, z_col, _) in enumerate(seen):
             p = group.followers[i]
             out.extend(region_margins(regions[i], z_obs, x_obs, p))
-            col = p.z_col_safe + p.hysteresis - z_col if colliding[i] else z_col - p.z_col_safe
+            exit_ = p.z_col_safe + exit_width(p) - z_col
+            col = exit_ if colliding[i] else z_col - p.z_col_safe
             out.append(col)
         return np.array(out, dtype=float)
 

@@ -12,9 +12,9 @@ Robots are numbered ``0`` (leader), ``1``, ``2`` (followers), as in
   :func:`~hybrid.simulate` (through its ``hybrid_system``).
 * :meth:`FormationGroup.continuous`, perfect sensing in continuous time: each
   follower knows its target, and its region of Eq. (5-2.7) and collision flag
-  are discrete states switched exactly on the region boundaries. Run it with
-  ``simulate(..., priority="flow")`` (the regions share their boundaries; see
-  :func:`region_margins`), or with any priority when ``hysteresis > 0``.
+  are discrete states switched exactly on the region boundaries (the way back
+  across a boundary is open: :func:`~models.formation.exit_width`), under
+  either priority.
 """
 
 from __future__ import annotations
@@ -379,8 +379,10 @@ class FormationGroup:
         root-found by the solver); a jump switches the follower and boundary
         whose margin is lowest to the region beyond it (``D`` is where some
         margin is <= 0). Under flow priority a switch happens where the
-        flow leaves its region, i.e. exactly on Eq. (5-2.7)'s boundaries;
-        jump priority needs ``hysteresis > 0`` (else a switch is undone at once).
+        flow leaves its region, i.e. exactly on Eq. (5-2.7)'s boundaries. The
+        region entered holds its boundary and is left :func:`exit_width`
+        beyond it, so a switch is never undone at the same instant, under
+        jump priority either.
 
         Returns
         -------

@@ -19,10 +19,11 @@ import enum
 
 import numpy as np
 
+from models._boundary import OPEN_SIDE
 from models.formation._parameters import FollowerParameters
 from models.formation._tracking import range_bearing, relative_position
 
-__all__ = ["REGION_CROSSINGS", "Region", "region_margins", "region_of"]
+__all__ = ["REGION_CROSSINGS", "Region", "exit_width", "region_margins", "region_of"]
 
 #: Margin of a region's unused boundary slots: never crossed.
 _NEVER = 1.0e3
@@ -81,13 +82,27 @@ def region_of(z_obs, psi_obs, params: FollowerParameters) -> np.ndarray:
     return np.where(z <= params.z_obs_safe, safe, out).astype(int)
 
 
+def exit_width(params: FollowerParameters) -> float:
+    """How far beyond a boundary a region (or the collision flag) is left [m].
+
+    ``params.hysteresis``, or :data:`~models._boundary.OPEN_SIDE` where that is
+    smaller (0: the regions of Eq. 5-2.7, their outer sides open).
+
+    Examples
+    --------
+    >>> exit_width(FollowerParameters()), exit_width(FollowerParameters(hysteresis=0.01))
+    (1e-08, 0.01)
+    """
+    return max(params.hysteresis, OPEN_SIDE)
+
+
 def region_margins(region, z_obs, x_obs, params: FollowerParameters) -> np.ndarray:
     """Region ``region``'s closed set as ``{m >= 0}``: three margins per point, shape ``(..., 3)``.
 
     ``FREE``: ``z_obs - z_obs_range``; ``TF``: ``z_obs - z_obs_safe``,
     ``z_obs_range + h - z_obs``, ``x_obs + h``; ``TB``: the same with
     ``h - x_obs``; ``SF``: ``z_obs_safe + h - z_obs``, ``x_obs + h``; ``SB``:
-    ``z_obs_safe + h - z_obs``, ``h - x_obs`` (``h`` the hysteresis). Unused
+    ``z_obs_safe + h - z_obs``, ``h - x_obs`` (``h`` the :func:`exit_width`). Unused
     slots hold a constant positive margin. Slot ``k`` of region ``r`` is
     crossed into ``REGION_CROSSINGS[r][k]``.
 
@@ -108,12 +123,12 @@ def region_margins(region, z_obs, x_obs, params: FollowerParameters) -> np.ndarr
     Examples
     --------
     >>> p = FollowerParameters(z_obs_safe=0.3, z_obs_range=1.0)
-    >>> region_margins(Region.TF, 0.5, 0.2, p).round(12).tolist()
+    >>> region_margins(Region.TF, 0.5, 0.2, p).round(6).tolist()
     [0.2, 0.5, 0.2]
     """
     z = np.asarray(z_obs, dtype=float)
     x = np.asarray(x_obs, dtype=float)
-    h, safe, far = params.hysteresis, params.z_obs_safe, params.z_obs_range
+    h, safe, far = exit_width(params), params.z_obs_safe, params.z_obs_range
     never = np.full(np.broadcast_shapes(z.shape, x.shape), _NEVER)
     region = Region(int(region))
     if region is Region.FREE:

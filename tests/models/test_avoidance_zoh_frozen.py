@@ -4,10 +4,13 @@
 returned, before the leader's hot path was optimised, on random batches drawn
 here from fixed seeds (vehicles within 0.6-4 m of the obstacle, so every branch
 of Algorithm 1 and of the clearances is taken). Optimisations of the NumPy path
-must keep these outputs to the bit, except the moving average's runs (``RUN_ATOL``:
-its running sum, :mod:`models.avoidance._zoh_leader`); its ring of ``phi`` is
-read and written here in the frozen layout, oldest first. Regenerate only for a deliberate change of
-results: ``python -m tests.models.test_avoidance_zoh_frozen``.
+must keep these outputs, to the rounding of NumPy's transcendental functions:
+their last bit depends on the CPU (NumPy dispatches ``sin``, ``arctan2``, ...
+to SIMD kernels by the instruction sets it finds, AVX2 or AVX-512), so one
+sample is held to ``SAMPLE_RTOL`` and a run to ``RUN_ATOL``, the modes exactly.
+The moving average's ring of ``phi`` is read and written here in the frozen
+layout, oldest first. Regenerate only for a deliberate change of results:
+``python -m tests.models.test_avoidance_zoh_frozen``.
 """
 
 from pathlib import Path
@@ -113,26 +116,30 @@ def _outputs(name: str) -> dict[str, np.ndarray]:
     }
 
 
-#: The moving average's runs: its running sum rounds differently from the first
-#: implementation's sum of the whole window (the mean by <= 2 N eps max|phi|, ~1e-14
-#: rad here, N = 16); over 200 samples that moves the states by at most 1.2e-10 (the
-#: filter's states reach |50|). Modes stay equal; one sample (the ``memory`` keys) to
-#: the bit.
-RUN_ATOL = 1e-9
+#: One sample (the ``memory`` and ``u`` keys): a few ulps of the states (|x| <= 500)
+#: from the last bit of ``sin``/``cos``/``arctan2`` (measured: 2.2e-15 relative
+#: between NumPy's AVX2 and AVX-512 kernels).
+SAMPLE_RTOL = 1e-13
+#: A 200-sample run: those ulps, and the moving average's running sum (which rounds
+#: differently from the first implementation's sum of the whole window, by
+#: <= 2 N eps max|phi|), grow through the filters and the plant; measured 2.5e-7 with
+#: noise (its draws move the oscillation) and 3e-9 without. Modes stay equal.
+RUN_ATOL = 1e-5
 
 
+@pytest.mark.boundary
 @pytest.mark.parametrize("name", CONFIGS)
-def test_the_leader_gives_its_frozen_outputs_to_the_bit(name):
+def test_the_leader_gives_its_frozen_outputs(name):
     frozen = np.load(FROZEN)
-    averaged = CONFIGS[name][0] == "moving-average"
     for key, value in _outputs(name).items():
         expected, message = frozen[f"{name}.{key}"], f"{name}.{key}"
-        if averaged and key in ("plant_final", "controller_final"):
+        if key in ("plant_final", "controller_final"):
             np.testing.assert_allclose(value, expected, rtol=0, atol=RUN_ATOL, err_msg=message)
-            if key == "controller_final":
-                np.testing.assert_array_equal(value[:, 2], expected[:, 2], err_msg="modes")
         else:
-            np.testing.assert_array_equal(value, expected, err_msg=message)
+            scale = np.maximum(np.abs(expected), 1.0)
+            np.testing.assert_array_less(np.abs(value - expected), SAMPLE_RTOL * scale, message)
+        if key in ("memory", "first_memory", "controller_final"):
+            np.testing.assert_array_equal(value[:, 2], expected[:, 2], err_msg=f"{message} modes")
 
 
 def freeze() -> None:

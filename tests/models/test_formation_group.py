@@ -4,6 +4,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy.optimize import fsolve
 
 from hybrid import simulate, simulate_ensemble
@@ -13,6 +15,7 @@ from models.formation import (
     FollowerParameters,
     FormationGroup,
     Region,
+    exit_width,
     range_bearing,
     region_automaton,
     region_of,
@@ -20,6 +23,7 @@ from models.formation import (
     straight_line_leader,
 )
 from models.sensing import Lidar, Sensing
+from tests.ulps import nudged
 
 TABLE_C1 = FollowerParameters(psi_range=7 / 36 * math.pi)  # triangle, no obstacle
 TABLE_C2 = FollowerParameters(z_range=0.5, psi_range=7 / 36 * math.pi)  # snake
@@ -40,7 +44,7 @@ def _obstacle_coordinates(x, obstacle):
 def _boundary(source, target, z_obs, x_obs, p):
     """The quantity that is zero on the boundary crossed from ``source`` to ``target``:
     entering on Eq. (5-2.7)'s boundary, leaving outward or across the side ``h`` beyond."""
-    h, safe, far = p.hysteresis, p.z_obs_safe, p.z_obs_range
+    h, safe, far = exit_width(p), p.z_obs_safe, p.z_obs_range
     return {
         ("FREE", "TF"): z_obs - far,
         ("FREE", "TB"): z_obs - far,
@@ -310,19 +314,36 @@ def test_a_run_reports_when_a_follower_takes_the_other_follower_for_the_leader()
     assert not seen[:, 1].any()  # follower 2 tracks the leader
 
 
-def test_collision_flags_switch_exactly_at_z_col_safe():
+def _parting_followers(x0_ulps=(0, 0), priority="flow"):
     # the followers start 0.45 m apart (both avoiding each other, Section 5-2-2) and part
-    # as follower 2 makes for its side; both flags drop where they are z_col,safe apart
-    p = TABLE_C1
-    group = FormationGroup(straight_line_leader((0.0, 0.0, 0.0), 0.1), TRIANGLE, p)
-    x0 = group.continuous_initial_state([[-1.0, -1.0, 0.785], [-1.2, -0.6, 0.3]])
+    # as follower 2 makes for its side; x0_ulps nudges follower 2's start
+    group = FormationGroup(straight_line_leader((0.0, 0.0, 0.0), 0.1), TRIANGLE, TABLE_C1)
+    x2, y2 = (nudged(v, k) for v, k in zip((-1.2, -0.6), x0_ulps))
+    x0 = group.continuous_initial_state([[-1.0, -1.0, 0.785], [x2, y2, 0.3]])
     assert x0[-2:].tolist() == [1.0, 1.0]
-    arc = simulate(group.continuous(), x0, (0, 60), 10, priority="flow")
+    return group, simulate(group.continuous(), x0, (0, 60), 10, priority=priority)
+
+
+@pytest.mark.boundary
+@pytest.mark.parametrize("priority", ["flow", "jump"])
+def test_collision_flags_drop_just_beyond_z_col_safe(priority):
+    # both flags drop where the followers are z_col,safe apart, on the open side of it
+    # (models._boundary.OPEN_SIDE beyond), and are not raised again at that instant
+    group, arc = _parting_followers(priority=priority)
     assert arc.n_jumps == 2 and arc.x[-1, -2:].tolist() == [0.0, 0.0]
     for k in arc.jump_indices:
         poses = group.robot_poses(arc.x[k][:9], arc.t[k])
         gap = np.linalg.norm(poses[1, :2] - poses[2, :2])
-        assert gap == pytest.approx(p.z_col_safe, abs=1e-9)
+        assert gap == pytest.approx(TABLE_C1.z_col_safe + exit_width(TABLE_C1), abs=1e-9)
+
+
+@pytest.mark.boundary
+@settings(max_examples=6, deadline=None)
+@given(ulps=st.tuples(st.integers(-4, 4), st.integers(-4, 4)))
+def test_collision_flags_drop_twice_whatever_the_last_bits(ulps):
+    # a start a few ulps away gives the same switches: two drops, none raised again
+    _, arc = _parting_followers(ulps)
+    assert arc.n_jumps == 2 and arc.x[-1, -2:].tolist() == [0.0, 0.0]
 
 
 def test_with_hysteresis_both_priorities_switch_alike():

@@ -41,6 +41,7 @@ CASES = [(lidar, extraction, noise) for lidar in LIDARS for extraction in EXTRAC
          for noise in (False, True)]  # fmt: skip
 
 
+@pytest.mark.boundary
 @pytest.mark.parametrize("backend", ["numpy", "numba"])
 @pytest.mark.parametrize(("lidar", "extraction", "noise"), CASES)
 def test_the_analytic_model_gives_its_frozen_detections_to_the_bit(
