@@ -5,8 +5,13 @@ folder, ``--out DIR``, and that folder is replaced as a whole:
 
 1. **Checked before any work** (:func:`check_location`): ``DIR`` is not a
    file, not under a file, its nearest existing ancestor is writable, and if
-   ``DIR`` exists it holds only files that hybridkit wrote there (those its
-   ``manifest.json`` lists), so that replacing it deletes nothing else.
+   ``DIR`` exists it holds only files that hybridkit wrote there, so that
+   replacing it deletes nothing else. The folder's ``manifest.json`` is
+   untrusted input (:mod:`analysis._manifest`): a file counts as hybridkit's
+   only if it is a plain file directly in ``DIR``, named by a valid manifest,
+   with the size and SHA-256 recorded there; a manifest entry with a path
+   (``../x``, ``/x``, ``a/b``) makes the whole manifest invalid. A file
+   edited since hybridkit wrote it (``metrics.json``) is the user's.
 2. **Locked** (:class:`OutputFolder`): the lock is ``PARENT/.DIR.lock``, held
    with `filelock <https://py-filelock.readthedocs.io>`_ for the whole run;
    ``PARENT/.DIR.owner`` names the holder's PID and command. A second run
@@ -20,13 +25,19 @@ folder, ``--out DIR``, and that folder is replaced as a whole:
    SIGTERM are held back until both are done). A reader sees
    the complete old set, the complete new set, or (between the two renames)
    no folder: ``metrics.json`` never names a figure other than the one beside
-   it. Then the previous folder's files, those its manifest lists, are
-   deleted; anything else found there is left, and said.
+   it. Then the previous folder's files hybridkit wrote are deleted (verified
+   as in step 1, again); anything else found there is kept and named in one
+   line. Where ``DIR`` itself cannot be renamed (a mount point, such as a
+   container's volume: ``EBUSY``, or ``EXDEV``), its files are replaced one
+   by one inside it instead, each atomically, the manifest last (written
+   first as ``.manifest.pending.json``, so that a crash leaves every file
+   matching one of the two manifests): a reader may then see a mixed set
+   for a moment.
 5. **Recovered** on the next run into ``DIR`` (under the lock): a crash
    between the two renames leaves ``DIR`` missing and a ``.previous``
    folder, which is renamed back; a ``.previous`` folder beside ``DIR`` (a
    crash while deleting it) is deleted as in step 4; staged folders of
-   killed runs are removed.
+   killed runs are removed. Links named like these siblings are left alone.
 
 A failure anywhere before the commit (disk full, Ctrl-C, SIGTERM) removes
 the staged folder and leaves the previous results as they were.
@@ -34,6 +45,7 @@ the staged folder and leaves the previous results as they were.
 
 from __future__ import annotations
 
+import errno
 import glob
 import hashlib
 import json
@@ -50,6 +62,8 @@ from typing import Any
 
 from filelock import FileLock, Timeout
 
+from analysis._manifest import MANIFEST, PENDING, inventory, is_plain_name, kept_line
+
 __all__ = [
     "MANIFEST",
     "FolderBusyError",
@@ -61,13 +75,13 @@ __all__ = [
     "write_atomic",
 ]
 
-#: Name of the file that lists what a folder's run wrote (written last).
-MANIFEST = "manifest.json"
 MANIFEST_VERSION = 1
 #: Bytes the names beside an output folder add to its own (``.DIR.partial-TIME-RANDOM-PID``).
 SIBLING_BYTES = 48
 #: Bytes the paths in an output folder add to its own (``members/.part-00000.parquet.RANDOM.tmp``).
 INSIDE_BYTES = 64
+#: Why a folder cannot be renamed: a mount point (``EBUSY``), another file system (``EXDEV``).
+UNMOVABLE = (errno.EBUSY, errno.EXDEV)
 
 
 class OutputLocationError(ValueError):
@@ -130,18 +144,6 @@ def _fsync_folder(path: Path) -> None:
         os.close(fd)
 
 
-def _written_by_hybridkit(folder: Path) -> tuple[set[str], list[str]]:
-    """Names a folder's manifest lists (with the manifest), and entries it does not."""
-    entries = sorted(p.name for p in folder.iterdir())
-    listed: set[str] = set()
-    try:
-        manifest = json.loads((folder / MANIFEST).read_text(encoding="utf-8"))
-        listed = {*manifest["files"], MANIFEST}
-    except (OSError, ValueError, KeyError, TypeError):
-        pass
-    return listed, [name for name in entries if name not in listed]
-
-
 def check_location(path: str | Path, flag: str = "--out") -> Path:
     """Refuse an output folder that cannot be written, before any work.
 
@@ -193,12 +195,13 @@ def check_location(path: str | Path, flag: str = "--out") -> Path:
     if os.path.isdir(target) and not os.access(target, os.W_OK | os.X_OK):
         raise OutputLocationError(f"{flag} {path} is a folder that is not writable")
     if os.path.isdir(target):
-        _, foreign = _written_by_hybridkit(target)
-        if foreign:
-            shown = ", ".join(foreign[:5]) + (", ..." if len(foreign) > 5 else "")
+        kept = inventory(target).kept
+        if kept:
+            shown = ", ".join(kept[:5]) + (f", and {len(kept) - 5} more" if len(kept) > 5 else "")
             raise OutputLocationError(
                 f"{flag} {path} holds files hybridkit did not write there ({shown}); "
-                "replacing the folder would delete them: give a new or empty folder"
+                "replacing the folder would delete them: move them out, or give a new or "
+                "empty folder"
             )
     return target
 
@@ -311,7 +314,9 @@ class OutputFolder:
         return self.path.parent / f".{self.path.name}.owner"
 
     def _siblings(self, kind: str) -> list[Path]:
-        return sorted(self.path.parent.glob(f".{glob.escape(self.path.name)}.{kind}-*"))
+        """Folders ``.DIR.KIND-*`` beside the folder (links to folders are not hybridkit's)."""
+        found = self.path.parent.glob(f".{glob.escape(self.path.name)}.{kind}-*")
+        return sorted(p for p in found if p.is_dir() and not p.is_symlink())
 
     def __enter__(self) -> OutputFolder:
         self.path.parent.mkdir(parents=True, exist_ok=True)
@@ -387,6 +392,20 @@ class OutputFolder:
         """
         if self._lock is None:
             raise RuntimeError("OutputFolder.commit needs the folder's lock: use it in `with`")
+        for name in files:
+            if not is_plain_name(name) or name in (MANIFEST, PENDING):
+                raise ValueError(f"output file names must be plain and not {MANIFEST}: {name!r}")
+        listing = {
+            name: {"bytes": len(data), "sha256": hashlib.sha256(data).hexdigest()}
+            for name, data in files.items()
+        }
+        manifest = {
+            "manifest_version": MANIFEST_VERSION,
+            "command": list(self.command),
+            "written": _now(),
+            "files": listing,
+        }
+        manifest_bytes = (json.dumps(manifest, indent=2) + "\n").encode()
         staging = Path(
             tempfile.mkdtemp(
                 prefix=f".{self.path.name}.partial-{time.time_ns():x}-",
@@ -395,40 +414,60 @@ class OutputFolder:
             )
         )
         os.chmod(staging, 0o777 & ~_umask())
-        listing = {}
         for name, data in files.items():
-            if Path(name).name != name or name == MANIFEST:
-                raise ValueError(f"output file names must be plain and not {MANIFEST}: {name!r}")
             write_atomic(staging / name, data)
-            listing[name] = {"bytes": len(data), "sha256": hashlib.sha256(data).hexdigest()}
-        manifest = {
-            "manifest_version": MANIFEST_VERSION,
-            "command": list(self.command),
-            "written": _now(),
-            "files": listing,
-        }
-        write_atomic(staging / MANIFEST, (json.dumps(manifest, indent=2) + "\n").encode())
+        write_atomic(staging / MANIFEST, manifest_bytes)
         _fsync_folder(staging)
-        previous = None
+        previous, swapped = None, True
         with signals_deferred():  # Ctrl-C or SIGTERM between the renames waits for both
             if self.path.exists():
                 previous = self.path.parent / f".{self.path.name}.previous-{time.time_ns():x}"
-                os.rename(self.path, previous)
-            os.rename(staging, self.path)
+                try:
+                    os.rename(self.path, previous)
+                except OSError as error:
+                    if error.errno not in UNMOVABLE:
+                        raise
+                    previous, swapped = None, False
+            if swapped:
+                os.rename(staging, self.path)
+        if not swapped:
+            shutil.rmtree(staging, ignore_errors=True)
+            self._replace_inside(files, manifest_bytes)
         _fsync_folder(self.path.parent)
         if previous is not None:
             self._discard(previous)
         return [self.path / name for name in (*files, MANIFEST)]
 
+    def _replace_inside(self, files: Mapping[str, bytes], manifest: bytes) -> None:
+        """Where the folder itself cannot be renamed (a mount point: ``EBUSY``; another
+        file system: ``EXDEV``), replace its files one by one, each atomically
+        (:func:`write_atomic`): the new manifest first as :data:`PENDING`, so that at any
+        moment each file matches the old manifest or the pending one, then the files,
+        then ``manifest.json``; then what only the old set had is deleted (files
+        hybridkit did not write were refused before the run)."""
+        old = inventory(self.path).ours - {*files, MANIFEST, PENDING}
+        with signals_deferred():
+            write_atomic(self.path / PENDING, manifest)
+            for name, data in files.items():
+                write_atomic(self.path / name, data)
+            write_atomic(self.path / MANIFEST, manifest)
+            (self.path / PENDING).unlink()
+            for name in old:
+                (self.path / name).unlink(missing_ok=True)
+            _fsync_folder(self.path)
+        self.notes.append(
+            f"{self.path} cannot be renamed (a mount point?): its files were replaced one by "
+            "one, the manifest last"
+        )
+
     def _discard(self, previous: Path) -> None:
-        """Delete what the previous run wrote; leave anything else, and say so."""
-        listed, foreign = _written_by_hybridkit(previous)
-        for name in listed:
+        """Delete what the previous run wrote (:func:`analysis._manifest.inventory`); keep
+        anything else, and say so in one line."""
+        found = inventory(previous)
+        for name in found.ours:
             (previous / name).unlink(missing_ok=True)
-        if foreign:
-            self.notes.append(
-                f"kept {previous}: it holds files hybridkit did not write ({', '.join(foreign)})"
-            )
+        if found.kept:
+            self.notes.append(kept_line(found.kept, previous))
         else:
             previous.rmdir()
 

@@ -251,7 +251,10 @@ def test_a_superseded_set_left_by_a_crash_is_deleted_but_not_the_users_files(tmp
     assert main([*ARGS, "--seed", "1", "--out", str(out)]) == 0
     stale = tmp_path / ".out.previous-0001"
     stale.mkdir()
-    (stale / "manifest.json").write_text('{"files": {"metrics.json": {}}}')
+    digest = hashlib.sha256(b"{}").hexdigest()
+    (stale / "manifest.json").write_text(
+        json.dumps({"files": {"metrics.json": {"bytes": 2, "sha256": digest}}})
+    )
     (stale / "metrics.json").write_text("{}")
     assert main([*ARGS, "--seed", "2", "--out", str(out)]) == 0
     assert not stale.exists()
