@@ -30,7 +30,17 @@ import stat
 from dataclasses import dataclass
 from pathlib import Path
 
-__all__ = ["MANIFEST", "PENDING", "Inventory", "inventory", "kept_line"]
+__all__ = [
+    "MANIFEST",
+    "PENDING",
+    "Inventory",
+    "file_record",
+    "inventory",
+    "is_plain_name",
+    "kept_line",
+    "plain_status",
+    "sha256_of",
+]
 
 #: Name of the file that lists what a folder's run wrote (written last).
 MANIFEST = "manifest.json"
@@ -73,7 +83,8 @@ def is_plain_name(name: object) -> bool:
     )
 
 
-def _regular(path: Path) -> os.stat_result | None:
+def plain_status(path: Path) -> os.stat_result | None:
+    """``path``'s status if it is a plain file (not a link, not a folder), else None."""
     try:
         status = os.lstat(path)
     except OSError:
@@ -92,7 +103,7 @@ def sha256_of(path: Path) -> str:
 
 def _entries(path: Path) -> dict[str, tuple[int, str]]:
     """A manifest's entries (name to size and SHA-256); raises :class:`_NotHybridkits`."""
-    status = _regular(path)
+    status = plain_status(path)
     if status is None:
         raise _NotHybridkits("not a plain file")
     if status.st_size > MANIFEST_LIMIT:
@@ -108,14 +119,21 @@ def _entries(path: Path) -> dict[str, tuple[int, str]]:
     for name, entry in files.items():
         if not is_plain_name(name) or name in (MANIFEST, PENDING):
             raise _NotHybridkits(f"entry {name!r} is not a plain file name")
-        size = entry.get("bytes") if isinstance(entry, dict) else None
-        digest = entry.get("sha256") if isinstance(entry, dict) else None
-        if isinstance(size, bool) or not isinstance(size, int) or not isinstance(digest, str):
-            raise _NotHybridkits(f"entry {name!r} has no 'bytes' integer and 'sha256' text")
-        if not _SHA256.match(digest):
-            raise _NotHybridkits(f"entry {name!r} has no SHA-256 of 64 hex digits")
-        entries[name] = (size, digest)
+        record = file_record(entry)
+        if record is None:
+            raise _NotHybridkits(f"entry {name!r} is not a size and a SHA-256 of 64 hex digits")
+        entries[name] = record
     return entries
+
+
+def file_record(entry: object) -> tuple[int, str] | None:
+    """``(bytes, sha256)`` of a record ``{"bytes": int, "sha256": "<64 hex digits>"}``,
+    or None for anything else."""
+    size = entry.get("bytes") if isinstance(entry, dict) else None
+    digest = entry.get("sha256") if isinstance(entry, dict) else None
+    if isinstance(size, bool) or not isinstance(size, int) or size < 0:
+        return None
+    return (size, digest) if isinstance(digest, str) and _SHA256.match(digest) else None
 
 
 def _why_kept(folder: Path, name: str, listed: list[tuple[int, str]]) -> str | None:
@@ -124,7 +142,7 @@ def _why_kept(folder: Path, name: str, listed: list[tuple[int, str]]) -> str | N
     path = folder / name
     if path.is_symlink():
         return "a link"
-    status = _regular(path)
+    status = plain_status(path)
     if status is None:
         return "a folder" if path.is_dir() else "not a plain file"
     matching = [digest for size, digest in listed if size == status.st_size]

@@ -2,7 +2,8 @@
 
 Layout of ``DIR``::
 
-    DIR/study.json                 the configuration and the hybridkit version (first)
+    DIR/study.json                 the configuration and the hybridkit version (first),
+                                   then the size and SHA-256 of each committed chunk
     DIR/members/part-00000.parquet one file per finished chunk: a Parquet dataset
     DIR/...                        the summary and figures (written when it completes)
 
@@ -12,8 +13,20 @@ Layout of ``DIR``::
 chunk's file is written to a hidden temporary file beside it, flushed and
 renamed (:func:`analysis.output.write_atomic`), so a file named
 ``part-*.parquet`` is always complete; readers skip the hidden files
-(pyarrow ignores names starting with ``.`` or ``_``). Killing a run at any
-moment loses only the chunks being computed.
+(pyarrow ignores names starting with ``.`` or ``_``); then its size and
+SHA-256 are recorded in ``study.json`` (rewritten atomically). Killing a run
+at any moment loses only the chunks being computed.
+
+No chunk file is trusted on ``resume``: a chunk counts as finished only if
+its file is a plain file (not a link), its size and SHA-256 are those
+recorded when it was committed, it reads whole (every data page decoded,
+not only the footer), and it holds the chunk's rows: its columns and its
+member ids. Any other file with a chunk's name (a copy or a link of
+another chunk, a truncated or corrupt one, one committed by a killed run
+before its record was written) is run again and replaced. Anything else in
+``DIR/members`` that a Parquet reader would read (``part-00099.parquet``
+beyond the study's chunks, another file, a folder) is refused before any
+work, named: ``pandas.read_parquet(DIR / "members")`` would mix it in.
 
 The folder is locked for the run (``PARENT/.DIR.lock``, as
 :class:`analysis.output.OutputFolder` locks its folders). It is refused
@@ -25,10 +38,10 @@ without ``resume``.
 
 from __future__ import annotations
 
+import hashlib
 import io
 import json
 import os
-import re
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -37,6 +50,7 @@ import pandas as pd
 from filelock import FileLock, Timeout
 
 from analysis import __version__
+from analysis._manifest import file_record, plain_status, sha256_of
 from analysis.output import (
     FolderBusyError,
     OutputLocationError,
@@ -53,13 +67,31 @@ __all__ = ["CONFIG_FILE", "MEMBERS", "StudyFolder"]
 CONFIG_FILE = "study.json"
 #: The dataset of the members, one Parquet file per chunk.
 MEMBERS = "members"
-#: Layout version of a study folder.
-FORMAT = 2
-_PART = re.compile(r"^part-(\d{5,})\.parquet$")
+#: Layout version of a study folder (3: the chunks' records in ``study.json``).
+FORMAT = 3
+#: Largest ``study.json`` read [bytes].
+CONFIG_LIMIT = 64 << 20
 
 
-def _document(config: StudyConfig) -> dict[str, Any]:
-    return {"format": FORMAT, "hybridkit": __version__, "config": config.to_dict()}
+def _document(config: StudyConfig, chunks: Mapping[int, tuple[int, str]]) -> dict[str, Any]:
+    return {
+        "format": FORMAT,
+        "hybridkit": __version__,
+        "config": config.to_dict(),
+        "chunks": {str(i): {"bytes": n, "sha256": d} for i, (n, d) in sorted(chunks.items())},
+    }
+
+
+def _records(stored: Mapping[str, Any]) -> dict[int, tuple[int, str]]:
+    """The chunks' records of a stored ``study.json``; malformed ones are left out (their
+    chunks are run again)."""
+    chunks = stored.get("chunks")
+    records = {}
+    for key, entry in (chunks if isinstance(chunks, dict) else {}).items():
+        record = file_record(entry)
+        if isinstance(key, str) and key.isdigit() and record is not None:
+            records[int(key)] = record
+    return records
 
 
 def _differences(stored: Mapping[str, Any], wanted: Mapping[str, Any]) -> list[str]:
@@ -109,6 +141,8 @@ class StudyFolder:
         self.config = config
         self.resume = resume
         self._lock: FileLock | None = None
+        self._chunks: dict[int, tuple[int, str]] = {}  # committed: size and SHA-256
+        self._finished: set[int] | None = None  # verified, once per opening
         self._check()
 
     @property
@@ -136,7 +170,7 @@ class StudyFolder:
                 "chunks; give another folder"
             )
         try:
-            stored = json.loads((self.path / CONFIG_FILE).read_text(encoding="utf-8"))
+            stored = json.loads(_read_bounded(self.path / CONFIG_FILE, CONFIG_LIMIT))
             if not isinstance(stored, dict) or not isinstance(stored.get("config"), dict):
                 raise ValueError("not an object with a 'config' object")
         except (OSError, ValueError) as error:
@@ -144,7 +178,7 @@ class StudyFolder:
                 f"--out {self.path}: its {CONFIG_FILE} cannot be read ({error}); "
                 "give another folder"
             ) from None
-        wanted = _document(self.config)
+        wanted = _document(self.config, {})
         differences = _differences(
             {"hybridkit": stored.get("hybridkit"), **stored["config"]},
             {"hybridkit": wanted["hybridkit"], **wanted["config"]},
@@ -152,6 +186,18 @@ class StudyFolder:
         if differences:
             raise OutputLocationError(
                 f"--out {self.path} holds another study: " + "; ".join(differences)
+            )
+        self._chunks = _records(stored)
+        self._finished = None
+        stray = self._stray()
+        if stray:
+            shown = ", ".join(stray[:5]) + (
+                f", and {len(stray) - 5} more" if len(stray) > 5 else ""
+            )
+            raise OutputLocationError(
+                f"--out {self.path}: its {MEMBERS} folder holds files that are not this "
+                f"study's chunks ({shown}), which a Parquet reader of {MEMBERS} would mix "
+                "in: move them out of it"
             )
         if not self.resume:
             done = len(self.finished())
@@ -177,11 +223,11 @@ class StudyFolder:
             # the configuration first: a folder killed before it is empty, so still usable
             self.path.mkdir(exist_ok=True)
             if not (self.path / CONFIG_FILE).exists():
-                document = json.dumps(_document(self.config), indent=2) + "\n"
-                write_atomic(self.path / CONFIG_FILE, document.encode())
+                self._write_records()
             self.members_path.mkdir(exist_ok=True)
             for stale in self.members_path.glob(".part-*.tmp"):  # a killed run's
-                stale.unlink(missing_ok=True)
+                if plain_status(stale) is not None:
+                    stale.unlink(missing_ok=True)
         except BaseException:
             self._release()
             raise
@@ -199,16 +245,34 @@ class StudyFolder:
         """The file of chunk ``index``."""
         return self.members_path / f"part-{index:05d}.parquet"
 
+    def _write_records(self) -> None:
+        document = json.dumps(_document(self.config, self._chunks), indent=2) + "\n"
+        write_atomic(self.path / CONFIG_FILE, document.encode())
+
+    def _stray(self) -> list[str]:
+        """Entries of ``members`` a Parquet reader would read that are no chunk's file (a
+        chunk's name on a folder included); hidden ones (``.``, ``_``) are skipped."""
+        if not self.members_path.is_dir():
+            return []
+        names = {self.part(i).name for i in range(self.config.n_chunks)}
+        return sorted(
+            name
+            for name in os.listdir(self.members_path)
+            if not name.startswith((".", "_"))
+            and (name not in names or (self.members_path / name).is_dir())
+        )
+
     def _stored(self) -> dict[int, Path]:
         """The chunk files in the dataset, by chunk index."""
         if not self.members_path.is_dir():
             return {}
-        found = ((_PART.match(p.name), p) for p in self.members_path.iterdir())
-        return {int(m[1]): p for m, p in found if m and int(m[1]) < self.config.n_chunks}
+        return {
+            i: self.part(i) for i in range(self.config.n_chunks) if os.path.lexists(self.part(i))
+        }
 
     def damaged(self) -> dict[int, str]:
-        """The chunks whose files are not their tables (truncated, not Parquet, other rows
-        or columns), each with what is wrong: they are run again, their files replaced."""
+        """The chunks whose files are not their committed tables (module docstring), each
+        with what is wrong: they are run again, their files replaced."""
         return {
             index: problem
             for index, path in sorted(self._stored().items())
@@ -216,26 +280,40 @@ class StudyFolder:
         }
 
     def _problem(self, index: int, path: Path) -> str | None:
-        """What is wrong with chunk ``index``'s file (its Parquet footer), or None."""
+        """What is wrong with chunk ``index``'s file, or None (module docstring)."""
         import pyarrow.parquet as pq
 
+        status = plain_status(path)
+        if status is None:
+            return "a link" if path.is_symlink() else "not a plain file"
+        record = self._chunks.get(index)
+        if record is None:
+            return f"not recorded in {CONFIG_FILE} as committed"
+        if status.st_size != record[0] or sha256_of(path) != record[1]:
+            return f"not the file committed (its size or SHA-256 is not {CONFIG_FILE}'s)"
         try:
             with open(path, "rb") as file:  # opened here: the path may not be UTF-8
-                metadata = pq.read_metadata(file)
+                table = pq.read_table(file)  # every page: a corrupt one fails here
         except (OSError, ValueError) as error:  # pyarrow's ArrowInvalid is a ValueError
             return f"not a readable Parquet file: {error}"
-        _, first, stop = self.config.chunk(index)
-        if metadata.num_rows != stop - first:
-            return f"{metadata.num_rows} rows where the chunk has {stop - first} members"
-        missing = [c for c in ("member", *RESULT_COLUMNS) if c not in metadata.schema.names]
+        point, first, stop = self.config.chunk(index)
+        if table.num_rows != stop - first:
+            return f"{table.num_rows} rows where the chunk has {stop - first} members"
+        missing = [c for c in ("member", *RESULT_COLUMNS) if c not in table.schema.names]
         if missing:
             return f"no column {missing[0]!r}"
+        offset = point * self.config.members_per_point
+        if table.column("member").to_pylist() != list(range(offset + first, offset + stop)):
+            return "the members of another chunk"
         return None
 
     def finished(self) -> set[int]:
-        """The chunks whose files are in the dataset, whole (not :meth:`damaged`)."""
-        stored = self._stored()
-        return {i for i, path in stored.items() if self._problem(i, path) is None}
+        """The chunks whose files are in the dataset, whole (not :meth:`damaged`); verified
+        once per opening, then kept up to date by :meth:`write`."""
+        if self._finished is None:
+            stored = self._stored()
+            self._finished = {i for i, path in stored.items() if self._problem(i, path) is None}
+        return set(self._finished)
 
     def pending(self) -> list[int]:
         """The chunks still to run, in order."""
@@ -243,12 +321,17 @@ class StudyFolder:
         return [i for i in range(self.config.n_chunks) if i not in done]
 
     def write(self, index: int, table: pd.DataFrame) -> None:
-        """Store chunk ``index``'s table, atomically."""
+        """Store chunk ``index``'s table, atomically, then its record in ``study.json``."""
         if self._lock is None:
             raise RuntimeError("StudyFolder.write needs the folder's lock: use it in `with`")
         buffer = io.BytesIO()
         table.to_parquet(buffer, index=False)
-        write_atomic(self.part(index), buffer.getvalue())
+        data = buffer.getvalue()
+        write_atomic(self.part(index), data)
+        self._chunks[index] = (len(data), hashlib.sha256(data).hexdigest())
+        self._write_records()
+        if self._finished is not None:
+            self._finished.add(index)
 
     def write_file(self, name: str, data: bytes) -> Path:
         """Store a file beside the dataset (the summary, a figure), atomically."""
@@ -270,3 +353,12 @@ class StudyFolder:
 
 def _is_study(path: Path) -> bool:
     return path.is_dir() and (path / CONFIG_FILE).is_file()
+
+
+def _read_bounded(path: Path, limit: int) -> str:
+    """A text file of at most ``limit`` bytes (larger: a ValueError saying so)."""
+    with open(path, "rb") as file:
+        data = file.read(limit + 1)
+    if len(data) > limit:
+        raise ValueError(f"more than {limit} bytes")
+    return data.decode("utf-8")
