@@ -18,7 +18,7 @@ from analysis.studies._config import SENSINGS as SENSINGS
 from analysis.studies._config import StudyConfig as StudyConfig
 from analysis.studies._executors import DaskExecutor as DaskExecutor
 from analysis.studies._executors import LocalExecutor as LocalExecutor
-from analysis.studies._executors import SchedulerError as SchedulerError
+from analysis.studies._scheduler import SchedulerError as SchedulerError
 from analysis.studies._executors import executor_for as executor_for
 from analysis.studies._models import BasinModel as BasinModel
 from analysis.studies._models import Obstacle as Obstacle

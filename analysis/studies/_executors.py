@@ -31,6 +31,8 @@ from analysis.output import signals_deferred
 from analysis.studies._chunks import run_chunk
 from analysis.studies._config import StudyConfig
 from analysis.studies._models import BasinModel
+from analysis.studies import _scheduler
+from analysis.studies._scheduler import SchedulerError, parse_scheduler, probe_scheduler
 
 __all__ = ["DaskExecutor", "LocalExecutor", "SchedulerError", "executor_for"]
 
@@ -64,11 +66,6 @@ def _worker_signals() -> None:
 def _run_forked(index: int) -> tuple[int, pd.DataFrame]:
     config, models = _JOB
     return index, run_chunk(config, index, models)
-
-
-class SchedulerError(ValueError):
-    """The Dask scheduler cannot be reached: bad input (the command line's exit status 2),
-    though found only when the study starts."""
 
 
 class LocalExecutor:
@@ -139,15 +136,15 @@ class DaskExecutor:
     ------
     ValueError
         If Dask is not installed (the message names the extra to install),
-        or the address is not ``local`` or ``tcp://HOST:PORT``;
-        :class:`SchedulerError` when it is entered and the scheduler cannot be reached.
+        or the address is not ``local`` or ``tcp://HOST:PORT`` with a port in 1..65535;
+        :class:`SchedulerError` when it is entered and no Dask scheduler answers there
+        within :data:`~analysis.studies._scheduler.SCHEDULER_TIMEOUT` seconds
+        (:func:`~analysis.studies._scheduler.probe_scheduler`).
     """
 
     def __init__(self, address: str, workers: int = 1) -> None:
-        if address != "local" and not (
-            address.startswith("tcp://") and address[6:].rpartition(":")[2].isdigit()
-        ):
-            raise ValueError(f"--scheduler must be tcp://HOST:PORT or local, got {address!r}")
+        if address != "local":
+            parse_scheduler(address)
         if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
             raise ValueError(f"--workers must be an integer >= 1, got {workers!r}")
         try:
@@ -177,7 +174,13 @@ class DaskExecutor:
                 )
                 self._client = distributed.Client(self._cluster)
             else:
-                self._client = distributed.Client(self.address, timeout="10s")
+                probe_scheduler(self.address)  # bounded: the client's handshake is not
+                self._client = distributed.Client(
+                    self.address, timeout=_scheduler.SCHEDULER_TIMEOUT
+                )
+        except SchedulerError:
+            self.__exit__()
+            raise
         except (OSError, TimeoutError) as error:
             self.__exit__()
             raise SchedulerError(
