@@ -18,7 +18,6 @@ from analysis.studies._config import SENSINGS as SENSINGS
 from analysis.studies._config import StudyConfig as StudyConfig
 from analysis.studies._executors import DaskExecutor as DaskExecutor
 from analysis.studies._executors import LocalExecutor as LocalExecutor
-from analysis.studies._scheduler import SchedulerError as SchedulerError
 from analysis.studies._executors import executor_for as executor_for
 from analysis.studies._models import BasinModel as BasinModel
 from analysis.studies._models import Obstacle as Obstacle
@@ -29,6 +28,7 @@ from analysis.studies._models import with_default_sensing as with_default_sensin
 from analysis.studies._plots import OUTCOME_COLOURS as OUTCOME_COLOURS
 from analysis.studies._plots import plot_basin as plot_basin
 from analysis.studies._plots import plot_fractions as plot_fractions
+from analysis.studies._scheduler import SchedulerError as SchedulerError
 from analysis.studies._store import StudyFolder as StudyFolder
 from analysis.studies._study import check_study as check_study
 from analysis.studies._study import run_study as run_study

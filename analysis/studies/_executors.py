@@ -28,10 +28,10 @@ from typing import Any
 import pandas as pd
 
 from analysis.output import signals_deferred
+from analysis.studies import _scheduler
 from analysis.studies._chunks import run_chunk
 from analysis.studies._config import StudyConfig
 from analysis.studies._models import BasinModel
-from analysis.studies import _scheduler
 from analysis.studies._scheduler import SchedulerError, parse_scheduler, probe_scheduler
 
 __all__ = ["DaskExecutor", "LocalExecutor", "SchedulerError", "executor_for"]

@@ -9,7 +9,7 @@ first, one that closes at once.
 import socket
 import threading
 import time
-from contextlib import contextmanager
+from contextlib import contextmanager, suppress
 
 import pytest
 
@@ -65,10 +65,8 @@ def _server(behaviour):
 
 
 def _quietly(behaviour, connection):
-    try:
+    with suppress(OSError):
         behaviour(connection)
-    except OSError:
-        pass
 
 
 BEHAVIOURS = {
