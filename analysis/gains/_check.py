@@ -7,7 +7,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 from analysis.gains._conditions import CONDITION_IDS, Reading, conditions
-from analysis.gains._numeric import evaluate, runs, search_grid
+from analysis.gains._numeric import SEARCH_GRID, evaluate, runs
 from analysis.gains._parameters import PARAMETER_NAMES, GainParameters
 
 __all__ = ["TUNABLE", "ConditionResult", "Fix", "GainReport", "check"]
@@ -65,7 +65,14 @@ class Fix:
 
     def __str__(self) -> str:
         verb = "raise" if self.required > self.current else "lower"
-        rel = f" ({self.change / self.current:+.1%})" if self.current else ""
+        ratio = self.change / self.current if self.current else None
+        rel = (
+            ""
+            if ratio is None
+            else f" ({ratio:+.1%})"
+            if abs(ratio) < 10
+            else f" (x{self.required / self.current:.3g})"
+        )
         return (
             f"{verb} {self.parameter} from {self.current:.6g} to {self.relation} "
             f"{self.required:.6g}{rel}"
@@ -208,7 +215,7 @@ def _fixes(params: GainParameters, condition_id: str, reading: str) -> tuple[Fix
     for name in (n for n in TUNABLE if n in condition.parameters):
         current = getattr(params, name)
         best = None
-        for run in runs(params, name, search_grid(current), reading, [condition_id]):
+        for run in runs(params, name, SEARCH_GRID, reading, [condition_id]):
             for edge in (run.lower, run.upper):
                 if edge is not None and (best is None or abs(edge - current) < abs(best - current)):
                     best = edge

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -89,19 +90,59 @@ def index_of(condition_id: str) -> int:
     return _INDEX[condition_id]
 
 
+def _valid(params: GainParameters, name: str, value: float) -> GainParameters | None:
+    try:
+        return params.replace(**{name: float(value)})
+    except ValueError:
+        return None
+
+
+def _valid_span(params: GainParameters, name: str, values: NDArray) -> tuple[int, int]:
+    """``(first, stop)``: the valid values among ascending ``values``, ``values[first:stop]``.
+
+    Every constraint of :class:`GainParameters` is linear in any one parameter, so its
+    valid values form one interval: a valid point is found on a coarse subset (else
+    every value is tried), and each end by bisection.
+    """
+    step = max(1, len(values) // 64)
+    coarse = [*range(0, len(values), step), len(values) - 1]
+    inside = next((k for k in coarse if _valid(params, name, values[k])), None)
+    if inside is None:
+        kept = [k for k in range(len(values)) if _valid(params, name, values[k])]
+        return (kept[0], kept[-1] + 1) if kept else (0, 0)
+    low, high = -1, inside  # values[high] valid; values[low] invalid (or before the start)
+    while high - low > 1:
+        middle = (low + high) // 2
+        low, high = (low, middle) if _valid(params, name, values[middle]) else (middle, high)
+    first = high
+    low, high = inside, len(values)  # values[low] valid; values[high] invalid (or past the end)
+    while high - low > 1:
+        middle = (low + high) // 2
+        low, high = (middle, high) if _valid(params, name, values[middle]) else (low, middle)
+    return first, high
+
+
 def along(params: GainParameters, name: str, values: NDArray) -> tuple[NDArray, list]:
-    """Copies of ``params`` with ``name`` set to each of ``values``; invalid ones dropped.
+    """Copies of ``params`` with ``name`` set to each of the ascending ``values``; invalid
+    ones dropped. Only the valid interval's ends are built through
+    :meth:`GainParameters.replace` (:func:`_valid_span`); the points between take the
+    first one's validated fields with ``name`` changed.
 
     Returns the kept values and the parameter sets.
     """
-    kept, points = [], []
-    for value in values:
-        try:
-            points.append(params.replace(**{name: float(value)}))
-        except ValueError:
-            continue
-        kept.append(float(value))
-    return np.array(kept), points
+    values = np.asarray(values, dtype=float)
+    if np.any(np.diff(values) <= 0):
+        raise ValueError(f"along needs ascending values, got {values!r}")
+    first, stop = _valid_span(params, name, values)
+    if first == stop:
+        return np.array([]), []
+    base = params.replace(**{name: float(values[first])})
+    points = []
+    for value in values[first:stop]:
+        point = copy.copy(base)
+        object.__setattr__(point, name, float(value))
+        points.append(point)
+    return values[first:stop], points
 
 
 @dataclass(frozen=True)
@@ -119,11 +160,9 @@ class Run:
     upper_by: str | None
 
 
-def search_grid(current: float, *, decades: float = 6.0, points: int = 1201) -> NDArray:
-    """Geometric grid ``current * 10**[-decades, decades]`` (around 1 when ``current`` is 0)."""
-    centre = current if current > 0 else 1.0
-    grid = centre * np.logspace(-decades, decades, points)
-    return np.unique(np.concatenate([grid, [current]]))
+#: Where an admissible range is searched: ``10**[-12, 12]``, 50 points per decade, the
+#: same grid whatever value the parameter starts from (so the range does not depend on it).
+SEARCH_GRID = np.logspace(-12.0, 12.0, 1201)
 
 
 def runs(
@@ -163,5 +202,10 @@ def _edge(params, name, values, ev, cols, outside, inside, reading):
         return float(evaluate([params.replace(**{name: x})], reading).margin[0, c])
 
     a, b = sorted((values[inside], values[outside]))
+    ends = margin(a), margin(b)
+    if not (np.isfinite(ends).all() and ends[0] * ends[1] < 0):
+        # decided within the tolerance of equality, or at magnitudes where the margin
+        # rounds to 0 or overflows: no sign change to refine, the grid point is the end
+        return float(values[inside]), CONDITION_IDS[c]
     root = brentq(margin, a, b, xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200)
     return float(root), CONDITION_IDS[c]

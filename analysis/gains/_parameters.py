@@ -311,19 +311,26 @@ class GainParameters:
         return GainParameters(**fields)
 
     def with_overrides(self, assignments: Iterable[str]) -> GainParameters:
-        """Apply ``KEY=VALUE`` strings in order (the CLI's ``--set``).
+        """Apply ``KEY=VALUE`` strings in order (the CLI's ``--set``); a key given twice is
+        refused (the second would silently win).
 
         Examples
         --------
         >>> load_parameters("tableC-1").with_overrides(["k_z=0.02", "v_F=0.8"]).v_F
         0.8
         """
-        params = self
+        params, given = self, {}
         for assignment in assignments:
             key, sep, value = assignment.partition("=")
             key = key.strip()
             if not sep or not key:
                 raise ValueError(f"--set expects KEY=VALUE, got {assignment!r}")
+            if key in given:
+                raise ValueError(
+                    f"--set {key} is given twice ({given[key]}, then {value.strip()}): "
+                    "give each key once"
+                )
+            given[key] = value.strip()
             params = params.replace(**{key: value.strip()})
         return params
 

@@ -8,7 +8,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from analysis.gains._conditions import CONDITION_IDS, Reading, conditions
-from analysis.gains._numeric import evaluate, index_of, runs, search_grid
+from analysis.gains._numeric import SEARCH_GRID, evaluate, index_of, runs
 from analysis.gains._parameters import PARAMETER_NAMES, GainParameters
 
 __all__ = [
@@ -85,8 +85,9 @@ def admissible_range(
 
     Only the applicable conditions that involve ``name`` are considered.
 
-    Searches ``value * 10**[-6, 6]`` (``[1e-6, 1e6]`` if the value is 0) and
-    refines the ends by root finding on the binding condition's margin. Where
+    Searches the fixed grid ``10**[-12, 12]`` (:data:`~analysis.gains._numeric.SEARCH_GRID`:
+    the range does not depend on the value ``params`` holds) and refines the ends by
+    root finding on the binding condition's margin. Where
     the feasible set has several pieces (it does not for the gains and
     ``v_L``: their conditions are monotone), the piece reaching highest is
     returned.
@@ -129,8 +130,7 @@ def admissible_range(
         reason = ev.degenerate[0, index_of(cid)]
         if reason:
             return AdmissibleRange(name, None, None, None, None, degenerate=f"{cid}: {reason}")
-    current = getattr(params, name)
-    found = runs(params, name, search_grid(current), reading, ids)
+    found = runs(params, name, SEARCH_GRID, reading, ids)
     if not found:
         return AdmissibleRange(name, None, None, "empty", "empty")
     best = found[-1]

@@ -41,7 +41,9 @@ def check_study(config: StudyConfig, models: Mapping[str, BasinModel] | None = N
     ------
     ValueError
         For an unknown model, a swept parameter the model does not have or a
-        swept value outside its range, noise for a model without noise, a
+        swept value outside its range, noise for a model without noise,
+        headings for a model without a heading, repeats of a noise-free sweep
+        point (identical runs), a
         sensing or backend it lacks (or numba missing), or a horizon shorter
         than one controller period or of 2**53 periods or more
         (:func:`analysis.seeking.sample_count`).
@@ -66,6 +68,7 @@ def check_study(config: StudyConfig, models: Mapping[str, BasinModel] | None = N
             f"{model.name} takes no measurement noise (a continuous model), "
             f"got noise {max(config.noise):g}"
         )
+    _check_no_duplicates(model, config)
     if config.sensing is not None and config.sensing not in model.sensings:
         if not model.sensings:
             raise ValueError(
@@ -106,6 +109,23 @@ def check_study(config: StudyConfig, models: Mapping[str, BasinModel] | None = N
             f"40 Hz controllers, the shortest horizon of every model), got {config.t_final:g}"
         )
     return model
+
+
+def _check_no_duplicates(model: BasinModel, config: StudyConfig) -> None:
+    """Refuse members that are exact copies of others, which would count one run several
+    times (and narrow the Wilson intervals): headings for a model without one (the point
+    mass), repeats where a sweep point draws no noise at all."""
+    if not model.heading and config.sampling == "grid" and config.headings != 1:
+        raise ValueError(
+            f"{model.name} has no heading (a point mass), so headings={config.headings} "
+            "would repeat every start identically; headings must be 1"
+        )
+    sensing = config.sensing if config.sensing is not None else model.default_sensing
+    if config.repeats > 1 and min(config.noise) == 0 and not model.sensing_noise(sensing):
+        raise ValueError(
+            f"{model.name} draws no noise at noise 0, so repeats={config.repeats} would "
+            "count identical runs; repeats must be 1, or every noise level > 0"
+        )
 
 
 def _check_sweep_values(model: BasinModel, config: StudyConfig) -> None:

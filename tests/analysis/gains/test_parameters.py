@@ -124,3 +124,9 @@ def test_parse_value_pi_forms():
     assert parse_value("a", "pi") == math.pi
     assert parse_value("a", "1e-3") == 1e-3
     assert parse_value("a", 2) == 2.0
+
+
+def test_a_key_set_twice_is_refused_naming_both_values():
+    """Regression: ``--set k_z=0.02 --set k_z=0.5`` kept the last without notice."""
+    with pytest.raises(ValueError, match=r"--set k_z is given twice \(0.02, then 0.5\)"):
+        load_parameters("tableC-1").with_overrides(["k_z=0.02", "k_z = 0.5"])

@@ -5,6 +5,8 @@ import math
 import matplotlib
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from analysis.gains import (
     TANH_KAPPA,
@@ -70,3 +72,41 @@ def test_feasible_region_agrees_with_check_and_plots():
     assert ax.get_xscale() == "log" and ax.get_xlabel() == "k_z"
     with pytest.raises(ValueError, match="unknown parameter 'kz'"):
         feasible_region(p, "kz", k_z, "v_L", v_l)
+
+
+@pytest.mark.parametrize("start", [1e-10, 1e-3, 0.02, 0.5, 1e4, 1e8])
+def test_the_k_z_range_does_not_depend_on_the_value_it_starts_from(start):
+    """Regression: k_z=1e-10 or 1e8 gave "none", k_z=1e4 gave (0, 0.0147]; the search grid
+    was centred on the current value. The ends by hand are those of the test above."""
+    r = admissible_range(load_parameters("tableC-1").replace(k_z=start), "k_z")
+    assert r.lower == pytest.approx(0.6 * TANH_KAPPA / 25, rel=1e-12)
+    assert r.upper == pytest.approx((math.cos(4 * math.pi / 9) - 0.1) / 5, rel=1e-12)
+
+
+@settings(max_examples=15, deadline=None)
+@given(
+    name=st.sampled_from(["k_z", "k_psi", "v_L"]),
+    exponent=st.floats(-11.0, 11.0, allow_nan=False),
+)
+def test_no_range_depends_on_the_value_it_starts_from(name, exponent):
+    """Any starting value in the search's span gives the same range as the table's own."""
+    params = load_parameters("tableC-1")
+    reference = admissible_range(params, name)
+    moved = admissible_range(params.replace(**{name: 10.0**exponent}), name)
+    assert str(moved) == str(reference)
+
+
+@pytest.mark.parametrize(
+    "assignment", ["v_F=1e308", "k_z=1e308", "beta_z=1e308", "k_z=1e-308", "delta_z=1e308"]
+)
+def test_extreme_values_give_a_report_not_a_traceback_or_warning(assignment):
+    """Regression: ``PYTHONWARNINGS=error ... --set v_F=1e308`` raised an overflow; the
+    range search's root finding failed on margins that round to 0 or overflow."""
+    import warnings
+
+    params = load_parameters("tableC-1").with_overrides([assignment])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        report = check(params)
+        ranges = admissible_maxima(params)
+    assert report.results and all(r.parameter for r in ranges.values())
