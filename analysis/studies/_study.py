@@ -6,6 +6,7 @@ import itertools
 from collections.abc import Callable, Mapping
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 from analysis.seeking import sample_count
@@ -43,7 +44,8 @@ def check_study(config: StudyConfig, models: Mapping[str, BasinModel] | None = N
         For an unknown model, a swept parameter the model does not have or a
         swept value outside its range, noise for a model without noise,
         headings for a model without a heading, repeats of a noise-free sweep
-        point (identical runs), a
+        point (identical runs), a start inside the obstacle or so far from the
+        source that the field overflows, a
         sensing or backend it lacks (or numba missing), or a horizon shorter
         than one controller period or of 2**53 periods or more
         (:func:`analysis.seeking.sample_count`).
@@ -69,6 +71,7 @@ def check_study(config: StudyConfig, models: Mapping[str, BasinModel] | None = N
             f"got noise {max(config.noise):g}"
         )
     _check_no_duplicates(model, config)
+    _check_starts(model, config)
     if config.sensing is not None and config.sensing not in model.sensings:
         if not model.sensings:
             raise ValueError(
@@ -109,6 +112,34 @@ def check_study(config: StudyConfig, models: Mapping[str, BasinModel] | None = N
             f"40 Hz controllers, the shortest horizon of every model), got {config.t_final:g}"
         )
     return model
+
+
+def _check_starts(model: BasinModel, config: StudyConfig) -> None:
+    """Refuse starts where the model is undefined, naming the first: so far from the
+    source that the field's squared distance overflows (Eq. 3-1.5), or inside the
+    obstacle (where the APF's gradient is undefined at the centre, and every model
+    starts crashed)."""
+    starts = config.starts(model.source)[:, :2]
+    offset = starts - np.asarray(model.source, dtype=float)
+    with np.errstate(over="ignore"):
+        squared = np.einsum("ij,ij->i", offset, offset)
+    far = np.flatnonzero(~np.isfinite(squared))
+    if far.size:
+        x, y = starts[far[0]]
+        raise ValueError(
+            f"the start ({x:g}, {y:g}) is too far from the source {model.source} for "
+            f"{model.name}'s field (its squared distance overflows): give a region nearer"
+        )
+    if model.obstacle is not None:
+        o = model.obstacle
+        inside = np.flatnonzero(np.hypot(*(starts - np.asarray(o.center)).T) < o.radius)
+        if inside.size:
+            x, y = starts[inside[0]]
+            raise ValueError(
+                f"the start ({x:g}, {y:g}) is inside {model.name}'s obstacle (centre "
+                f"{tuple(o.center)}, radius {o.radius:g}), where the model is undefined: "
+                "give a region outside it"
+            )
 
 
 def _check_no_duplicates(model: BasinModel, config: StudyConfig) -> None:
