@@ -69,6 +69,7 @@ __all__ = [
     "FolderBusyError",
     "OutputFolder",
     "OutputLocationError",
+    "acquire_lock",
     "check_location",
     "check_name_lengths",
     "signals_deferred",
@@ -178,6 +179,12 @@ def check_location(path: str | Path, flag: str = "--out") -> Path:
     if not str(path).strip():
         raise OutputLocationError(f"{flag} must name a folder, got {str(path)!r}")
     # a symbolic link is followed: its target is the folder replaced, and the link kept
+    try:
+        os.path.realpath(path, strict=True)
+    except FileNotFoundError:
+        pass  # a new folder, or a dangling link: created
+    except OSError as error:  # ELOOP: a link loop; or a component that is not searchable
+        raise OutputLocationError(f"{flag} {path}: {error.strerror}") from None
     target = Path(os.path.realpath(path))
     if target.parent == target:
         raise OutputLocationError(f"{flag} {path} is the filesystem root; name a folder in it")
@@ -319,15 +326,12 @@ class OutputFolder:
         return sorted(p for p in found if p.is_dir() and not p.is_symlink())
 
     def __enter__(self) -> OutputFolder:
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        lock = FileLock(self._lock_path)
-        try:
-            lock.acquire(timeout=0)
-        except Timeout:
+        lock = acquire_lock(self.path)
+        if lock is None:
             raise FolderBusyError(
                 f"--out {self.path} is being written by another hybridkit run "
                 f"({self._owner()}); wait for it to finish or choose another --out"
-            ) from None
+            )
         self._lock = lock
         try:
             owner = {"pid": os.getpid(), "command": list(self.command), "since": _now()}
@@ -470,6 +474,32 @@ class OutputFolder:
             self.notes.append(kept_line(found.kept, previous))
         else:
             previous.rmdir()
+
+
+def acquire_lock(path: Path) -> FileLock | None:
+    """Take the lock ``PARENT/.DIR.lock`` of the folder ``path`` at once (creating
+    ``PARENT``); None if another process holds it.
+
+    Raises
+    ------
+    OutputLocationError
+        If the lock file cannot be created there (a file system such as ``/proc`` that
+        takes no new files, a full disk), naming it and why: not taken for a busy folder.
+    """
+    path.parent.mkdir(parents=True, exist_ok=True)
+    lock_path = path.parent / f".{path.name}.lock"
+    try:
+        os.close(os.open(lock_path, os.O_WRONLY | os.O_CREAT, 0o666))
+    except OSError as error:
+        raise OutputLocationError(
+            f"--out {path}: its lock file {lock_path} cannot be created ({error.strerror})"
+        ) from None
+    lock = FileLock(lock_path)
+    try:
+        lock.acquire(timeout=0)
+    except Timeout:
+        return None
+    return lock
 
 
 @contextmanager

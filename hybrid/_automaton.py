@@ -31,6 +31,7 @@ whose invariant is left with no guard enabled ends the solution with
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import KW_ONLY, dataclass, field
 from typing import Any
@@ -113,6 +114,19 @@ class Edge:
             as_xtj(self.reset, f"reset of {where}")
 
 
+def _mode_index(q: float, n_modes: int) -> int:
+    """The mode index ``q`` stored in the state's last component (rounded to the nearest
+    integer); a value outside ``0 .. n_modes - 1`` is refused, not read as Python's
+    negative indexing (``q = -1`` running the last mode)."""
+    index = math.floor(q + 0.5) if math.isfinite(q) else -1
+    if not 0 <= index < n_modes:
+        raise ValueError(
+            f"the mode component q (the state's last) must be a mode index in "
+            f"0..{n_modes - 1}, got {float(q)!r}"
+        )
+    return index
+
+
 def _signed_margin(s: HybridSet, x: np.ndarray, t: float, j: int) -> float:
     """``s``'s margin, or ``+1``/``-1`` (in/out) for a set without one.
 
@@ -139,10 +153,11 @@ class _ModeSet(Reduced, HybridSet):
 
     def contains(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> bool:
         xc = x[:-1]
-        return self._reducer.reduce(s.contains(xc, t, j) for s in self._members[int(x[-1] + 0.5)])
+        members = self._members[_mode_index(x[-1], len(self._members))]
+        return self._reducer.reduce(s.contains(xc, t, j) for s in members)
 
     def margin(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> float:
-        xc, members = x[:-1], self._members[int(x[-1] + 0.5)]
+        xc, members = x[:-1], self._members[_mode_index(x[-1], len(self._members))]
         if len(members) == 1:
             return _signed_margin(members[0], xc, t, j)
         margins = (_signed_margin(s, xc, t, j) for s in members)
@@ -153,7 +168,9 @@ class _ModeSet(Reduced, HybridSet):
         along a flow, so their number is too), for the solver's crossing search."""
         xc = x[:-1]
         parts = [
-            c for s in self._members[int(x[-1] + 0.5)] if (c := s.components(xc, t, j)) is not None
+            c
+            for s in self._members[_mode_index(x[-1], len(self._members))]
+            if (c := s.components(xc, t, j)) is not None
         ]
         return np.concatenate(parts) if parts else None
 
@@ -251,18 +268,19 @@ class HybridAutomaton:
         object.__setattr__(self, "_flows", flows)
         object.__setattr__(self, "_outgoing", outgoing)
 
-        zero = np.zeros(1)
+        zero, n_modes = np.zeros(1), len(modes)
 
         def flow_map(x, t, j):
-            return np.concatenate((flows[int(x[-1] + 0.5)](x[:-1], t, j), zero))
+            return np.concatenate((flows[_mode_index(x[-1], n_modes)](x[:-1], t, j), zero))
 
         ode_rhs = [as_ode_rhs(m.flow_map, f"flow_map of mode {m.name!r}") for m in modes]
 
         def continuous_flow(x, j):
-            return ode_rhs[int(x[-1] + 0.5)](j)  # the mode is fixed while the state flows
+            # the mode is fixed while the state flows
+            return ode_rhs[_mode_index(x[-1], n_modes)](j)
 
         def jump_map(x, t, j):
-            q = int(x[-1] + 0.5)
+            q = _mode_index(x[-1], n_modes)
             xc = x[:-1]
             edges = outgoing[q]
             taken = next((e for e in edges if e[0].contains(xc, t, j)), None)

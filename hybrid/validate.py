@@ -45,10 +45,12 @@ __all__ = [
     "ParameterTypeError",
     "count",
     "did_you_mean",
+    "distinct_points",
     "finite",
     "in_range",
     "named",
     "nonnegative",
+    "nonnegative_everywhere",
     "packaged_toml",
     "parse_toml",
     "point",
@@ -192,6 +194,83 @@ def count(name: str, value: Any, minimum: int = 1) -> int:
     if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < minimum:
         raise ValueError(f"`{name}` must be an integer >= {minimum}, got {value!r}")
     return int(value)
+
+
+def nonnegative_everywhere(name: str, value: Any, *, nan: str | None = None) -> Any:
+    """``value`` unchanged (a number or an array of them); every element must be finite
+    and ``>= 0``, or NaN where ``nan`` says what a NaN means (then it is allowed).
+
+    For the arrays a model takes per vehicle (the detected radii of a batch), where
+    NaN may stand for "nothing detected".
+
+    Parameters
+    ----------
+    name
+        The argument's name, for the message.
+    value
+        The number or array to check.
+    nan
+        What a NaN element means (allowed, and said in the message); default None:
+        NaN is refused.
+
+    Examples
+    --------
+    >>> nonnegative_everywhere("radius", [0.5, float("nan")], nan="no detection")
+    [0.5, nan]
+    >>> nonnegative_everywhere("radius", [0.5, -1.0])
+    Traceback (most recent call last):
+    ...
+    ValueError: `radius` must be finite and >= 0 everywhere, got -1.0 (at index 1)
+    """
+    import numpy as np
+
+    scalar = float(value) if isinstance(value, np.ndarray) and value.ndim == 0 else value
+    if isinstance(scalar, float) and 0.0 <= scalar < math.inf:  # one vehicle: the fast path
+        return value
+
+    try:
+        array = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ParameterTypeError(
+            f"`{name}` must be a number or an array of numbers, got {value!r}"
+        ) from None
+    if ((array >= 0.0) & (array < math.inf)).all():
+        return value
+    good = np.isfinite(array) & (array >= 0.0)
+    if nan is not None:
+        good |= np.isnan(array)
+    if not good.all():
+        where = np.argwhere(~good)[0]
+        bad = float(array[tuple(where)]) if array.ndim else float(array)
+        at = f" (at index {', '.join(map(str, where))})" if array.ndim else ""
+        allowed = "finite and >= 0" + (f" (or NaN: {nan})" if nan is not None else "")
+        raise ValueError(f"`{name}` must be {allowed} everywhere, got {bad!r}{at}")
+    return value
+
+
+def distinct_points(names: tuple[str, str], first: Any, second: Any) -> None:
+    """Refuse two points ``(x, y)`` that coincide (a direction between them is undefined).
+
+    Parameters
+    ----------
+    names
+        The two arguments' names, for the message.
+    first, second
+        The points (checked with :func:`point`).
+
+    Examples
+    --------
+    >>> distinct_points(("source", "center"), (3, 3), (3.0, 3.0))
+    Traceback (most recent call last):
+    ...
+    ValueError: `source` and `center` must differ (the direction between them is ...
+    """
+    a, b = point(names[0], first), point(names[1], second)
+    if a == b:
+        raise ValueError(
+            f"`{names[0]}` and `{names[1]}` must differ (the direction between them is "
+            f"undefined), got {a} twice"
+        )
 
 
 def point(name: str, value: Any) -> tuple[float, float]:

@@ -314,10 +314,13 @@ def handle(args: argparse.Namespace) -> int:
 
     model = get_basin_model(args.preset)
     config = with_default_sensing(_config(args, model), check_study(_config(args, model)))
+    asked, advice = f"--chunk-size {config.chunk_size} --workers {args.workers}", ""
+    if model.engine != "ensemble":  # each member's arc grows with the horizon
+        asked, advice = f"--t-final {config.t_final:g} {asked}", "a shorter --t-final, "
     check_memory(
         _workload(model, config, args.workers),
-        f"--chunk-size {config.chunk_size} --workers {args.workers}",
-        advice="use a smaller --chunk-size or fewer --workers",
+        asked,
+        advice=f"use {advice}a smaller --chunk-size or fewer --workers",
     )
     out = args.out if args.out is not None else Path("hybridkit-out") / f"{args.preset}-basin"
     folder = StudyFolder(out, config, resume=args.resume)  # refuse the folder before any work

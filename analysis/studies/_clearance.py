@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from analysis.metrics import footprint_clearance
+from hybrid import validate
 
 __all__ = ["clearance"]
 
@@ -25,7 +26,7 @@ def clearance(poses, center, radius: float, footprint: tuple[float, float] | Non
     center : (float, float)
         Obstacle centre [m].
     radius : float
-        Obstacle radius [m].
+        Obstacle radius [m], >= 0 (else a ValueError).
     footprint : (float, float) or None
         Vehicle length and width [m]; default None (a point).
 
@@ -40,6 +41,7 @@ def clearance(poses, center, radius: float, footprint: tuple[float, float] | Non
     >>> float(clearance([4.0, 3.0, np.pi], (0.0, 3.0), 0.5, (1.0, 0.2)))  # nose 3.5 m away
     3.0
     """
+    validate.nonnegative("radius", radius)
     poses = np.asarray(poses, dtype=float)
     dx, dy = center[0] - poses[..., 0], center[1] - poses[..., 1]
     if footprint is None:

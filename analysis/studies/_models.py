@@ -85,7 +85,7 @@ class Obstacle:
     center : (float, float)
         Centre ``(cx, cy)`` [m].
     radius : float
-        Radius [m], > 0.
+        Radius [m], finite and > 0.
 
     Examples
     --------
@@ -97,8 +97,8 @@ class Obstacle:
     radius: float
 
     def __post_init__(self) -> None:
-        if not self.radius > 0:
-            raise ValueError(f"radius must be > 0 m, got {self.radius!r}")
+        object.__setattr__(self, "center", validate.point("center", self.center))
+        object.__setattr__(self, "radius", validate.positive("radius", self.radius))
 
 
 @dataclass(frozen=True)

@@ -47,13 +47,14 @@ from pathlib import Path
 from typing import Any
 
 import pandas as pd
-from filelock import FileLock, Timeout
+from filelock import FileLock
 
 from analysis import __version__
 from analysis._manifest import file_record, plain_status, sha256_of
 from analysis.output import (
     FolderBusyError,
     OutputLocationError,
+    acquire_lock,
     check_location,
     check_name_lengths,
     write_atomic,
@@ -208,15 +209,12 @@ class StudyFolder:
             )
 
     def __enter__(self) -> StudyFolder:
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        lock = FileLock(self.path.parent / f".{self.path.name}.lock")
-        try:
-            lock.acquire(timeout=0)
-        except Timeout:
+        lock = acquire_lock(self.path)
+        if lock is None:
             raise FolderBusyError(
                 f"--out {self.path} is being written by another hybridkit run; "
                 "wait for it to finish or choose another --out"
-            ) from None
+            )
         self._lock = lock
         try:
             self._check()  # again, under the lock

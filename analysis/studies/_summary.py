@@ -28,6 +28,7 @@ import numpy as np
 import pandas as pd
 
 from analysis.metrics import Outcome
+from hybrid import validate
 
 __all__ = ["line_m_estimate", "outcome_fractions", "wilson_interval"]
 
@@ -50,7 +51,7 @@ def wilson_interval(successes: int, n: int, *, z: float = 1.959963984540054):
     n : int
         Trials, >= 1.
     z : float
-        Standard-normal quantile of the confidence level.
+        Standard-normal quantile of the confidence level, finite and > 0.
 
     Returns
     -------
@@ -68,6 +69,7 @@ def wilson_interval(successes: int, n: int, *, z: float = 1.959963984540054):
         raise ValueError(f"n must be an integer >= 1, got {n!r}")
     if not 0 <= successes <= n:
         raise ValueError(f"successes must be in [0, n = {n}], got {successes!r}")
+    z = validate.positive("z", z)
     p = successes / n
     scale = 1.0 + z * z / n
     centre = (p + z * z / (2 * n)) / scale
@@ -94,6 +96,12 @@ def outcome_fractions(table: pd.DataFrame, by: Sequence[str] = ("point",)) -> pd
         Columns ``by``, ``outcome``, ``count``, ``n``, ``fraction``, ``low``,
         ``high``; every outcome class in every group (zero counts included).
 
+    Raises
+    ------
+    ValueError
+        If an outcome is none of ``reached``, ``stuck``, ``timeout``, ``crashed``
+        (its rows would be left out, and the fractions not sum to 1).
+
     Examples
     --------
     >>> t = pd.DataFrame({"point": [0, 0, 0, 0], "outcome": ["reached"] * 3 + ["stuck"]})
@@ -104,6 +112,12 @@ def outcome_fractions(table: pd.DataFrame, by: Sequence[str] = ("point",)) -> pd
     2  timeout      0      0.00
     3  crashed      0      0.00
     """
+    unknown = sorted(set(table["outcome"]) - set(OUTCOMES), key=str)
+    if unknown:
+        raise ValueError(
+            f"outcome must be one of {', '.join(OUTCOMES)}, got {unknown[0]!r} "
+            f"({int(table['outcome'].isin(unknown).sum())} rows)"
+        )
     rows = []
     for key, group in table.groupby(list(by), sort=True):
         key = key if isinstance(key, tuple) else (key,)
@@ -138,7 +152,7 @@ def line_m_estimate(
     by : sequence of str
         Grouping columns; default the sweep point.
     far : float
-        Distance from M [m] beyond which a failure counts as far; default 0.5.
+        Distance from M [m] beyond which a failure counts as far, >= 0; default 0.5.
 
     Returns
     -------
@@ -155,6 +169,8 @@ def line_m_estimate(
        failures  offset  width  far
     0         1     0.0    0.0    0
     """
+    validate.distinct_points(("source", "center"), source, center)
+    validate.nonnegative("far", far)
     frame = line_m_frame(table, source, center)
     frame = frame[frame["along"] > 0]
     rows = []

@@ -12,6 +12,8 @@ import math
 
 import numpy as np
 
+from hybrid import validate
+
 from .._operands import log, operand
 
 __all__ = ["log_barrier", "log_barrier_partials", "printed_potential", "printed_potential_slope"]
@@ -47,7 +49,7 @@ def log_barrier(z, J, rho):
     J : array_like
         The measured signal, broadcastable against ``z``.
     rho : float
-        Range of the barrier (in the units of ``z``: m^2), > 0.
+        Range of the barrier (in the units of ``z``: m^2), > 0 (else a ValueError).
 
     Returns
     -------
@@ -62,6 +64,8 @@ def log_barrier(z, J, rho):
     >>> float(log_barrier(0.0, 0.0, 0.75))
     inf
     """
+    if not (isinstance(rho, float) and 0.0 < rho < math.inf):  # the float path: no call
+        validate.positive("rho", rho)
     b, _ = _shape(z, rho)
     return (abs(operand(J)) + 1.0) * b
 

@@ -33,6 +33,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from hybrid import validate
+
 from .._operands import arctan2, clip, component, hypot, maximum, minimum, sqrt, where, wrap
 from .._trig import cos, sin
 
@@ -135,7 +137,8 @@ def circle_clearance(p, center, radius) -> Clearance:
     p, center : array_like, shape (..., 2)
         Points and disc centres.
     radius : array_like, shape (...)
-        Disc radii, >= 0.
+        Disc radii, >= 0 (NaN: no circle, a NaN clearance); a negative or infinite
+        radius is refused.
 
     Returns
     -------
@@ -147,6 +150,7 @@ def circle_clearance(p, center, radius) -> Clearance:
     >>> float(c.z), float(c.signed), c.nearest.tolist()
     (4.0, 2.0, [1.0, 0.0])
     """
+    validate.nonnegative_everywhere("radius", radius, nan="no circle")
     px, py = _xy(p)
     cx, cy = _xy(center)
     dx, dy = px - cx, py - cy
@@ -178,7 +182,7 @@ def virtual_box(center, radius, h, axis):
     center : array_like, shape (..., 2)
         Detected centre ``(cx, cy)``.
     radius : array_like, shape (...)
-        Detected radius ``r``.
+        Detected radius ``r``, >= 0 (NaN: no circle, NaN corners).
     h : float
         Clearance between the circle and each face of the box [m], >= 0.
     axis : array_like, shape (...)
@@ -194,6 +198,8 @@ def virtual_box(center, radius, h, axis):
     >>> np.round(virtual_box([0.0, 0.0], 0.5, 0.5, 0.0), 12).tolist()
     [[1.414213562373, 0.0], [0.0, 1.414213562373], [-1.414213562373, 0.0], [0.0, -1.414213562373]]
     """
+    validate.nonnegative_everywhere("radius", radius, nan="no circle")
+    validate.nonnegative_everywhere("h", h)
     cx, cy = _xy(center)
     ux, uy, nx, ny = _frame(np.asarray(axis, dtype=float))
     a = _SQRT2 * (np.asarray(radius, dtype=float) + h)
@@ -226,7 +232,7 @@ def partition_lines(center, radius, h, axis, kappa, *, box_axis=None):
     axis : array_like, shape (...)
         Axis direction [rad] (see :func:`partition_axis`).
     kappa : float
-        Radius of the detection perimeter about the centre [m].
+        Radius of the detection perimeter about the centre [m], > 0.
     box_axis : array_like, shape (...), optional
         Direction of the box's corner ``K`` [rad]; default ``axis`` (the rigid
         figure). With the box's corner towards the robot and ``axis`` turned by
@@ -250,6 +256,9 @@ def partition_lines(center, radius, h, axis, kappa, *, box_axis=None):
     >>> bool(np.isclose(np.hypot(*e1), 3.0)), bool(np.allclose(e1 * [1, -1], e2))
     (True, True)
     """
+    validate.nonnegative_everywhere("radius", radius, nan="no circle")
+    validate.nonnegative_everywhere("h", h)
+    validate.positive("kappa", kappa)
     figure = _array_figure(center, radius, h, axis, box_axis, kappa)
     kx, ky = figure.kx, figure.ky
     ends = [_stack(w.segments[0].bx, w.segments[0].by) for w in figure.wedges]
@@ -379,6 +388,8 @@ def box_clearance(p, center, radius, h, axis) -> Clearance:
     1.585786437627
     """
     px, py = _xy(p)
+    validate.nonnegative_everywhere("radius", radius, nan="no circle")
+    validate.nonnegative_everywhere("h", h)
     figure = _array_figure(center, radius, h, axis, None, np.inf)
     return _box_clearance(px, py, figure).public()
 

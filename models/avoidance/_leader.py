@@ -22,6 +22,8 @@ finite (the switch of Algorithm 1 is located on the boundary itself).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from hybrid import HybridAutomaton, SampledDataSystem, validate
@@ -120,6 +122,19 @@ def check_leader(seeking, center, radius, *, continuous: bool):
     return np.array(validate.point("center", center)), validate.positive("radius", radius)
 
 
+def check_perimeter(haf, radius: float) -> None:
+    """Refuse a detection perimeter ``kappa`` that does not enclose the virtual box's
+    near corner ``K`` at ``sqrt(2) (radius + h)`` from the centre (Section 4-2-2): within
+    it the partition lines, and so the sets O1 and O2 of modes 1 and 2, would not exist."""
+    corner = math.sqrt(2.0) * (radius + haf.h)
+    if not haf.kappa > corner:
+        raise ValueError(
+            f"`kappa` must exceed sqrt(2) (radius + h) = {corner:g} m, the distance of the "
+            f"virtual box's corner from the obstacle's centre (radius {radius:g}, h {haf.h:g}), "
+            f"so that the partition lines exist; got kappa={haf.kappa!r}"
+        )
+
+
 def haf_leader(
     seeking: SourceSeekingParameters, haf: HafParameters, center, radius: float
 ) -> HybridAutomaton:
@@ -157,6 +172,7 @@ def haf_leader(
     ('0', '2')
     """
     c, radius = check_leader(seeking, center, radius, continuous=True)
+    check_perimeter(haf, radius)
     tau = haf.phi_window / 2.0
 
     def clearance(point, x, q):

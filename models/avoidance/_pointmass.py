@@ -53,7 +53,13 @@ def line_m_axis(source, center) -> float:
     --------
     >>> round(line_m_axis((0.0, 0.0), (3.0, 3.0)), 12)
     0.785398163397
+
+    Raises
+    ------
+    ValueError
+        If the two points coincide (line M has no direction).
     """
+    validate.distinct_points(("source", "center"), source, center)
     return float(np.arctan2(center[1] - source[1], center[0] - source[0]))
 
 

@@ -53,7 +53,7 @@ from ..source_seeking import (
 from ..unicycle import saturate
 from ._geometry import heading_offset
 from ._haf import HafParameters
-from ._leader import DRIVE_NAMES, check_drive, check_leader, unicycle_at_samples
+from ._leader import DRIVE_NAMES, check_drive, check_leader, check_perimeter, unicycle_at_samples
 from ._mode_signal import BACKENDS, mode_signal_function, sensed_mode_signal
 from ._options import check_choice
 from ._sensed import SensedObstacle
@@ -226,6 +226,7 @@ def haf_zoh_leader(
     [0.0, 1.0]
     """
     c, radius = check_leader(seeking, center, radius, continuous=False)
+    check_perimeter(haf, radius)
     check_choice("backend", backend, BACKENDS)
     if seeking.noise_std > 0 and rng is None:
         raise ValueError(

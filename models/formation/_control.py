@@ -33,7 +33,8 @@ def tracking_command(z, psi, z_d: float, psi_d: float, params: FollowerParameter
     Parameters
     ----------
     z, psi : array_like
-        Measured distance and bearing of the target (NaN: not detected).
+        Measured distance (> 0) and bearing of the target (NaN or infinite: not
+        detected, a zero command; a distance <= 0 is refused).
     z_d, psi_d : float
         Desired distance and bearing.
     params : FollowerParameters
@@ -53,6 +54,9 @@ def tracking_command(z, psi, z_d: float, psi_d: float, params: FollowerParameter
     """
     z = np.asarray(z, dtype=float)
     psi = np.asarray(psi, dtype=float)
+    if (z <= 0.0).any():
+        bad = float(z[z <= 0.0].flat[0])
+        raise ValueError(f"`z` must be a distance > 0 (or NaN: not detected), got {bad!r}")
     seen = np.isfinite(z) & np.isfinite(psi)
     z, psi = np.where(seen, z, z_d), np.where(seen, psi, psi_d)
     law = params.tracking(z_d, psi_d)

@@ -83,7 +83,8 @@ def follower_view(
     Parameters
     ----------
     detections : array_like, shape (..., n_slots, 3)
-        Detected circles ``(x~, y~, r)`` in the follower's frame (Eq. 5-2.1).
+        Detected circles ``(x~, y~, r)`` in the follower's frame (Eq. 5-2.1);
+        no slots (``n_slots = 0``) is a view with nothing detected.
     z_d, psi_d : float
         The expected distance and bearing of the target.
     params : FollowerParameters
@@ -114,6 +115,8 @@ def follower_view(
     d = np.asarray(detections, dtype=float)
     if d.ndim < 2 or d.shape[-1] != 3:
         raise ValueError(f"`detections` must have shape (..., n_slots, 3), got {d.shape}")
+    if d.shape[-2] == 0:  # no slots: one empty slot, so that nothing is detected
+        d = np.full((*d.shape[:-2], 1, 3), np.nan)
     z_all, psi_all = range_bearing(d[..., :2])
     r = d[..., 2]
     seen = np.isfinite(r)

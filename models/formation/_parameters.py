@@ -142,6 +142,10 @@ class FollowerParameters:
         set_(self, "hysteresis", validate.nonnegative("hysteresis", self.hysteresis))
         if self.psi_obs_d > math.pi:
             raise ValueError(f"`psi_obs_d` must be in (0, pi], got {self.psi_obs_d!r}")
+        if self.psi_range > math.pi:
+            raise ValueError(
+                f"`psi_range` must be in (0, pi] (a half-width of bearings), got {self.psi_range!r}"
+            )
         if self.z_obs_safe >= self.z_obs_range:
             raise ValueError(
                 f"`z_obs_safe` must be < z_obs_range, got z_obs_safe={self.z_obs_safe!r} >= "
@@ -179,6 +183,11 @@ def _tracking_law(p: FollowerParameters, z_d: float, psi_d: float) -> LeaderTrac
     if not z_d > p.z_range:
         raise ValueError(
             f"`z_d` must be > z_range = {p.z_range!r} (z_min = z_d - z_range > 0), got z_d={z_d!r}"
+        )
+    if not -math.pi <= psi_d - p.psi_range < psi_d + p.psi_range <= math.pi:
+        raise ValueError(
+            f"the bearing range psi_d -+ psi_range must lie in [-pi, pi] (the gain conditions' "
+            f"C-1.1 domain), got psi_d={psi_d!r}, psi_range={p.psi_range!r}"
         )
     return LeaderTracking(
         Barrier(z_d, z_d - p.z_range, z_d + p.z_range, p.beta_z),

@@ -53,6 +53,15 @@ __all__ = ["BACKENDS", "VisibleArcs", "analytic_detections", "visible_arcs"]
 _WINDOW = 8
 
 
+def _no_circles(poses, circles) -> np.ndarray | None:
+    """The detections of a scene without circles, shape ``(..., 0, 3)``; None if it has some."""
+    circles = np.asarray(circles, dtype=float)
+    if circles.ndim < 2 or circles.shape[-2] != 0:
+        return None
+    batch = np.broadcast_shapes(np.shape(poses)[:-1], circles.shape[:-2])
+    return np.empty((*batch, 0, 3))
+
+
 def analytic_detections(
     lidar: Lidar,
     poses,
@@ -71,7 +80,8 @@ def analytic_detections(
     poses : array_like, shape (..., 3)
         Robot poses ``(x, y, theta)`` in the world frame.
     circles : array_like, shape (n_circles, 3) or (..., n_circles, 3)
-        True circles ``(cx, cy, r)`` in the world frame.
+        True circles ``(cx, cy, r)`` in the world frame; none (``n_circles = 0``)
+        is an empty scene: no detections.
     extraction : Extraction, optional
         Extraction parameters (default ``Extraction()``); ``segment_fit`` must
         be ``"endpoints"`` and ``merge`` False.
@@ -106,6 +116,9 @@ def analytic_detections(
             f"'endpoints' and extraction.merge False, got {extraction.segment_fit!r}, "
             f"{extraction.merge!r}"
         )
+    empty = _no_circles(poses, circles)
+    if empty is not None:  # an empty scene: nothing to detect
+        return empty
     arc = _Arc.of(lidar, poses, circles)
     dx, dy, q, k_lo, k_hi = arc.dx, arc.dy, arc.q, arc.k_lo, arc.k_hi
     candidate = arc.candidate

@@ -80,7 +80,7 @@ def nearest_detection(detections) -> np.ndarray:
     Returns
     -------
     ndarray, shape (..., 3)
-        One row per vehicle, NaN where it detects nothing.
+        One row per vehicle, NaN where it detects nothing (and for no slots at all).
 
     Examples
     --------
@@ -88,6 +88,8 @@ def nearest_detection(detections) -> np.ndarray:
     array([0. , 2. , 0.2])
     """
     detections = _check_detections(detections)
+    if detections.shape[-2] == 0:  # no slots: nothing detected
+        return np.full((*detections.shape[:-2], 3), np.nan)
     clearance = np.hypot(detections[..., 0], detections[..., 1]) - detections[..., 2]
     clearance = np.where(np.isnan(clearance), np.inf, clearance)
     k = np.argmin(clearance, axis=-1)

@@ -186,3 +186,15 @@ def test_guards_of_measure_zero_at_the_invariants_ends_switch_the_mode(priority,
     )  # fmt: skip
     np.testing.assert_allclose(arc.jump_times, [1.0, 2.0, 3.0, 4.0, 5.0], rtol=0, atol=1e-10)
     assert automaton.mode_sequence(arc) == ("up", "down", "up", "down", "up", "down")
+
+
+@pytest.mark.parametrize("q", [-1.0, -2.0, 2.0, 1.6])
+def test_a_mode_index_outside_the_modes_is_refused_not_wrapped(q):
+    """Regression: q = -1 / -2 ran mode 'b' / 'a' (Python's negative indexing)."""
+    two = HybridAutomaton(
+        modes=[Mode("a", flow_map=lambda x: np.array([1.0])),
+               Mode("b", flow_map=lambda x: np.array([-1.0]))],
+    )  # fmt: skip
+    with pytest.raises(ValueError, match=r"the mode component q .* must be a mode index in 0\.\.1"):
+        simulate(two, np.array([0.0, q]), (0.0, 1.0), 1)
+    assert simulate(two, np.array([0.0, 1.0]), (0.0, 1.0), 1).x[-1, 0] == pytest.approx(-1.0)

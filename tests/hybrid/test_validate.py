@@ -3,6 +3,8 @@
 import math
 
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from hybrid import validate
 from hybrid.validate import ParameterTypeError
@@ -57,3 +59,23 @@ def test_parse_toml_names_the_source_of_invalid_text():
     assert validate.parse_toml('a = 1\n[b]\nc = "x"', "f.toml") == {"a": 1, "b": {"c": "x"}}
     with pytest.raises(ValueError, match=r"^gains\.toml: invalid TOML: "):
         validate.parse_toml("a = = 1", "gains.toml")
+
+
+_elements = st.floats(allow_nan=True, allow_infinity=True, width=64)
+
+
+@given(values=st.lists(_elements, min_size=0, max_size=6), nan=st.booleans())
+def test_nonnegative_everywhere_accepts_exactly_the_finite_nonnegative_arrays(values, nan):
+    """Against the rule elementwise, in plain Python: finite and >= 0, or NaN if allowed."""
+    allowed = all((math.isfinite(v) and v >= 0) or (nan and math.isnan(v)) for v in values)
+    if allowed:
+        assert validate.nonnegative_everywhere("r", values, nan="none" if nan else None) is values
+    else:
+        with pytest.raises(ValueError, match=r"^`r` must be finite and >= 0"):
+            validate.nonnegative_everywhere("r", values, nan="none" if nan else None)
+
+
+def test_distinct_points_refuses_a_point_given_twice():
+    with pytest.raises(ValueError, match=r"`a` and `b` must differ .* got \(1.0, 2.0\) twice"):
+        validate.distinct_points(("a", "b"), (1, 2), [1.0, 2.0])
+    validate.distinct_points(("a", "b"), (1, 2), (1, 2.5))
