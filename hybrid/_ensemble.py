@@ -182,6 +182,12 @@ def _check(system, plant0, controller0, parameters, n_samples, record_every, wor
         raise ValueError(f"`record_every` must be None or an integer >= 1, got {record_every!r}")
     if not (isinstance(workers, int) and workers >= 1):
         raise ValueError(f"`workers` must be an integer >= 1, got {workers!r}")
+    if workers > 1 and isinstance(getattr(system, "noise", None), np.random.Generator):
+        raise ValueError(
+            f"`workers` = {workers} with a model drawing from a numpy.random.Generator: its "
+            "numbers would depend on how the batch is split; build the model with a "
+            "hybrid.MemberStreams as its rng and pass it as `streams`, or use workers=1"
+        )
     return plant0, controller0, parameters
 
 

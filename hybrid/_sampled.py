@@ -88,6 +88,11 @@ class SampledDataSystem:
         :func:`~hybrid.simulate_ensemble` takes one row per member.
     plant_names, controller_names, input_names
         Names for tables and plots.
+    noise
+        What the model draws its random numbers from, if anything (the ``rng``
+        a model was built with): :func:`~hybrid.simulate_ensemble` refuses a
+        bare ``numpy.random.Generator`` here with ``workers > 1`` (each worker
+        would draw from its own copy, so the numbers would depend on the split).
 
     Examples
     --------
@@ -126,6 +131,7 @@ class SampledDataSystem:
     plant_names: Sequence[str] | None = None
     controller_names: Sequence[str] | None = None
     input_names: Sequence[str] | None = None
+    noise: Any = None
 
     def __post_init__(self) -> None:
         validate.positive("period", self.period)

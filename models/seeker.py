@@ -232,6 +232,7 @@ def zoh_seeker(
         plant_names=("x", "y", "theta"),
         controller_names=names,
         input_names=("v", "Omega"),
+        noise=rng,
     )
 
 

@@ -121,3 +121,23 @@ def test_fig_3_2_composed_block_by_block_is_the_fused_loop_to_the_bit(params):
     np.testing.assert_array_equal(blocks.t, fused.t)
     np.testing.assert_array_equal(blocks.x[:, :4], fused.x)
     np.testing.assert_array_equal(blocks.x[:, 4:], 0.0)  # no subsystem jumped
+
+
+def test_a_bare_generator_on_several_workers_is_refused_member_streams_agree():
+    """Regression: ``zoh_seeker(params, rng=default_rng(7))`` gave results 0.018 m apart on
+    1 and 2 workers without a word. Member streams give the same bits on any split."""
+    from hybrid import MemberStreams
+
+    noisy = dataclasses.replace(OSCILLATING, noise_std=0.01)
+    xc0 = zoh_controller_state(POSES, noisy)
+    bare = zoh_seeker(noisy, rng=np.random.default_rng(7))
+    with pytest.raises(ValueError, match=r"`workers` = 2 with a model drawing from a numpy"):
+        simulate_ensemble(bare, POSES, xc0, n_samples=40, workers=2)
+    simulate_ensemble(bare, POSES, xc0, n_samples=40, workers=1)  # one stream: deterministic
+    finals = []
+    for workers in (1, 2):
+        streams = MemberStreams(7)
+        loop = zoh_seeker(noisy, rng=streams)
+        run = simulate_ensemble(loop, POSES, xc0, n_samples=40, workers=workers, streams=streams)
+        finals.append(run.plant_final)
+    np.testing.assert_array_equal(finals[0], finals[1])
