@@ -181,10 +181,9 @@ def check_location(path: str | Path, flag: str = "--out") -> Path:
     # a symbolic link is followed: its target is the folder replaced, and the link kept
     try:
         os.path.realpath(path, strict=True)
-    except FileNotFoundError:
-        pass  # a new folder, or a dangling link: created
-    except OSError as error:  # ELOOP: a link loop; or a component that is not searchable
-        raise OutputLocationError(f"{flag} {path}: {error.strerror}") from None
+    except OSError as error:  # a new folder or a dangling link (created), a file on the way
+        if error.errno == errno.ELOOP:  # (said below); but a loop of links resolves nowhere
+            raise OutputLocationError(f"{flag} {path}: {error.strerror}") from None
     target = Path(os.path.realpath(path))
     if target.parent == target:
         raise OutputLocationError(f"{flag} {path} is the filesystem root; name a folder in it")

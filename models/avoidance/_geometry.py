@@ -163,6 +163,15 @@ def circle_clearance(p, center, radius) -> Clearance:
     return Clearance(distance * distance, signed, nearest)
 
 
+def _check_figure(radius, h, kappa=None) -> None:
+    """Refuse a negative or infinite radius (NaN: no circle), box clearance ``h`` and, if
+    given, a detection perimeter ``kappa`` that is not finite and > 0."""
+    validate.nonnegative_everywhere("radius", radius, nan="no circle")
+    validate.nonnegative_everywhere("h", h)
+    if kappa is not None and not (isinstance(kappa, float) and 0.0 < kappa < np.inf):
+        validate.positive("kappa", kappa)
+
+
 def _frame(axis):
     """Unit axis ``u`` and its left normal ``n = rot(u, pi/2)``."""
     ux, uy = cos(axis), sin(axis)
@@ -198,8 +207,7 @@ def virtual_box(center, radius, h, axis):
     >>> np.round(virtual_box([0.0, 0.0], 0.5, 0.5, 0.0), 12).tolist()
     [[1.414213562373, 0.0], [0.0, 1.414213562373], [-1.414213562373, 0.0], [0.0, -1.414213562373]]
     """
-    validate.nonnegative_everywhere("radius", radius, nan="no circle")
-    validate.nonnegative_everywhere("h", h)
+    _check_figure(radius, h)
     cx, cy = _xy(center)
     ux, uy, nx, ny = _frame(np.asarray(axis, dtype=float))
     a = _SQRT2 * (np.asarray(radius, dtype=float) + h)
@@ -256,9 +264,7 @@ def partition_lines(center, radius, h, axis, kappa, *, box_axis=None):
     >>> bool(np.isclose(np.hypot(*e1), 3.0)), bool(np.allclose(e1 * [1, -1], e2))
     (True, True)
     """
-    validate.nonnegative_everywhere("radius", radius, nan="no circle")
-    validate.nonnegative_everywhere("h", h)
-    validate.positive("kappa", kappa)
+    _check_figure(radius, h, kappa)
     figure = _array_figure(center, radius, h, axis, box_axis, kappa)
     kx, ky = figure.kx, figure.ky
     ends = [_stack(w.segments[0].bx, w.segments[0].by) for w in figure.wedges]
@@ -388,8 +394,7 @@ def box_clearance(p, center, radius, h, axis) -> Clearance:
     1.585786437627
     """
     px, py = _xy(p)
-    validate.nonnegative_everywhere("radius", radius, nan="no circle")
-    validate.nonnegative_everywhere("h", h)
+    _check_figure(radius, h)
     figure = _array_figure(center, radius, h, axis, None, np.inf)
     return _box_clearance(px, py, figure).public()
 
@@ -501,6 +506,7 @@ def cut_clearance(p, center, radius, h, axis, kappa, q, *, box_axis=None) -> Cle
     """
     if q not in (1, 2):
         raise ValueError(f"`q` must be 1 or 2, got {q!r}")
+    _check_figure(radius, h, kappa)
     figure = _array_figure(center, radius, h, axis, box_axis, kappa)
     return _clearances(*_xy(p), figure, (q,))[0].public()
 
@@ -577,6 +583,7 @@ def robot_cut_clearance(point, position, center, radius, h, kappa, phi_filtered,
         raise ValueError(f"`q` must be 1 or 2, got {q!r}")
     x, y = _xy(position)
     cx, cy = _xy(center)
+    _check_figure(radius, h, kappa)
     radius, phi_filtered = np.asarray(radius, dtype=float), np.asarray(phi_filtered, dtype=float)
     figure = robot_figure(x, y, cx, cy, radius, h, kappa, phi_filtered, rotate)
     return _clearances(*_xy(point), figure, (q,))[0].public()

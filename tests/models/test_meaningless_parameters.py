@@ -22,11 +22,16 @@ from models.avoidance import (
     HafParameters,
     box_clearance,
     circle_clearance,
+    cut_clearance,
+    haf_cost,
     line_m_axis,
     log_barrier,
     partition_lines,
+    pointmass_apf,
+    robot_cut_clearance,
     virtual_box,
 )
+from models.fields import QuadraticField
 from models.formation import FollowerParameters, tracking_command
 from models.sensing import Extraction, Lidar
 
@@ -49,7 +54,28 @@ CASES = {
         lambda v: box_clearance([3, 0], [0, 0], v, 0.5, 0.0),
         {"zero", "nan"},
     ),
+    "cut_clearance radius": (
+        "radius",
+        lambda v: cut_clearance([2.5, 0], [0, 0], v, 0.5, 0.0, 3.0, 1),
+        {"zero", "nan"},
+    ),
+    "cut_clearance kappa": (
+        "kappa",
+        lambda v: cut_clearance([2.5, 0], [0, 0], 0.5, 0.5, 0.0, v, 1),
+        set(),
+    ),
+    "robot_cut_clearance h": (
+        "h",
+        lambda v: robot_cut_clearance([2.5, 0], [2.6, 0], [0, 0], 0.5, v, 3.0, 0.0, 1, "lines"),
+        {"zero"},
+    ),
     "log_barrier rho": ("rho", lambda v: log_barrier(0.5, 1.0, v), set()),
+    "haf_cost rho": ("rho", lambda v: haf_cost(1.0, 0.5, v), set()),
+    "pointmass_apf radius": (
+        "radius",
+        lambda v: pointmass_apf(QuadraticField(), (3.0, 3.0), v, ApfParameters()),
+        set(),
+    ),
     "ApfParameters rho": ("rho", lambda v: ApfParameters(rho=v), set()),
     "ApfParameters h": ("h", lambda v: ApfParameters(h=v), {"zero"}),
     "HafParameters kappa": ("kappa", lambda v: HafParameters(**{**HAF, "kappa": v}), set()),

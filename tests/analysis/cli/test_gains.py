@@ -75,3 +75,17 @@ def test_failing_condition_lists_fixes(capsys):
 def test_bad_value_raises_value_error_naming_it():
     with pytest.raises(ValueError, match=r"k_z must be > 0, got -1\.0"):
         run(["gains", "tableC-1", "--set", "k_z=-1"])
+
+
+def test_a_key_set_twice_exits_2_naming_it(capsys):
+    """Regression: ``--set k_z=0.02 --set k_z=0.5`` ran with the last, without notice."""
+    assert main(["gains", "tableC-1", "--set", "k_z=0.02", "--set", "k_z=0.5"]) == 2
+    assert "--set k_z is given twice (0.02, then 0.5)" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("start", ["1e-10", "1e4", "1e8"])
+def test_the_printed_k_z_range_does_not_depend_on_the_given_k_z(capsys, start):
+    """Regression: these printed "none" or (0, 0.0147]; tableC-1's range by hand is
+    (0.6 kappa / 25, (cos 80 deg - 0.1) / 5] = (0.00668315, 0.0147296]."""
+    main(["gains", "tableC-1", "--set", f"k_z={start}"])
+    assert "k_z in (0.00668315, 0.0147296]" in capsys.readouterr().out
