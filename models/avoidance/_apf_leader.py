@@ -168,4 +168,4 @@ def apf_zoh_leader(
         v, omega = saturate(*es_inputs(y, t, seeking), seeking.limits)
         return np.concatenate([stack_states((y, signal)), held], axis=-1), stack_states((v, omega))
 
-    return unicycle_at_samples(controller, seeking.T, names, drive)
+    return unicycle_at_samples(controller, seeking.T, names, drive, noise=rng)

@@ -69,7 +69,7 @@ def check_drive(drive) -> Drive | None:
 
 
 def unicycle_at_samples(
-    controller, period: float, controller_names, drive: Drive | None = None
+    controller, period: float, controller_names, drive: Drive | None = None, noise=None
 ) -> SampledDataSystem:
     """A 40 Hz leader: the unicycle moving along its exact arc under the ``(v, Omega)``
     that ``controller(xc, pose, t, k)`` holds for one ``period``.
@@ -78,7 +78,8 @@ def unicycle_at_samples(
     commands pass it first: two more controller states :data:`DRIVE_NAMES`, the
     drive's velocities (start them at 0, at rest), and the unicycle moves along
     the arc of their means over the period, as :func:`models.seeker.zoh_seeker`
-    does.
+    does. ``noise`` is the generator the controller draws from
+    (:attr:`hybrid.SampledDataSystem.noise`).
     """
     drive = check_drive(drive)
     if drive is not None:
@@ -103,6 +104,7 @@ def unicycle_at_samples(
         plant_names=("x", "y", "theta"),
         controller_names=controller_names,
         input_names=("v", "Omega"),
+        noise=noise,
     )
 
 

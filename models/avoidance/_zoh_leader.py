@@ -278,7 +278,7 @@ def haf_zoh_leader(
         memory[..., 0], memory[..., 1], memory[..., 2] = y, signal, q
         return memory, stack_states((v, omega))
 
-    return unicycle_at_samples(controller, seeking.T, names, drive)
+    return unicycle_at_samples(controller, seeking.T, names, drive, noise=rng)
 
 
 def haf_zoh_controller_state(

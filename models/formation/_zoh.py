@@ -190,4 +190,5 @@ def zoh_system(
             *(f"{f}.{c}" for f in prefixes for c in VIEW_NAMES),
         ),
         input_names=(*lead_input, *(f"{f}.{c}" for f in prefixes for c in ("v", "omega"))),
+        noise=rng if rng is not None else getattr(leader, "noise", None),
     )
