@@ -6,6 +6,7 @@ import itertools
 from collections.abc import Callable, Mapping
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 from analysis.seeking import sample_count
@@ -41,7 +42,10 @@ def check_study(config: StudyConfig, models: Mapping[str, BasinModel] | None = N
     ------
     ValueError
         For an unknown model, a swept parameter the model does not have or a
-        swept value outside its range, noise for a model without noise, a
+        swept value outside its range, noise for a model without noise,
+        headings for a model without a heading, repeats of a noise-free sweep
+        point (identical runs), a start inside the obstacle or so far from the
+        source that the field overflows, a
         sensing or backend it lacks (or numba missing), or a horizon shorter
         than one controller period or of 2**53 periods or more
         (:func:`analysis.seeking.sample_count`).
@@ -66,6 +70,8 @@ def check_study(config: StudyConfig, models: Mapping[str, BasinModel] | None = N
             f"{model.name} takes no measurement noise (a continuous model), "
             f"got noise {max(config.noise):g}"
         )
+    _check_no_duplicates(model, config)
+    _check_starts(model, config)
     if config.sensing is not None and config.sensing not in model.sensings:
         if not model.sensings:
             raise ValueError(
@@ -106,6 +112,51 @@ def check_study(config: StudyConfig, models: Mapping[str, BasinModel] | None = N
             f"40 Hz controllers, the shortest horizon of every model), got {config.t_final:g}"
         )
     return model
+
+
+def _check_starts(model: BasinModel, config: StudyConfig) -> None:
+    """Refuse starts where the model is undefined, naming the first: so far from the
+    source that the field's squared distance overflows (Eq. 3-1.5), or inside the
+    obstacle (where the APF's gradient is undefined at the centre, and every model
+    starts crashed)."""
+    starts = config.starts(model.source)[:, :2]
+    offset = starts - np.asarray(model.source, dtype=float)
+    with np.errstate(over="ignore"):
+        squared = np.einsum("ij,ij->i", offset, offset)
+    far = np.flatnonzero(~np.isfinite(squared))
+    if far.size:
+        x, y = starts[far[0]]
+        raise ValueError(
+            f"the start ({x:g}, {y:g}) is too far from the source {model.source} for "
+            f"{model.name}'s field (its squared distance overflows): give a region nearer"
+        )
+    if model.obstacle is not None:
+        o = model.obstacle
+        inside = np.flatnonzero(np.hypot(*(starts - np.asarray(o.center)).T) < o.radius)
+        if inside.size:
+            x, y = starts[inside[0]]
+            raise ValueError(
+                f"the start ({x:g}, {y:g}) is inside {model.name}'s obstacle (centre "
+                f"{tuple(o.center)}, radius {o.radius:g}), where the model is undefined: "
+                "give a region outside it"
+            )
+
+
+def _check_no_duplicates(model: BasinModel, config: StudyConfig) -> None:
+    """Refuse members that are exact copies of others, which would count one run several
+    times (and narrow the Wilson intervals): headings for a model without one (the point
+    mass), repeats where a sweep point draws no noise at all."""
+    if not model.heading and config.sampling == "grid" and config.headings != 1:
+        raise ValueError(
+            f"{model.name} has no heading (a point mass), so headings={config.headings} "
+            "would repeat every start identically; headings must be 1"
+        )
+    sensing = config.sensing if config.sensing is not None else model.default_sensing
+    if config.repeats > 1 and min(config.noise) == 0 and not model.sensing_noise(sensing):
+        raise ValueError(
+            f"{model.name} draws no noise at noise 0, so repeats={config.repeats} would "
+            "count identical runs; repeats must be 1, or every noise level > 0"
+        )
 
 
 def _check_sweep_values(model: BasinModel, config: StudyConfig) -> None:

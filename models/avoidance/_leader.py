@@ -22,6 +22,8 @@ finite (the switch of Algorithm 1 is located on the boundary itself).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from hybrid import HybridAutomaton, SampledDataSystem, validate
@@ -67,7 +69,7 @@ def check_drive(drive) -> Drive | None:
 
 
 def unicycle_at_samples(
-    controller, period: float, controller_names, drive: Drive | None = None
+    controller, period: float, controller_names, drive: Drive | None = None, noise=None
 ) -> SampledDataSystem:
     """A 40 Hz leader: the unicycle moving along its exact arc under the ``(v, Omega)``
     that ``controller(xc, pose, t, k)`` holds for one ``period``.
@@ -76,7 +78,8 @@ def unicycle_at_samples(
     commands pass it first: two more controller states :data:`DRIVE_NAMES`, the
     drive's velocities (start them at 0, at rest), and the unicycle moves along
     the arc of their means over the period, as :func:`models.seeker.zoh_seeker`
-    does.
+    does. ``noise`` is the generator the controller draws from
+    (:attr:`hybrid.SampledDataSystem.noise`).
     """
     drive = check_drive(drive)
     if drive is not None:
@@ -101,6 +104,7 @@ def unicycle_at_samples(
         plant_names=("x", "y", "theta"),
         controller_names=controller_names,
         input_names=("v", "Omega"),
+        noise=noise,
     )
 
 
@@ -118,6 +122,19 @@ def check_leader(seeking, center, radius, *, continuous: bool):
     if seeking.actuator_lag is not None:
         raise ValueError("the avoidance leaders have no actuator lag; use actuator_lag=None")
     return np.array(validate.point("center", center)), validate.positive("radius", radius)
+
+
+def check_perimeter(haf, radius: float) -> None:
+    """Refuse a detection perimeter ``kappa`` that does not enclose the virtual box's
+    near corner ``K`` at ``sqrt(2) (radius + h)`` from the centre (Section 4-2-2): within
+    it the partition lines, and so the sets O1 and O2 of modes 1 and 2, would not exist."""
+    corner = math.sqrt(2.0) * (radius + haf.h)
+    if not haf.kappa > corner:
+        raise ValueError(
+            f"`kappa` must exceed sqrt(2) (radius + h) = {corner:g} m, the distance of the "
+            f"virtual box's corner from the obstacle's centre (radius {radius:g}, h {haf.h:g}), "
+            f"so that the partition lines exist; got kappa={haf.kappa!r}"
+        )
 
 
 def haf_leader(
@@ -157,6 +174,7 @@ def haf_leader(
     ('0', '2')
     """
     c, radius = check_leader(seeking, center, radius, continuous=True)
+    check_perimeter(haf, radius)
     tau = haf.phi_window / 2.0
 
     def clearance(point, x, q):
