@@ -51,9 +51,10 @@ def _leaves(words: str) -> dict[str, Any]:
     return dict.fromkeys(words.split())
 
 
-def _gains_document() -> dict[str, Any]:
+def _gain_verdict() -> dict[str, Any]:
+    """The gain checker's verdict, as a formation preset's summary and a gain table hold it."""
     return {
-        **_leaves("preset reading all_hold failing degenerate v_L"),
+        **_leaves("reading all_hold failing degenerate v_L"),
         "conditions": {c: {**_leaves(_GAIN_CONDITION), ANY: None} for c in _CONDITION_IDS.split()},
     }
 
@@ -78,7 +79,7 @@ TEMPLATES: Mapping[str, Mapping[str, Any]] = MappingProxyType(
         "formation": {
             "summary": {
                 **_leaves("n_runs n_reached n_collision_free min_inter_robot_distance max_ise"),
-                "gain_conditions": {**_gains_document(), ANY: None},
+                "gain_conditions": _gain_verdict(),
             },
             "runs": {
                 ITEM: {
@@ -88,7 +89,7 @@ TEMPLATES: Mapping[str, Mapping[str, Any]] = MappingProxyType(
             },
             "parameters": {ANY: None},
         },
-        "gains": _gains_document(),
+        "gains": {"preset": None, **_gain_verdict()},
         "bouncing-ball": {
             "summary": _leaves("n_jumps max_jump_time_error zeno_time"),
             "runs": {ITEM: _leaves("seed outcome jump_times max_jump_time_error")},
