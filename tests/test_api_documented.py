@@ -39,6 +39,8 @@ MODULES = (
     "analysis.gains",
     "analysis.studies",
     "analysis.cli.basin",
+    "analysis.claims",
+    "analysis.cli.reproduce",
 )
 
 

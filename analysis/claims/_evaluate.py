@@ -122,6 +122,10 @@ def evaluate(
 def tally(results: Sequence[ClaimResult]) -> dict[str, int]:
     """Claims by status: ``claims``, ``reproduced``, ``not_reproduced``, ``not_checkable``.
 
+    Parameters
+    ----------
+    results : sequence of ClaimResult
+
     Examples
     --------
     >>> tally([])
@@ -135,6 +139,11 @@ def tally(results: Sequence[ClaimResult]) -> dict[str, int]:
 
 def summary_line(counts: Mapping[str, int]) -> str:
     """``reproduced 41 of 57 claims (3 not checkable)``.
+
+    Parameters
+    ----------
+    counts : Mapping
+        As :func:`tally` returns them.
 
     Examples
     --------

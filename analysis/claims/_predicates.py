@@ -313,6 +313,12 @@ class Ratio:
 class Holds:
     """A verdict the thesis states, ``True`` or ``False``, read as a boolean.
 
+    Parameters
+    ----------
+    flag : Reference
+        E.g. ``tableC-1:all_hold``.
+    thesis : bool
+
     Examples
     --------
     >>> h = Holds(parse_reference("tableC-1:all_hold"), True)
@@ -340,6 +346,12 @@ class Holds:
 @dataclass(frozen=True)
 class Outcome:
     """An outcome the thesis names (``"crashed"``), equal to the label read or one of a list's.
+
+    Parameters
+    ----------
+    of : Reference
+        A label (``runs/0/outcome``) or a list of them (``runs/0/robot_outcomes``).
+    thesis : str
 
     Examples
     --------
@@ -370,6 +382,10 @@ class Outcome:
 @dataclass(frozen=True)
 class NotCheckable:
     """A claim with nothing to compare against; ``reason`` says why.
+
+    Parameters
+    ----------
+    reason : str
 
     Examples
     --------
