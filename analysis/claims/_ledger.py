@@ -27,6 +27,7 @@ from pathlib import Path
 from typing import Any
 
 from analysis.claims._catalogue import check_reference
+from analysis.claims._files import read_bounded
 from analysis.claims._predicates import Predicate, predicate_from
 from hybrid.validate import parse_toml
 
@@ -216,12 +217,9 @@ def load_ledger(path: str | Path = LEDGER_PATH) -> tuple[Claim, ...]:
     """
     path = Path(path)
     try:
-        with path.open("rb") as file:
-            data = file.read(MAX_BYTES + 1)
-    except OSError as error:
-        raise LedgerError(f"--ledger {path}: cannot be read ({error.strerror or error})") from None
-    if len(data) > MAX_BYTES:
-        raise LedgerError(f"--ledger {path}: larger than {MAX_BYTES} bytes; a ledger is text")
+        data = read_bounded(path, MAX_BYTES, f"--ledger {path}")
+    except ValueError as error:
+        raise LedgerError(str(error)) from None
     try:
         document = parse_toml(data.decode("utf-8"), f"--ledger {path}")
     except UnicodeDecodeError as error:

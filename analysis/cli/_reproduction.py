@@ -24,6 +24,7 @@ from typing import Any
 
 from filelock import FileLock, Timeout
 
+from analysis.claims import read_json_object
 from analysis.cli._results import encode_json, result_files
 from analysis.output import (
     MANIFEST,
@@ -207,20 +208,7 @@ class ReproductionFolder:
             If it is missing, larger than :data:`MAX_DOCUMENT`, or not a JSON object.
         """
         path = self.preset(name) / file
-        try:
-            with path.open("rb") as handle:
-                data = handle.read(MAX_DOCUMENT + 1)
-        except OSError as error:
-            raise ValueError(f"{path} cannot be read ({error.strerror or error})") from None
-        if len(data) > MAX_DOCUMENT:
-            raise ValueError(f"{path} is larger than {MAX_DOCUMENT} bytes")
-        try:
-            document = json.loads(data)
-        except ValueError as error:
-            raise ValueError(f"{path} is not JSON ({error})") from None
-        if not isinstance(document, dict):
-            raise ValueError(f"{path} is not a JSON object")
-        return document
+        return read_json_object(path, MAX_DOCUMENT, str(path))
 
     def commit(self, job: Job, files: Mapping[str, bytes], command: Sequence[str]) -> None:
         """Write a job's files as its folder, all at once."""

@@ -14,12 +14,12 @@ job's :class:`~analysis.scenarios.RunOptions`, passed through to every run.
 from __future__ import annotations
 
 import argparse
-import json
 import time
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from analysis.claims import read_json_object
 from analysis.cli._arguments import add_command, count, folder
 from analysis.cli._progress import progress_bar
 from analysis.cli._reproduction import ReproductionFolder, plan, run_jobs
@@ -124,20 +124,9 @@ def read_claims(path: str | Path) -> dict[str, Any]:
     ValueError
         Naming the file and what is wrong with it.
     """
-    path = Path(path)
-    try:
-        with path.open("rb") as handle:
-            data = handle.read(MAX_CLAIMS_BYTES + 1)
-    except OSError as error:
-        raise ValueError(f"--compare {path}: cannot be read ({error.strerror or error})") from None
-    if len(data) > MAX_CLAIMS_BYTES:
-        raise ValueError(f"--compare {path}: larger than {MAX_CLAIMS_BYTES} bytes")
-    try:
-        document = json.loads(data)
-    except ValueError as error:
-        raise ValueError(f"--compare {path}: not JSON ({error})") from None
-    claims = document.get("claims") if isinstance(document, dict) else None
-    line = (document.get("summary") or {}).get("line") if isinstance(document, dict) else None
+    document = read_json_object(Path(path), MAX_CLAIMS_BYTES, f"--compare {path}")
+    claims, summary = document.get("claims"), document.get("summary")
+    line = summary.get("line") if isinstance(summary, dict) else None
     if (
         not isinstance(claims, list)
         or not isinstance(line, str)

@@ -268,3 +268,47 @@ def test_a_folder_holding_other_files_is_refused_before_any_run(tmp_path, capsys
     assert main(["reproduce", "--quick", "--out", str(out)]) == 2
     assert "holds files that are not a reproduction (notes.txt)" in capsys.readouterr().err
     assert sorted(p.name for p in out.iterdir()) == ["notes.txt"]
+
+
+@pytest.mark.slow
+def test_a_reproduction_killed_with_sigkill_and_resumed_writes_the_same_claims_json(tmp_path):
+    """SIGKILL (no cleanup at all) once the gain tables' folders are written and while the
+    formation preset runs: --resume runs only that preset, and claims.json is the one an
+    uninterrupted run writes."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    root = Path(__file__).resolve().parents[3]
+    gains, _, _ = LEDGER.rpartition("[[claim]]")
+    ledger = gains + (
+        '[[claim]]\nid = "C-3.ise-first-higher"\nchapter = "C"\nwhere = "Figure C-3"\n'
+        'quote = "a significantly higher ISE"\nsection = "tolerances-and-bands"\n'
+        'predicate = { kind = "ratio", left = "figC-3:runs/0/followers/0/ise", '
+        'right = "figC-3:runs/0/followers/1/ise", band = [1.5, inf] }\n'
+    )
+    ledger = ledger.replace("[[claim]]\n", "[[claim]]\nquick = true\n")
+    args = ["reproduce", "--ledger", _ledger(tmp_path, ledger), "--quick", "--quiet"]
+    env = {**os.environ, "PYTHONPATH": str(root)}
+    out = tmp_path / "killed"
+    process = subprocess.Popen(
+        [sys.executable, "-m", "analysis.cli", *args, "--out", str(out)],
+        env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+    )  # fmt: skip
+    deadline = time.monotonic() + 300
+    while not (out / "presets" / "tableC-2" / "manifest.json").exists():
+        assert process.poll() is None and time.monotonic() < deadline
+        time.sleep(0.01)
+    process.send_signal(signal.SIGKILL)
+    process.wait()
+    assert not (out / "report").exists()  # killed before the end
+    resumed = subprocess.run(
+        [sys.executable, "-m", "analysis.cli", *args, "--out", str(out), "--resume"],
+        env=env, capture_output=True, text=True, check=True,
+    )  # fmt: skip
+    assert "ran 1 of 3 presets" in resumed.stdout
+    assert main([*args, "--out", str(tmp_path / "whole")]) == 0
+    whole = (tmp_path / "whole" / "report" / "claims.json").read_bytes()
+    assert (out / "report" / "claims.json").read_bytes() == whole
