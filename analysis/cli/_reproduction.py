@@ -36,7 +36,7 @@ from analysis.output import (
 )
 from analysis.scenarios import SCENARIOS, RunOptions, Workload
 
-__all__ = ["QUICK_OPTIONS", "Job", "ReproductionFolder", "plan", "run_jobs"]
+__all__ = ["COST", "QUICK_OPTIONS", "Job", "ReproductionFolder", "plan", "run_jobs"]
 
 #: ``--quick``'s options by family: few runs, short horizons (Chapter 3 keeps its 300 s,
 #: the time it takes to arrive; a gain table is a computation, not a run).
@@ -46,6 +46,16 @@ QUICK_OPTIONS: Mapping[str, Mapping[str, Any]] = {
     "formation": {"t_final": 30.0},
     "bouncing-ball": {},
     "gains": {},
+}
+#: CPU seconds per simulated second of each family's runs, roughly (measured on the
+#: shipped presets: a formation run, a leader with its LiDAR one run at a time, ten
+#: Chapter 3 runs in one lock-step batch); it orders the jobs on several workers.
+COST: Mapping[str, float] = {
+    "formation": 0.1,
+    "avoidance": 0.05,
+    "seeking": 0.003,
+    "bouncing-ball": 0.01,
+    "gains": 0.0,
 }
 #: Largest document a claim reads [bytes].
 MAX_DOCUMENT = 64 << 20
@@ -247,9 +257,22 @@ def run_jobs(
     progress: Callable[[float], None] | None,
     workloads: Mapping[str, Workload],
 ) -> Iterator[tuple[Job, str | None]]:
-    """Run ``jobs`` (on ``workers`` forked processes, or here with one); yield each job as it
-    ends, with None or the error that failed it. Each finished job's folder is committed
-    before it is yielded.
+    """Run ``jobs`` (on ``workers`` forked processes, the longest first, or here in order with
+    one); yield each job as it ends, with None or the error that failed it. Each finished
+    job's folder is committed before it is yielded.
+
+    Parameters
+    ----------
+    folder : ReproductionFolder
+    jobs : sequence of Job
+    command : sequence of str
+        The command line, recorded in each folder.
+    workers : int
+    progress : callable or None
+        Called with simulated seconds done (by each run with one worker, at each job's end
+        with more).
+    workloads : Mapping
+        Each job's :class:`~analysis.scenarios.Workload`, by preset.
     """
     global _CONTEXT
     _CONTEXT = (folder, command)
@@ -261,8 +284,10 @@ def run_jobs(
         context = multiprocessing.get_context("fork")
         with signals_deferred():  # a signal while forking would be lost in the fork hooks
             pool = context.Pool(min(workers, len(jobs)), _worker)
+        # the longest first, so that the last to finish is a short one
+        ordered = sorted(jobs, key=lambda j: -COST[j.family] * workloads[j.preset].total)
         with pool:
-            for job, error in pool.imap_unordered(_run_one, jobs):
+            for job, error in pool.imap_unordered(_run_one, ordered):
                 if progress is not None:
                     progress(workloads[job.preset].total)
                 yield job, error
