@@ -8,7 +8,7 @@ Run from the repository root after a full reproduction::
 The page is the report's Markdown (:func:`analysis.claims.markdown_report`,
 the same table the command writes), its reasons linked to the sections of
 docs/thesis-mapping.md, and each preset's figure copied, scaled to 900 px
-wide, into docs/figures/reproduction/.
+wide with a palette of 256 colours, into docs/figures/reproduction/.
 """
 
 import argparse
@@ -27,7 +27,8 @@ WIDTH = 900  # pixels of a copied figure
 def _copy_scaled(source: Path, target: Path) -> None:
     with Image.open(source) as image:
         image.thumbnail((WIDTH, 4 * WIDTH))
-        image.save(target, optimize=True)
+        # a plot has few colours: a palette of 256 keeps it and quarters the file
+        image.convert("RGB").quantize(256).save(target, optimize=True)
 
 
 def main() -> None:
