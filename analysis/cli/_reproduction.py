@@ -16,6 +16,7 @@ from __future__ import annotations
 import hashlib
 import json
 import multiprocessing
+import os
 import signal
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
@@ -145,7 +146,7 @@ class ReproductionFolder:
     """
 
     def __init__(self, path: str | Path) -> None:
-        if Path(path).is_file():
+        if os.path.exists(path) and not os.path.isdir(path):
             raise OutputLocationError(f"--out {path} is a file, not a folder")
         self.path = check_location(Path(path) / "report").parent  # the checks, one level down
         self._lock: FileLock | None = None

@@ -229,10 +229,13 @@ def handle(args: argparse.Namespace) -> int:
     )
     command = args.command_line
     out = args.out if args.out is not None else DEFAULT_OUT
-    check_location(Path(out) / "report")
+    folder = ReproductionFolder(out)  # refused before any work
     started = time.monotonic()
-    with ReproductionFolder(out) as folder:
+    with folder:
         pending = [j for j in jobs if not (args.resume and folder.finished(j))]
+        for job in pending:  # each folder it will replace, before any run
+            check_location(folder.preset(job.preset))
+        check_location(folder.path / "report")
         failed: dict[str, str] = {}
         total = sum(workloads[j.preset].total for j in pending)
         bar = Workload(total=total, unit="s", memory=0, memory_basis="")

@@ -216,6 +216,14 @@ CASES = [
     (["basin", "fig3-8", "--out", "a" * 300], 2, ["--out", "300 bytes"]),
     (["compare-discretisation", "fig3-8", "--out", "b" * 250], 2, ["--out", "250 bytes"]),
     (["run", "bouncing-ball", "--out", "/".join(["c" * 200] * 21)], 2, ["path is", "bytes long"]),
+    # reproduce: the ledger, the selection, the folder, --compare's files
+    (["reproduce", "--workers", "0"], 2, ["--workers", "got '0'"]),
+    (["reproduce", "--only", "B-3.traped"], 2, ["'B-3.traped'", "did you mean 'B-3.trapped'?"]),
+    (["reproduce", "--ledger", FILE], 2, ["--ledger a-file: invalid TOML"]),
+    (["reproduce", "--ledger", NOT_TEXT], 2, ["not a UTF-8 text file"]),
+    (["reproduce", "--out", FILE], 2, ["--out a-file is a file"]),
+    (["reproduce", "--out", FOREIGN], 2, ["holds files that are not a reproduction (mine.txt)"]),
+    (["reproduce", "--compare", FILE, FILE], 2, ["--compare a-file: not JSON"]),
 ]
 
 
@@ -243,7 +251,7 @@ def workdir(tmp_path, monkeypatch):
 def test_there_are_at_least_40_cases_covering_every_subcommand():
     assert len(CASES) >= 40
     commands = {argv[0] for argv, _, _ in CASES if argv and not argv[0].startswith("-")}
-    assert {"run", "list", "compare-discretisation", "gains", "basin"} <= commands
+    assert {"run", "list", "compare-discretisation", "gains", "basin", "reproduce"} <= commands
 
 
 @pytest.mark.parametrize(

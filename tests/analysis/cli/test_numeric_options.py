@@ -35,6 +35,7 @@ NOT_NUMERIC = {folder, basin._sweep}
 #: The positional arguments each subcommand needs before its options.
 POSITIONAL = {"run": [], "list": [], "basin": ["fig3-8"], "compare-discretisation": ["fig3-8"]}
 POSITIONAL["gains"] = ["tableC-1"]
+POSITIONAL["reproduce"] = []
 
 
 def _options():
