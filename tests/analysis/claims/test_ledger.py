@@ -232,3 +232,17 @@ def test_any_summary_key_the_avoidance_document_lacks_is_refused(key):
     else:
         with pytest.raises(LedgerError, match=f"has no summary/{key};"):
             _parse(record)
+
+
+def test_the_committed_report_page_lists_every_claim_of_the_ledger_once():
+    """docs/reproduction.md is regenerated from a full run whenever the ledger changes: every
+    claim has its row, and the counts of its summary line add up to the ledger's."""
+    page = (ROOT / "docs" / "reproduction.md").read_text(encoding="utf-8")
+    rows = re.findall(r"^\| \*\*([^*]+)\*\* ", page, re.MULTILINE)
+    assert sorted(rows) == sorted(c.id for c in CLAIMS)
+    reproduced, total, unchecked = map(
+        int, re.search(r"reproduced (\d+) of (\d+) claims \((\d+) not checkable\)", page).groups()
+    )
+    assert total == len(CLAIMS) and reproduced + unchecked <= total
+    assert page.count("| not checkable |") == unchecked
+    assert page.count("| reproduced |") == reproduced
