@@ -60,7 +60,7 @@ COST: Mapping[str, float] = {
 }
 #: Largest document a claim reads [bytes].
 MAX_DOCUMENT = 64 << 20
-#: What DIR may hold.
+#: What DIR may hold (with the report folder's lock and staging names, ``.report.*``).
 ENTRIES = ("presets", "report")
 
 
@@ -82,9 +82,16 @@ class Job:
     options: Mapping[str, Any]
 
     def record(self) -> dict[str, Any]:
-        """``job.json``: what the folder holds; a resumed reproduction reuses a folder only
-        if it equals the job it needs."""
-        return {"preset": self.preset, "family": self.family, "options": dict(self.options)}
+        """``job.json``: what the folder holds, and which hybridkit wrote it; a resumed
+        reproduction reuses a folder only if it equals the job it needs."""
+        from analysis import __version__
+
+        return {
+            "preset": self.preset,
+            "family": self.family,
+            "options": dict(self.options),
+            "hybridkit": __version__,
+        }
 
     def check(self) -> Workload:
         """Refuse options the preset cannot take; its workload (none for a gain table)."""
@@ -157,7 +164,12 @@ class ReproductionFolder:
             return
         if not self.path.is_dir():
             raise OutputLocationError(f"--out {self.path} is a file, not a folder")
-        foreign = sorted(p.name for p in self.path.iterdir() if p.name not in ENTRIES)
+        foreign = sorted(
+            p.name
+            for p in self.path.iterdir()
+            # the report's own lock, and what an interrupted commit of it leaves
+            if p.name not in ENTRIES and not p.name.startswith(".report.")
+        )
         if foreign:
             shown = ", ".join(foreign[:5]) + (", ..." if len(foreign) > 5 else "")
             raise OutputLocationError(

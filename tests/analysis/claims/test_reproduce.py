@@ -312,3 +312,22 @@ def test_a_reproduction_killed_with_sigkill_and_resumed_writes_the_same_claims_j
     assert main([*args, "--out", str(tmp_path / "whole")]) == 0
     whole = (tmp_path / "whole" / "report" / "claims.json").read_bytes()
     assert (out / "report" / "claims.json").read_bytes() == whole
+
+
+def test_resume_keeps_an_intact_preset_and_reruns_a_damaged_or_different_one(tmp_path, capsys):
+    args = ["reproduce", "--ledger", _ledger(tmp_path), "--only", "C-1.gains", "--quiet"]
+    out = tmp_path / "out"
+    assert main([*args, "--out", str(out)]) == 0
+    assert main([*args, "--out", str(out), "--resume"]) == 0
+    assert "ran 0 of 1 presets" in capsys.readouterr().out
+    gains = out / "presets" / "tableC-1" / "gains.json"
+    gains.write_bytes(gains.read_bytes().replace(b'"all_hold": true', b'"all_hold": false'))
+    assert main([*args, "--out", str(out), "--resume"]) == 0  # its SHA-256 no longer matches
+    assert "ran 1 of 1 presets" in capsys.readouterr().out
+    assert _strict_json(gains)["all_hold"] is True
+    job = out / "presets" / "tableC-1" / "job.json"
+    record = _strict_json(job)
+    assert record["options"] == {} and record["hybridkit"]
+    assert main([*args, "--out", str(out), "--resume", "--quick"]) == 2  # no quick claim
+    assert main([*args, "--out", str(out)]) == 0  # without --resume: run again
+    assert "ran 1 of 1 presets" in capsys.readouterr().out
