@@ -91,7 +91,9 @@ def _by_chapter(document: Mapping[str, Any]) -> list[tuple[str, list[Mapping[str
 
 
 def _cell(text: str) -> str:
-    return text.replace("|", "\\|").replace("\n", " ")
+    """Text as one Markdown table cell: its ``\\`` and ``|`` escaped, its line breaks
+    (every kind ``str.splitlines`` knows) spaces."""
+    return " ".join(text.replace("\\", "\\\\").replace("|", "\\|").splitlines())
 
 
 def _header(document: Mapping[str, Any]) -> list[str]:
