@@ -2,7 +2,8 @@
 
 One room per concept: ``cli/`` (one module per subcommand), ``scenarios/``
 (the registry of ``hybridkit run`` scenarios), ``seeking/`` (Chapter 3),
-``gains/`` (Appendix C), ``studies/`` (basin studies and line M);
+``gains/`` (Appendix C), ``studies/`` (basin studies and line M),
+``claims/`` (the ledger of the thesis's claims and the reproduction report);
 :mod:`analysis.metrics` holds the trajectory metrics
 of Section 3-3 that every chapter's scenarios share.
 """
