@@ -14,6 +14,7 @@ job's :class:`~analysis.scenarios.RunOptions`, passed through to every run.
 from __future__ import annotations
 
 import argparse
+import hashlib
 import time
 from collections.abc import Mapping
 from pathlib import Path
@@ -176,6 +177,38 @@ def _figures(folder: ReproductionFolder, chapters: Mapping[str, list[str]], ran:
     return found
 
 
+def _report(folder, results, jobs, failed, options, command):
+    """``claims.json``, ``report.md`` and ``report.html`` of the judged claims: the record,
+    and the files' bytes (the figures of each chapter's presets beside its table)."""
+    from analysis.claims import claims_document, html_report, markdown_report
+
+    ran = {j.preset for j in jobs if j.preset not in failed}
+    presets = {
+        j.preset: {
+            "folder": f"presets/{j.preset}",
+            "ran": j.preset in ran,
+            "error": failed.get(j.preset),
+        }
+        for j in jobs
+    }
+    versions = {k: v for k, v in provenance(command).items() if k != "command"}
+    record = claims_document(results, options=options, presets=presets, provenance=versions)
+    chapters: dict[str, dict[str, None]] = {}
+    for result in results:
+        chapters.setdefault(result.claim.chapter, {}).update(dict.fromkeys(result.claim.presets))
+    figures = _figures(folder, {ch: list(names) for ch, names in chapters.items()}, ran)
+    links = {
+        ch: [(f"{p}: {n}", f"../presets/{p}/{n}") for p, n, _ in found]
+        for ch, found in figures.items()
+    }
+    files = {
+        "claims.json": encode_json(record),
+        "report.md": markdown_report(record, links).encode(),
+        "report.html": html_report(record, figures).encode(),
+    }
+    return record, files
+
+
 def handle(args: argparse.Namespace) -> int:
     """Reproduce the selected claims (or ``--compare`` two reports); return the exit status.
 
@@ -202,12 +235,9 @@ def handle(args: argparse.Namespace) -> int:
         LEDGER_PATH,
         PresetFailed,
         Status,
-        claims_document,
         document_name,
         evaluate,
-        html_report,
         load_ledger,
-        markdown_report,
         select,
     )
 
@@ -257,38 +287,13 @@ def handle(args: argparse.Namespace) -> int:
                 raise PresetFailed(str(error)) from None
 
         results = evaluate(claims, document)
-        ran = {j.preset for j in jobs if j.preset not in failed}
         options = {
             "quick": args.quick,
             "only": list(args.only),
             "ledger": "shipped" if args.ledger is None else ledger.name,
-            "ledger_sha256": _digest(ledger),
+            "ledger_sha256": hashlib.sha256(ledger.read_bytes()).hexdigest(),
         }
-        presets = {
-            j.preset: {
-                "folder": f"presets/{j.preset}",
-                "ran": j.preset in ran,
-                "error": failed.get(j.preset),
-            }
-            for j in jobs
-        }
-        versions = {k: v for k, v in provenance(command).items() if k != "command"}
-        record = claims_document(results, options=options, presets=presets, provenance=versions)
-        chapters: dict[str, list[str]] = {}
-        for claim in claims:
-            chapters.setdefault(claim.chapter, []).extend(
-                p for p in claim.presets if p not in chapters.get(claim.chapter, [])
-            )
-        figures = _figures(folder, chapters, ran)
-        links = {
-            ch: [(f"{p}: {n}", f"../presets/{p}/{n}") for p, n, _ in fs]
-            for ch, fs in figures.items()
-        }
-        files = {
-            "claims.json": encode_json(record),
-            "report.md": markdown_report(record, links).encode(),
-            "report.html": html_report(record, figures).encode(),
-        }
+        record, files = _report(folder, results, jobs, failed, options, command)
         with OutputFolder(check_location(folder.path / "report"), command) as report:
             written = report.commit(files)
     minutes, seconds = divmod(round(time.monotonic() - started), 60)
@@ -296,11 +301,7 @@ def handle(args: argparse.Namespace) -> int:
     print(f"ran {len(pending)} of {len(jobs)} presets in {minutes} min {seconds} s")
     for path in written:
         print(f"wrote {path}")
+    for note in report.notes:
+        print(f"note: {note}")
     not_reproduced = any(r.status is Status.NOT_REPRODUCED for r in results)
     return 1 if args.strict and not_reproduced else 0
-
-
-def _digest(path: Path) -> str:
-    import hashlib
-
-    return hashlib.sha256(path.read_bytes()).hexdigest()
