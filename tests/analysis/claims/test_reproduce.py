@@ -331,3 +331,19 @@ def test_resume_keeps_an_intact_preset_and_reruns_a_damaged_or_different_one(tmp
     assert main([*args, "--out", str(out), "--resume", "--quick"]) == 2  # no quick claim
     assert main([*args, "--out", str(out)]) == 0  # without --resume: run again
     assert "ran 1 of 1 presets" in capsys.readouterr().out
+
+
+def test_two_workers_write_the_same_claims_json_as_one(tmp_path):
+    """The presets run in forked processes (longest first) give the files one process gives."""
+    args = ["reproduce", "--ledger", _ledger(tmp_path), "--quiet"]
+    assert main([*args, "--out", str(tmp_path / "one")]) == 0
+    assert main([*args, "--out", str(tmp_path / "two"), "--workers", "2"]) == 0
+    one, two = (tmp_path / name / "report" / "claims.json" for name in ("one", "two"))
+    assert one.read_bytes() == two.read_bytes()
+    for preset in ("tableC-1", "tableC-2", "bouncing-ball"):
+        a, b = (
+            _strict_json(tmp_path / run / "presets" / preset / document_name(preset))
+            for run in ("one", "two")
+        )
+        a.pop("provenance", None), b.pop("provenance", None)  # the command lines differ
+        assert a == b
