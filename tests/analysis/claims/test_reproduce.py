@@ -345,5 +345,6 @@ def test_two_workers_write_the_same_claims_json_as_one(tmp_path):
             _strict_json(tmp_path / run / "presets" / preset / document_name(preset))
             for run in ("one", "two")
         )
-        a.pop("provenance", None), b.pop("provenance", None)  # the command lines differ
+        for document in (a, b):
+            document.pop("provenance", None)  # it records the command line, which differs
         assert a == b
