@@ -45,6 +45,18 @@ def read_bounded(path: Path, limit: int, what: str) -> bytes:
 def read_json_object(path: Path, limit: int, what: str) -> dict[str, Any]:
     """``path`` decoded as a JSON object, its size bounded first (:func:`read_bounded`).
 
+    Parameters
+    ----------
+    path : pathlib.Path
+    limit : int
+        Largest size accepted [bytes].
+    what : str
+        How messages name the file.
+
+    Returns
+    -------
+    dict
+
     Raises
     ------
     ValueError
