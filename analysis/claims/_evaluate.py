@@ -67,6 +67,8 @@ def _judge(claim: Claim, read: Callable[[Reference], Any]) -> ClaimResult:
         return ClaimResult(claim, Status.NOT_REPRODUCED, None, None, f"{failure}; {link}")
     except MissingMetric as missing:  # e.g. a second run's value, of a quick run of one
         return ClaimResult(claim, Status.NOT_CHECKABLE, None, None, f"{missing}; {link}")
+    except TypeError as wrong:  # a value of another kind than the predicate compares
+        return ClaimResult(claim, Status.NOT_CHECKABLE, None, None, f"{wrong}; {link}")
     return ClaimResult(
         claim, verdict.status, verdict.thesis, verdict.measured, f"{verdict.comparison}; {link}"
     )
@@ -89,7 +91,8 @@ def evaluate(
     tuple of ClaimResult
         In the order of ``claims``. A failed preset makes its claims not
         reproduced; a value the document lacks (a run a quick run did not
-        make), not checkable; each reason says which.
+        make) or holds as another kind (a label where a number is compared),
+        not checkable; each reason says which.
 
     Examples
     --------

@@ -104,6 +104,10 @@ def test_a_failed_preset_fails_its_claims_and_a_missing_run_makes_them_not_check
     claims = _ledger({"kind": "holds", "flag": "figC-3:runs/1/collisions", "thesis": True})
     [result] = evaluate(claims, lambda preset: {"runs": [{"collisions": []}]})
     assert result.status is Status.NOT_CHECKABLE and "runs/1" in result.reason
+    claims = _ledger({"kind": "value", "of": "figC-3:runs/0/outcome", "thesis": 1.0, "absolute": 1})
+    [result] = evaluate(claims, lambda preset: {"runs": [{"outcome": "reached"}]})
+    assert result.status is Status.NOT_CHECKABLE
+    assert result.reason.startswith("figC-3:runs/0/outcome is 'reached', not a number; see ")
 
 
 @given(
