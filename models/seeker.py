@@ -13,7 +13,9 @@
   ``(x, y, theta, eta)`` with the high-pass filter in state form.
 
 Both run in :func:`hybrid.simulate`; the ZOH loop also in
-:func:`hybrid.simulate_ensemble`, for batches of initial poses.
+:func:`hybrid.simulate_ensemble`, for batches of initial poses, and through
+:func:`simulate_zoh_seeker` on the compiled kernel of the whole sampled loop
+(the ``numba`` extra), tested sample by sample against the model here.
 """
 
 from __future__ import annotations
@@ -26,15 +28,21 @@ import numpy as np
 
 from hybrid import (
     CompositeHybridSystem,
+    EnsembleResult,
     Everywhere,
     HybridSubsystem,
     HybridSystem,
+    MemberStreams,
     Nowhere,
     SampledDataSystem,
     interconnect,
     saturation,
+    simulate_ensemble,
+    validate,
 )
 from hybrid.batch import component_last, stack_states
+from models._backends import resolve_backend
+from models._seeker_kernel import kernel_refusal, run_kernel
 from models.drive import Drive, drive_interval
 from models.source_seeking import (
     SourceSeekingParameters,
@@ -55,6 +63,8 @@ __all__ = [
     "composed_continuous_seeker",
     "continuous_seeker",
     "high_pass_subsystem",
+    "seeker_backend",
+    "simulate_zoh_seeker",
     "zoh_controller_names",
     "zoh_controller_state",
     "zoh_seeker",
@@ -232,6 +242,156 @@ def zoh_seeker(
         plant_names=("x", "y", "theta"),
         controller_names=names,
         input_names=("v", "Omega"),
+    )
+
+
+def seeker_backend(
+    params: SourceSeekingParameters,
+    *,
+    drive: Drive | None = None,
+    plant0: np.ndarray | None = None,
+    n_samples: int = 0,
+    backend: str = "auto",
+) -> str:
+    """The backend :func:`simulate_zoh_seeker` runs these arguments on.
+
+    Parameters
+    ----------
+    params, drive, plant0, n_samples
+        As in :func:`simulate_zoh_seeker` (``plant0`` None: no initial heading).
+    backend : {"auto", "numpy", "numba"}
+        ``"auto"`` is ``"numba"`` when numba is installed and the compiled
+        kernel covers the loop (the quadratic field, no ``actuator_lag``, a
+        drive without ``command_rate``), else ``"numpy"``.
+
+    Returns
+    -------
+    str
+        ``"numpy"`` or ``"numba"``.
+
+    Raises
+    ------
+    ValueError
+        For an unknown backend, or ``"numba"`` on a loop the kernel does not cover
+        (the message says why).
+
+    Examples
+    --------
+    >>> p = SourceSeekingParameters(sensor="oscillating", omega=20, h=1, c=80, alpha=1.8,
+    ...                             R=0.1, b=0.0, V_c=0.1)
+    >>> seeker_backend(p, backend="numpy")
+    'numpy'
+    """
+    chosen = resolve_backend(backend)
+    if chosen == "numpy":
+        return chosen
+    poses = np.zeros((0, 3)) if plant0 is None else np.asarray(plant0, dtype=float)
+    refusal = kernel_refusal(params, drive, poses.reshape(-1, 3), n_samples)
+    if refusal is None:
+        return chosen
+    if backend == "numba":
+        raise ValueError(f"backend='numba' cannot run this loop: {refusal}")
+    return "numpy"
+
+
+def simulate_zoh_seeker(
+    params: SourceSeekingParameters,
+    plant0: np.ndarray,
+    controller0: np.ndarray,
+    *,
+    n_samples: int,
+    drive: Drive | None = None,
+    backend: str = "auto",
+    record_every: int | None = 1,
+    workers: int = 1,
+    streams=None,
+    progress: Callable[[int], None] | None = None,
+) -> EnsembleResult:
+    """Members of :func:`zoh_seeker`'s loop in lock-step, on NumPy or the compiled kernel.
+
+    ``backend="numpy"`` is :func:`hybrid.simulate_ensemble` on
+    :func:`zoh_seeker`; ``"numba"`` runs the whole sampled loop of Section 3-2
+    (sensor, Eq. 3-2.1's filter, Eq. 3-1.4/3-1.8, saturation, drive, the arc
+    of Eq. 3-1.2) compiled, all samples of a block in one call, the members
+    across SIMD lanes and blocks of them on ``workers`` threads. The two agree
+    to rounding (1e-12 over the loop's first, non-chaotic seconds; tested
+    sample by sample).
+
+    Parameters
+    ----------
+    params
+        Tuning, period, field, limits and noise (as :func:`zoh_seeker`).
+    plant0, controller0
+        Initial poses ``(B, 3)`` and controller states (:func:`zoh_controller_state`).
+    n_samples
+        Controller periods, from ``t = 0``.
+    drive
+        The ROSbot's drive, or None for Eq. 3-1.2's kinematic unicycle.
+    backend
+        ``"auto"`` (default; :func:`seeker_backend`), ``"numpy"`` or ``"numba"``.
+    record_every
+        Keep the poses every this many samples (and the last); None: none.
+    workers
+        Processes (NumPy) or threads (numba) sharing the members.
+    streams
+        The measurement noise's generator (a :class:`~hybrid.MemberStreams`, whose
+        draws do not depend on the backend), needed when ``params.noise_std > 0``.
+    progress
+        Called with the number of samples completed (every sample on NumPy,
+        every few hundred on numba).
+
+    Returns
+    -------
+    EnsembleResult
+        As :func:`hybrid.simulate_ensemble` returns it; members never stop early
+        (the saturated loop stays finite from finite states).
+
+    Examples
+    --------
+    >>> p = SourceSeekingParameters(sensor="oscillating", omega=20, h=1, c=80, alpha=1.8,
+    ...                             R=0.1, b=0.0, V_c=0.1)
+    >>> poses = np.array([[3.0, 3.0, -2.36], [3.0, -3.0, 2.36]])
+    >>> run = simulate_zoh_seeker(p, poses, zoh_controller_state(poses, p), n_samples=400,
+    ...                           backend="numpy", record_every=None)
+    >>> bool(np.all(np.hypot(*run.plant_final[:, :2].T) < np.hypot(3, 3)))
+    True
+    """
+    loop = zoh_seeker(params, drive=drive, rng=streams)  # checks params, drive and noise
+    chosen = seeker_backend(
+        params, drive=drive, plant0=plant0, n_samples=n_samples, backend=backend
+    )
+    if chosen == "numpy":
+
+        def observe(k, t, xp, xc, members):
+            if k:
+                progress(k)
+
+        return simulate_ensemble(
+            loop,
+            plant0,
+            controller0,
+            n_samples=n_samples,
+            record_every=record_every,
+            workers=workers,
+            streams=streams if isinstance(streams, MemberStreams) else None,
+            observe=None if progress is None else observe,
+        )
+    validate.count("n_samples", n_samples, minimum=0)
+    validate.count("workers", workers)
+    # the engine's own checks of the states' shapes and values, and of record_every
+    simulate_ensemble(loop, plant0, controller0, n_samples=0, record_every=record_every)
+    plant0 = np.array(plant0, dtype=float)
+    controller0 = np.array(controller0, dtype=float)
+    return run_kernel(
+        params,
+        drive,
+        plant0,
+        controller0,
+        n_samples,
+        record_every=record_every,
+        workers=workers,
+        streams=streams,
+        progress=progress,
     )
 
 
