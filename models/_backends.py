@@ -12,17 +12,26 @@ from __future__ import annotations
 
 import importlib
 import importlib.util
+import sys
 
 __all__ = ["BACKENDS", "BACKEND_CHOICES", "compiled", "numba_installed", "resolve_backend"]
 
 #: The backends a model runs on.
 BACKENDS = ("numpy", "numba")
+_INSTALL = "backend='numba' needs numba: pip install 'hybridkit[numba]' (or pip install numba)"
 #: What ``backend=`` accepts where the choice may be left to the installation.
 BACKEND_CHOICES = ("auto", *BACKENDS)
 
 
 def numba_installed() -> bool:
-    """Whether numba can be imported (without importing it)."""
+    """Whether numba is installed (found without importing it).
+
+    Returns
+    -------
+    bool
+    """
+    if "numba" in sys.modules:  # imported already, or blocked (None)
+        return sys.modules["numba"] is not None
     return importlib.util.find_spec("numba") is not None
 
 
@@ -30,13 +39,29 @@ def resolve_backend(backend: str, available: tuple[str, ...] = BACKENDS) -> str:
     """The backend that runs: ``backend`` itself, or for ``"auto"`` ``"numba"`` when
     numba is installed and ``available`` has it, else ``"numpy"``.
 
+    Parameters
+    ----------
+    backend : {"auto", "numpy", "numba"}
+        What was asked for.
+    available : tuple of str
+        The backends of the model that will run (default both).
+
+    Returns
+    -------
+    str
+        ``"numpy"`` or ``"numba"``.
+
     Raises
     ------
     ValueError
         For a name outside :data:`BACKEND_CHOICES`.
+    ImportError
+        For ``"numba"`` where numba is not installed, saying how to install it.
     """
     if backend not in BACKEND_CHOICES:
         raise ValueError(f"`backend` must be one of {BACKEND_CHOICES}, got {backend!r}")
+    if backend == "numba" and not numba_installed():
+        raise ImportError(_INSTALL)
     if backend != "auto":
         return backend
     return "numba" if "numba" in available and numba_installed() else "numpy"
@@ -50,6 +75,4 @@ def compiled(module: str, name: str):
     except ModuleNotFoundError as error:
         if error.name != "numba":
             raise
-        raise ImportError(
-            "backend='numba' needs numba: pip install 'hybridkit[numba]' (or pip install numba)"
-        ) from error
+        raise ImportError(_INSTALL) from error

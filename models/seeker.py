@@ -357,6 +357,10 @@ def simulate_zoh_seeker(
     True
     """
     loop = zoh_seeker(params, drive=drive, rng=streams)  # checks params, drive and noise
+    validate.count("n_samples", n_samples, minimum=0)
+    validate.count("workers", workers)
+    # the engine's own checks of the states' shapes and values, and of record_every
+    simulate_ensemble(loop, plant0, controller0, n_samples=0, record_every=record_every)
     chosen = seeker_backend(
         params, drive=drive, plant0=plant0, n_samples=n_samples, backend=backend
     )
@@ -376,10 +380,6 @@ def simulate_zoh_seeker(
             streams=streams if isinstance(streams, MemberStreams) else None,
             observe=None if progress is None else observe,
         )
-    validate.count("n_samples", n_samples, minimum=0)
-    validate.count("workers", workers)
-    # the engine's own checks of the states' shapes and values, and of record_every
-    simulate_ensemble(loop, plant0, controller0, n_samples=0, record_every=record_every)
     plant0 = np.array(plant0, dtype=float)
     controller0 = np.array(controller0, dtype=float)
     return run_kernel(

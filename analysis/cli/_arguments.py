@@ -12,9 +12,12 @@ import math
 import textwrap
 from pathlib import Path
 
+from models.backends import numba_installed
+
 __all__ = [
     "EXIT_STATUSES",
     "add_command",
+    "check_backend",
     "count",
     "finite_positive",
     "folder",
@@ -128,3 +131,32 @@ def folder(text: str) -> Path:
     if not text.strip() or "\0" in text:  # no file system takes a NUL in a name
         raise argparse.ArgumentTypeError(f"must name a folder, got {text!r}")
     return Path(text)
+
+
+def check_backend(backend: str, available: tuple[str, ...], name: str) -> None:
+    """Refuse ``--backend numba`` for a command without a compiled loop, or without numba.
+
+    Parameters
+    ----------
+    backend : str
+        The ``--backend`` given (``"auto"``, ``"numpy"`` or ``"numba"``).
+    available : tuple of str
+        The backends of what will run.
+    name : str
+        Its name, for the message.
+
+    Raises
+    ------
+    ValueError
+        Naming the flag and what is allowed.
+    """
+    if backend != "numba":
+        return
+    if "numba" not in available:
+        raise ValueError(
+            f"--backend numba: {name} has no compiled loop; use --backend auto or numpy"
+        )
+    if not numba_installed():
+        raise ValueError(
+            '--backend numba needs numba, which is not installed: pip install "hybridkit[numba]"'
+        )

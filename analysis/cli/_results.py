@@ -136,7 +136,7 @@ def metrics_document(result: ScenarioResult, command: Sequence[str]) -> dict[str
         {
             "schema_version": SCHEMA_VERSION,
             "preset": result.preset,
-            "parameters": dict(result.parameters),
+            "parameters": {**result.parameters, "backend": result.backend},
             "runs": list(result.runs),
             "summary": dict(result.summary),
             "thesis": dict(result.thesis) if result.thesis is not None else None,

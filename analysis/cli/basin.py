@@ -17,13 +17,21 @@ import sys
 from pathlib import Path
 
 from analysis.avoidance import DEFAULT_SENSING, SENSING_MODELS
-from analysis.cli._arguments import add_command, count, finite_positive, folder, seed
+from analysis.cli._arguments import (
+    add_command,
+    check_backend,
+    count,
+    finite_positive,
+    folder,
+    seed,
+)
 from analysis.cli._job import working
 from analysis.cli._progress import chunk_bar
 from analysis.cli._resources import check_memory
 from analysis.cli._results import encode_json, png, provenance
 from analysis.scenarios import Workload
 from analysis.seeking import MAX_SAMPLES
+from models.backends import BACKEND_CHOICES, resolve_backend
 
 __all__ = ["balanced_chunk", "handle", "register"]
 
@@ -201,10 +209,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     parser.add_argument(
         "--backend",
-        choices=("numpy", "numba"),
-        default="numpy",
-        help="the model code: numpy (default) or the compiled HAF leader (fig4-13, fig4-14; "
-        'pip install "hybridkit[numba]")',
+        choices=BACKEND_CHOICES,
+        default="auto",
+        help="the model code: auto (default: the compiled HAF leader of fig4-13, fig4-14 "
+        "where numba is installed, NumPy elsewhere), numpy, or numba "
+        '(pip install "hybridkit[numba]")',
     )
     parser.add_argument(
         "--sensing",
@@ -258,7 +267,7 @@ def _config(args, model):
         sweep=tuple(args.sweep),
         t_final=args.t_final if args.t_final is not None else model.t_final,
         chunk_size=args.chunk_size or 1,
-        backend=args.backend,
+        backend=resolve_backend(args.backend, model.backends),
         sensing=args.sensing,
         tracking=None if args.tracking is None else args.tracking == "on",
     )
@@ -313,6 +322,7 @@ def handle(args: argparse.Namespace) -> int:
     )
 
     model = get_basin_model(args.preset)
+    check_backend(args.backend, model.backends, args.preset)
     config = with_default_sensing(_config(args, model), check_study(_config(args, model)))
     check_memory(
         _workload(model, config, args.workers),

@@ -6,13 +6,21 @@ import argparse
 from pathlib import Path
 
 from analysis.avoidance import DEFAULT_SENSING, SENSING_MODELS
-from analysis.cli._arguments import add_command, count, finite_positive, folder, seed
+from analysis.cli._arguments import (
+    add_command,
+    check_backend,
+    count,
+    finite_positive,
+    folder,
+    seed,
+)
 from analysis.cli._job import run_job
 from analysis.cli._results import result_files
 from analysis.formation import FORMATS, check_animation_format
 from analysis.scenarios import SCENARIOS, RunOptions
 from analysis.seeking import ENGINES, MODELS
 from hybrid.validate import did_you_mean
+from models.backends import BACKEND_CHOICES
 
 __all__ = ["DEFAULT_SCENARIO", "handle", "register"]
 
@@ -111,6 +119,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "partition lines, regions, mode); GIF unless mp4 is given (needs ffmpeg or the "
         "'video' extra)",
     )
+    parser.add_argument(
+        "--backend",
+        choices=BACKEND_CHOICES,
+        default="auto",
+        help="the model code: auto (default: the compiled loop where numba is installed and "
+        "the scenario has one, Chapter 3's ZOH ensemble), numpy, or numba "
+        '(pip install "hybridkit[numba]"); metrics.json records which ran',
+    )
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     parser.set_defaults(handler=handle)
 
@@ -144,6 +160,7 @@ def handle(args: argparse.Namespace) -> int:
         raise ValueError(f"--animate is not available for {args.scenario}; it is for {animated}")
     if args.animate is not None:
         check_animation_format(args.animate)
+    check_backend(args.backend, scenario.backends, args.scenario)
     options = RunOptions(
         runs=args.runs,
         seed=args.seed,
@@ -154,6 +171,7 @@ def handle(args: argparse.Namespace) -> int:
         tracking=None if args.tracking is None else args.tracking == "on",
         plant=args.plant,
         animate=args.animate,
+        backend=args.backend,
     )
     workload = scenario.check(options)
     command = args.command_line

@@ -24,6 +24,8 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+from models.backends import BACKEND_CHOICES
+
 __all__ = ["Progress", "RunOptions", "Scenario", "ScenarioResult", "Workload"]
 
 #: Called by a running scenario with the work just completed, in :attr:`Workload.unit`.
@@ -62,6 +64,10 @@ class RunOptions:
     plant : str or None
         Chapter 3's vehicle: ``"drive"`` (the presets' ROSbot drive with bounded
         accelerations) or ``"kinematic"`` (Eq. 3-1.2 as printed).
+    backend : str or None
+        The model code: ``"auto"`` (the default, also for None: compiled where
+        numba is installed and the scenario has a compiled loop), ``"numpy"`` or
+        ``"numba"`` (refused by a scenario without one; see :attr:`Scenario.backends`).
 
     Raises
     ------
@@ -88,6 +94,7 @@ class RunOptions:
     tracking: bool | None = None
     animate: str | None = None
     plant: str | None = None
+    backend: str | None = None
 
     def __post_init__(self) -> None:
         if self.runs is not None and self.runs < 1:
@@ -96,6 +103,10 @@ class RunOptions:
             raise ValueError(f"--seed must be an integer >= 0, got {self.seed}")
         if self.t_final is not None and not (self.t_final > 0 and math.isfinite(self.t_final)):
             raise ValueError(f"--t-final must be a finite number > 0 s, got {self.t_final}")
+        if self.backend is not None and self.backend not in BACKEND_CHOICES:
+            raise ValueError(
+                f"--backend must be one of {', '.join(BACKEND_CHOICES)}, got {self.backend!r}"
+            )
 
     def given(self) -> dict[str, Any]:
         """The options the user set (not None), by field name."""
@@ -154,6 +165,9 @@ class ScenarioResult:
         File name (``"fig3-7.png"``) to figure, written as PNG, or to a file's
         content (an animation, ``"fig6-1.gif"``), written as it is; the command
         line writes them beside ``metrics.json``. Default empty.
+    backend : str
+        The model code that ran, ``"numpy"`` (default) or ``"numba"``; the
+        command line records it as ``parameters.backend``.
     """
 
     preset: str
@@ -163,6 +177,7 @@ class ScenarioResult:
     table: str
     thesis: Mapping[str, Any] | None = None
     figures: Mapping[str, Any] = field(default_factory=dict)
+    backend: str = "numpy"
 
 
 @dataclass(frozen=True)
@@ -183,6 +198,9 @@ class Scenario:
     animates : bool
         It can write an animation (``RunOptions.animate``); default False, and
         the command line refuses ``--animate`` for it.
+    backends : tuple of str
+        The backends it runs on; default ``("numpy",)``, and the command line
+        refuses ``--backend numba`` for it.
     """
 
     name: str
@@ -190,3 +208,4 @@ class Scenario:
     check: Callable[[RunOptions], Workload]
     run: Callable[[RunOptions, Progress | None], ScenarioResult]
     animates: bool = False
+    backends: tuple[str, ...] = ("numpy",)

@@ -27,6 +27,7 @@ from analysis.seeking import (
     plot_mean_trajectory,
     plot_trajectories,
     resolve_engine,
+    resolve_run_backend,
     run_preset,
     sample_count,
 )
@@ -169,7 +170,11 @@ def check(name: str, options: RunOptions) -> Workload:
             "--plant drive is the ZOH loop's vehicle; the continuous model of Fig. 3-2 is "
             "kinematic (use --model zoh)"
         )
-    resolve_engine(model, options.engine)
+    engine = resolve_engine(model, options.engine)
+    try:
+        resolve_run_backend(preset, model, engine, options.backend or "auto")
+    except ValueError as error:
+        raise ValueError(f"--backend {options.backend}: {error}") from None
     return workload(preset, model)
 
 
@@ -206,7 +211,11 @@ def run(name: str, options: RunOptions, progress: Progress | None = None) -> Sce
     """
     preset = preset_for(name, options)
     runs = run_preset(
-        preset, model=options.model or "zoh", engine=options.engine, progress=progress
+        preset,
+        model=options.model or "zoh",
+        engine=options.engine,
+        progress=progress,
+        backend=options.backend or "auto",
     )
     metrics = ensemble_metrics(runs.runs, runs.source)
     poses = preset.initial_poses()
@@ -253,6 +262,7 @@ def run(name: str, options: RunOptions, progress: Progress | None = None) -> Sce
         table=comparison_table(preset, metrics, runs),
         thesis=thesis,
         figures={f"{name}.png": _figure(runs)},
+        backend=runs.backend,
     )
 
 
@@ -270,6 +280,12 @@ def scenarios() -> tuple[Scenario, ...]:
     'fig3-7'
     """
     return tuple(
-        Scenario(name, get_preset(name).description, partial(check, name), partial(run, name))
+        Scenario(
+            name,
+            get_preset(name).description,
+            partial(check, name),
+            partial(run, name),
+            backends=("numpy", "numba"),
+        )
         for name in list_presets()
     )

@@ -24,6 +24,7 @@ from analysis.seeking._runs import MAX_SAMPLES as MAX_SAMPLES
 from analysis.seeking._runs import MODELS as MODELS
 from analysis.seeking._runs import SeekingRuns as SeekingRuns
 from analysis.seeking._runs import resolve_engine as resolve_engine
+from analysis.seeking._runs import resolve_run_backend as resolve_run_backend
 from analysis.seeking._runs import run_preset as run_preset
 from analysis.seeking._runs import sample_count as sample_count
 from analysis.seeking._runs import states_at_samples as states_at_samples
@@ -50,6 +51,7 @@ __all__ = [
     "plot_mean_trajectory",
     "plot_trajectories",
     "resolve_engine",
+    "resolve_run_backend",
     "run_preset",
     "sample_count",
     "states_at_samples",

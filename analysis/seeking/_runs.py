@@ -16,9 +16,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hybrid import replicate, simulate, simulate_ensemble, split_replicas
+from hybrid import replicate, simulate, split_replicas
+from models.backends import BACKEND_CHOICES
 from models.presets import Preset
-from models.seeker import continuous_seeker, zoh_controller_state, zoh_seeker
+from models.seeker import (
+    continuous_seeker,
+    seeker_backend,
+    simulate_zoh_seeker,
+    zoh_controller_state,
+    zoh_seeker,
+)
 from models.source_seeking import initial_filter_state
 
 __all__ = [
@@ -26,6 +33,7 @@ __all__ = [
     "MODELS",
     "SeekingRuns",
     "resolve_engine",
+    "resolve_run_backend",
     "run_preset",
     "sample_count",
     "states_at_samples",
@@ -57,12 +65,16 @@ class SeekingRuns:
     runs : tuple of (t, poses)
         One entry per initial pose: sample times ``t`` (n,) [s] and poses
         ``(x, y, theta)`` (n, 3) of the vehicle centre.
+    backend : str
+        The model code that ran: ``"numba"`` (the ensemble's compiled loop) or
+        ``"numpy"`` (default).
     """
 
     preset: Preset
     model: str
     engine: str
     runs: tuple[tuple[np.ndarray, np.ndarray], ...]
+    backend: str = "numpy"
 
     @property
     def source(self) -> tuple[float, float]:
@@ -202,6 +214,7 @@ def run_preset(
     max_step: float = math.inf,
     rtol: float = 1e-8,
     progress: Progress | None = None,
+    backend: str = "auto",
 ) -> SeekingRuns:
     """Simulate every run of ``preset``.
 
@@ -229,6 +242,11 @@ def run_preset(
         the continuous model's one ODE (which meanwhile shows the solver's
         own bar over ``t``, :func:`hybrid.simulate`'s ``progress``); default
         None: no progress reported and no bar.
+    backend
+        The ensemble's model code (:func:`models.seeker.simulate_zoh_seeker`):
+        ``"auto"`` (default: compiled where numba is installed and the kernel
+        covers the preset), ``"numpy"`` or ``"numba"``. The other engines and
+        the continuous model run on NumPy; ``"numba"`` with them is refused.
 
     Returns
     -------
@@ -250,6 +268,7 @@ def run_preset(
     poses = preset.initial_poses()
     n_samples = sample_count(preset.t_final, params.T)
     report = progress or (lambda seconds: None)
+    chosen = resolve_run_backend(preset, model, engine, backend, params=params)
     if model == "continuous":
         # all runs as one ODE: the batched flow map costs per call, not per run
         preset = dataclasses.replace(preset, drive=None)  # Fig. 3-2 is the kinematic loop
@@ -270,20 +289,22 @@ def run_preset(
         runs = [(run.t, run.x[:, :3]) for run in split_replicas(arc, n)]
         report(n * preset.t_final)
     elif engine == "ensemble":
+        done = [0]
 
-        def observe(k, t, xp, xc, members):
-            if k:  # sample k closes period k
-                report(len(members) * params.T)
+        def samples_done(k):
+            report(len(poses) * (k - done[0]) * params.T)
+            done[0] = k
 
         streams = preset.noise_streams() if params.noise_std else None
-        loop = zoh_seeker(params, drive=preset.drive, rng=streams)
-        result = simulate_ensemble(
-            loop,
+        result = simulate_zoh_seeker(
+            params,
             poses,
             zoh_controller_state(poses, params, drive=preset.drive),
             n_samples=n_samples,
-            observe=observe if progress else None,
+            drive=preset.drive,
+            backend=chosen,
             streams=streams,
+            progress=samples_done if progress else None,
         )
         runs = [result.member_history(i) for i in range(len(poses))]
     else:
@@ -298,4 +319,60 @@ def run_preset(
             t, at_samples = states_at_samples(arc, n_samples, params.T)
             runs.append((t, loop.split(at_samples)[0]))
             report(n_samples * params.T)
-    return SeekingRuns(preset, model, engine, tuple(runs))
+    return SeekingRuns(preset, model, engine, tuple(runs), chosen)
+
+
+def resolve_run_backend(
+    preset: Preset,
+    model: str,
+    engine: str,
+    backend: str,
+    *,
+    params=None,
+) -> str:
+    """The backend :func:`run_preset` runs ``preset`` on (see its ``backend``).
+
+    Parameters
+    ----------
+    preset : Preset
+    model, engine : str
+        Resolved (:func:`resolve_engine`).
+    backend : {"auto", "numpy", "numba"}
+    params : SourceSeekingParameters, optional
+        The parameters that run (default the preset's).
+
+    Returns
+    -------
+    str
+        ``"numpy"`` or ``"numba"``.
+
+    Raises
+    ------
+    ValueError
+        For an unknown backend, ``"numba"`` with the continuous model or the
+        ``"simulate"`` engine, or on a loop the kernel does not cover.
+
+    Examples
+    --------
+    >>> from models.presets import get_preset
+    >>> resolve_run_backend(get_preset("fig3-7"), "continuous", "simulate", "auto")
+    'numpy'
+    """
+    if backend not in BACKEND_CHOICES:
+        raise ValueError(f"backend must be one of {BACKEND_CHOICES}, got {backend!r}")
+    if model != "zoh" or engine != "ensemble":
+        if backend == "numba":
+            raise ValueError(
+                "backend 'numba' runs the ZOH model on the ensemble engine; "
+                f"got model {model!r} with engine {engine!r}"
+            )
+        return "numpy"
+    params = preset.params if params is None else params
+    n_samples = sample_count(preset.t_final, params.T)
+    return seeker_backend(
+        params,
+        drive=preset.drive,
+        plant0=preset.initial_poses(),
+        n_samples=n_samples,
+        backend=backend,
+    )

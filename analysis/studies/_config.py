@@ -29,13 +29,14 @@ import numpy as np
 import pandas as pd
 
 from analysis.avoidance import SENSING_MODELS
+from models.backends import BACKEND_CHOICES
 
 __all__ = ["BACKENDS", "SAMPLINGS", "SENSINGS", "StudyConfig"]
 
 #: How starts are laid out: a grid over the region or seeded uniform samples in it.
 SAMPLINGS = ("grid", "random")
-#: The backends of the model code.
-BACKENDS = ("numpy", "numba")
+#: The backends of the model code, and ``"auto"`` (:func:`models.backends.resolve_backend`).
+BACKENDS = BACKEND_CHOICES
 #: How a 40 Hz leader learns of the obstacle (:class:`models.sensing.Sensing`'s models).
 SENSINGS = SENSING_MODELS
 
@@ -101,10 +102,12 @@ class StudyConfig:
         Horizon of every member [s], finite and > 0.
     chunk_size : int
         Members per chunk, >= 1.
-    backend : {"numpy", "numba"}
+    backend : {"auto", "numpy", "numba"}
         The model code's backend (``"numba"``: the compiled HAF leader of
         :func:`models.avoidance.haf_zoh_leader`, and the analytic scan's compiled
-        walk, for the models that have it).
+        walk, for the models that have it); ``"auto"`` (default) is ``"numba"``
+        where numba is installed and the model has it, and :func:`run_study`
+        stores the backend that ran.
     sensing : {"perfect", "analytic", "raycast"} or None
         How the 40 Hz leaders detect the obstacle (the RPLIDAR A2 at 10 Hz with
         its range noise, and the circle fit of Eq. 4-2.4; :class:`models.sensing.Sensing`);
@@ -140,7 +143,7 @@ class StudyConfig:
     sweep: tuple[tuple[str, tuple[float, ...]], ...] = ()
     t_final: float = 300.0
     chunk_size: int = 256
-    backend: str = "numpy"
+    backend: str = "auto"
     sensing: str | None = None
     tracking: bool | None = None
 

@@ -55,6 +55,7 @@ from models.avoidance import (
     pointmass_apf,
     pointmass_haf,
 )
+from models.backends import resolve_backend
 from models.presets import get_preset, list_presets
 from models.seeker import zoh_controller_state, zoh_seeker
 from models.sensing import RPLIDAR_A2, CircleTracker, Sensing
@@ -340,7 +341,9 @@ def _pointmass(law: str) -> BasinModel:
 def with_default_sensing(config, model: BasinModel):
     """``config`` with its model's default sensing and tracking where it names none (what
     a study folder stores, so a resumed study cannot change them unseen): the sensing of
-    ``hybridkit run``, and the tracker on (:data:`analysis.avoidance.DEFAULT_TRACKING`).
+    ``hybridkit run``, and the tracker on (:data:`analysis.avoidance.DEFAULT_TRACKING`);
+    and with the backend ``"auto"`` resolved (:func:`models.backends.resolve_backend`:
+    ``"numba"`` where numba is installed and the model has it).
 
     Parameters
     ----------
@@ -364,6 +367,8 @@ def with_default_sensing(config, model: BasinModel):
         config = dataclasses.replace(config, sensing=model.default_sensing)
     if config.tracking is None and config.sensing is not None:
         config = dataclasses.replace(config, tracking=DEFAULT_TRACKING)
+    if config.backend == "auto":
+        config = dataclasses.replace(config, backend=resolve_backend("auto", model.backends))
     return config
 
 

@@ -13,6 +13,7 @@ from analysis.studies._config import StudyConfig
 from analysis.studies._executors import DaskExecutor, LocalExecutor
 from analysis.studies._models import BasinModel, get_basin_model, with_default_sensing
 from analysis.studies._store import StudyFolder
+from models.backends import resolve_backend
 
 __all__ = ["check_study", "run_study"]
 
@@ -80,11 +81,13 @@ def check_study(config: StudyConfig, models: Mapping[str, BasinModel] | None = N
             f"{model.name} senses nothing, so there is nothing to track; "
             f"got tracking {config.tracking!r}"
         )
-    if config.backend not in model.backends:
+    auto = config.backend == "auto"
+    backend = resolve_backend("auto", model.backends) if auto else config.backend
+    if backend not in model.backends:
         raise ValueError(
             f"{model.name} has no {config.backend!r} backend; it has {', '.join(model.backends)}"
         )
-    if config.backend == "numba":
+    if backend == "numba":
         try:
             import numba  # noqa: F401
         except ImportError:
