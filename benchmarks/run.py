@@ -210,16 +210,21 @@ def _ensemble(poses: np.ndarray, n_steps: int, workers: int):
     )
 
 
+#: The C reference's SIMD build, the ceiling of this machine for the seeker's loop.
+SIMD_FLAGS = ("-O3", "-march=native", "-ffast-math", "-fopenmp-simd", "-DLOCKSTEP")
+
+
 @contextlib.contextmanager
-def _c_reference(poses: np.ndarray):
-    """``run(n_steps) -> final states`` of the C reference on ``poses`` (built with gcc -O2)."""
+def _c_reference(poses: np.ndarray, flags: tuple[str, ...] = ("-O2",)):
+    """``run(n_steps) -> final states`` of the C reference on ``poses`` (built with gcc
+    ``flags``, -O2 by default, in a temporary folder)."""
     source = BENCH / "zoh_ref.c"
     gcc = shutil.which("gcc")
     if not source.exists() or gcc is None:
         raise Skip("the C reference (../shared/bench/zoh_ref.c) or gcc is not available")
     with tempfile.TemporaryDirectory() as tmp:
         exe, init, final = Path(tmp) / "zoh_ref", Path(tmp) / "init.bin", Path(tmp) / "final.bin"
-        subprocess.run([gcc, "-O2", "-o", str(exe), str(source), "-lm"], check=True)
+        subprocess.run([gcc, *flags, "-o", str(exe), str(source), "-lm"], check=True)
         poses.astype(np.float64).tofile(init)
 
         def run(n_steps: int) -> np.ndarray:
@@ -301,6 +306,126 @@ def bench_ensemble_zoh(quick: bool) -> list[dict]:
                 "overhead, not arithmetic, sets the pace",
             ),
         ]
+    return rows
+
+
+def _kernel(params, poses, n_steps, workers, drive=None):
+    """The seeker on its compiled kernel (models.seeker.simulate_zoh_seeker, backend numba)."""
+    from models.seeker import simulate_zoh_seeker
+
+    return simulate_zoh_seeker(
+        params, poses, zoh_controller_state(poses, params, drive=drive), n_samples=n_steps,
+        drive=drive, backend="numba", record_every=None, workers=workers,
+    )  # fmt: skip
+
+
+def _load_average() -> str:
+    return ", ".join(f"{v:.1f}" for v in os.getloadavg())
+
+
+def bench_seeker_kernel(quick: bool) -> list[dict]:
+    """Chapter 3's seeker on its compiled kernel (the whole 40 Hz loop in one call per block
+    of samples, members across SIMD lanes): 10,000 x 12,000 vs the C reference's SIMD build
+    (the ceiling) and its -O2 build, 1 and 2 threads; a preset's 10 runs vs the plain NumPy
+    loop; and each model's rate as a fraction of the ceiling."""
+    if importlib.util.find_spec("numba") is None:
+        raise Skip("the compiled kernel needs the numba extra")
+    from models.drive import Drive
+    from models.presets import get_preset
+
+    n, steps, early = (2000, 2000, 800) if quick else (10_000, 12_000, 800)
+    poses = _reference_init(n)
+    numpy_ref = _numpy_reference()
+    _kernel(REFERENCE, poses[:8], 2, 1)  # compiled (or loaded from the cache) outside the rounds
+    load_before = _load_average()
+    with _c_reference(poses) as c_run, _c_reference(poses, SIMD_FLAGS) as simd_run:
+        early_gap = float(
+            np.abs(_kernel(REFERENCE, poses, early, 1).plant_final - c_run(early)).max()
+        )
+        timed = _timed(
+            3,
+            simd=lambda: simd_run(steps),
+            one=lambda: _kernel(REFERENCE, poses, steps, 1),
+            two=lambda: _kernel(REFERENCE, poses, steps, 2),
+            c=lambda: c_run(steps),
+        )
+    load_after = _load_average()
+    rate = n * steps
+    simd, one, two, c = (timed[k][0] for k in ("simd", "one", "two", "c"))
+    final = timed["one"][1].plant_final
+    load = f"load average {load_before} at the start, {load_after} at the end, 2 cores"
+    rows = [
+        _record(
+            "seeker_kernel",
+            rate / one,
+            "traj-steps/s",
+            rate / simd,
+            f"{n} x {steps}, one thread, vs the C reference's SIMD build (gcc "
+            f"{' '.join(SIMD_FLAGS)}, one core; target ratio >= 0.5); {rate / c:.3g} for gcc -O2 "
+            f"({c / one:.2f}x); within {early_gap:.0e} of C -O2 after {early} steps; final median "
+            f"distance to the source {_median_distance(final):.4f} m "
+            f"(C SIMD: {_median_distance(timed['simd'][1]):.4f} m); {load}",
+        ),
+        _record(
+            "seeker_kernel_2threads",
+            rate / two,
+            "traj-steps/s",
+            rate / one,
+            f"the same on two threads (prange over blocks of 512 members) vs one: scaling "
+            f"{one / two:.2f}x (target >= 1.9x); {rate / two / (rate / simd):.2f} of the SIMD "
+            f"build on one core; {load}",
+        ),
+    ]
+    # a preset's 10 runs: per-call overhead vs the plain NumPy loop on the same 10 members
+    few = poses[:10]
+    if numpy_ref is not None:
+        small = _timed(
+            5,
+            kernel=lambda: _kernel(REFERENCE, few, steps, 1),
+            numpy=lambda: numpy_ref.simulate(*few.T, steps),
+        )
+        rows.append(
+            _record(
+                "seeker_kernel_10_members",
+                10 * steps / small["kernel"][0],
+                "traj-steps/s",
+                10 * steps / small["numpy"][0],
+                f"a preset's 10 runs x {steps} on the kernel vs the plain NumPy lock-step loop "
+                "on the same 10 (target ratio >= 5)",
+            )
+        )
+    # each model's rate as a fraction of the ceiling, on one thread
+    fixed = get_preset("fig3-7").params
+    drive = get_preset("fig3-8").drive
+    models = {
+        "oscillating sensor, kinematic": (REFERENCE, None),
+        "oscillating sensor, ROSbot drive": (REFERENCE, drive),
+        "fixed sensor, kinematic": (fixed, None),
+        "fixed sensor, ROSbot drive": (fixed, drive),
+        "oscillating sensor, lagged drive": (REFERENCE, Drive(tau=0.1, accel=0.3)),
+    }
+    m_steps = steps // 4
+    for params, d in models.values():
+        _kernel(params, poses[:8], 2, 1, d)  # compile outside the rounds
+    per_model = _timed(
+        3,
+        **{
+            name: functools.partial(_kernel, p, poses, m_steps, 1, d)
+            for name, (p, d) in models.items()
+        },
+    )
+    fractions = {name: n * m_steps / per_model[name][0] / (rate / simd) for name in models}
+    for name, fraction in fractions.items():
+        rows.append(
+            _record(
+                "seeker_kernel_fraction_" + name.replace(", ", "_").replace(" ", "_"),
+                n * m_steps / per_model[name][0],
+                "traj-steps/s",
+                rate / simd,
+                f"{name}: {n} x {m_steps} on one thread, {fraction:.2f} of the SIMD ceiling "
+                "(the C reference's SIMD build of the oscillating, kinematic loop)",
+            )
+        )
     return rows
 
 
@@ -446,9 +571,14 @@ def bench_preset(quick: bool) -> list[dict]:
         preset = dataclasses.replace(preset, t_final=20.0)
     span = f"{preset.t_final:g} s"
     one = dataclasses.replace(preset, n_runs=1)
+    compiled = importlib.util.find_spec("numba") is not None
+    if compiled:
+        run_preset(one, backend="numba")  # compiled (or loaded from the cache) outside the rounds
+    kernel = {"kernel": lambda: run_preset(preset, backend="numba")} if compiled else {}
     timed = _timed(
         2,
-        ensemble=lambda: run_preset(preset, model="zoh", engine="ensemble"),
+        ensemble=lambda: run_preset(preset, model="zoh", engine="ensemble", backend="numpy"),
+        **kernel,
         simulate=lambda: run_preset(one, model="zoh", engine="simulate"),
         continuous_one=lambda: run_preset(one, model="continuous"),
         continuous=lambda: run_preset(preset, model="continuous"),
@@ -456,13 +586,25 @@ def bench_preset(quick: bool) -> list[dict]:
     ens, sim, cont_one, cont = (
         timed[k][0] for k in ("ensemble", "simulate", "continuous_one", "continuous")
     )
+    kernel_rows = [
+        _record(
+            "preset_zoh_kernel",
+            timed["kernel"][0],
+            "s",
+            ens,
+            f"fig3-8, 10 runs x {span} through run_preset on the compiled kernel (the default "
+            "where numba is installed) vs the NumPy ensemble engine, histories included",
+        )
+    ] if compiled else []  # fmt: skip
     return [
+        *kernel_rows,
         _record(
             "preset_zoh_ensemble",
             ens,
             "s",
             10 * sim,
-            f"fig3-8, 10 runs x {span} on the ensemble engine vs 10 x one run under simulate",
+            f"fig3-8, 10 runs x {span} on the ensemble engine (NumPy) vs 10 x one run under "
+            "simulate",
         ),
         _record("preset_zoh_simulate_1run", sim, "s", None, f"one {span} run, ZOH, simulate"),
         _record(
@@ -1030,6 +1172,7 @@ BENCHMARKS: dict[str, Callable[[bool], dict | list[dict]]] = {
     "timer40hz": bench_timer40hz,
     "bouncing_ball": bench_bouncing_ball,
     "ensemble_zoh": bench_ensemble_zoh,
+    "seeker_kernel": bench_seeker_kernel,
     "continuous_loop": bench_continuous_loop,
     "preset": bench_preset,
     "sensing": bench_sensing,

@@ -14,8 +14,8 @@ Members run across SIMD lanes: each state component is one contiguous array,
 the inner loop runs over the members of a block with no branch that depends
 on a member (modes are selects), and the cosine and sine are polynomials on a
 Cody--Waite reduced angle (:func:`_cos_sin`) that LLVM vectorises, where
-libm's scalar functions would not. Blocks of members run on the cores through
-``prange``.
+libm's scalar functions would not. The caller runs disjoint ranges of members
+on threads (the loop releases the GIL).
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["advance", "cos_sin"]
+__all__ = ["advance", "cos_sin", "dither_table"]
 
 # pi/2 as a 33-bit head (its products with integers up to 2**20 are exact) and a tail
 _PIO2_HEAD = 1.57079632673412561417e00
@@ -87,6 +87,23 @@ def _cos_sin_simd(angle):
     return (-cos_r if flip_cos else cos_r), (-sin_r if flip_sin else sin_r)
 
 
+@numba.njit(cache=True)
+def dither_table(k0, n, T, omega, t0, alpha, oscillating):
+    """Per sample ``k0 .. k0 + n - 1`` (``t = k T``): the arm angle ``alpha sin(omega (t +
+    t0))`` (Eq. 3-1.7; 0 for the fixed sensor), ``sin(omega (t + t0))`` and the fixed
+    sensor's ``alpha omega cos(omega (t + t0))`` (Eq. 3-1.4; 0 for the oscillating one),
+    by libm as :func:`models.source_seeking.es_inputs` takes them."""
+    table = np.zeros((n, 3))
+    for j in range(n):
+        phase = omega * ((k0 + j) * T + t0)
+        if oscillating:
+            table[j, 0] = alpha * math.sin(phase)
+        else:
+            table[j, 2] = alpha * omega * math.cos(phase)
+        table[j, 1] = math.sin(phase)
+    return table
+
+
 @jit
 def _clip(value, low, high):
     """``numpy.clip``: ``min(max(value, low), high)``."""
@@ -123,7 +140,7 @@ def _sinc(u, series_only, exact):
     return series if s <= _SERIES_SQUARED else cos_sin(safe, exact)[1] / safe
 
 
-@numba.njit(cache=True, parallel=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def advance(
     x,
     y,
@@ -146,9 +163,12 @@ def advance(
     exact,
     history,
     record_every,
+    start,
+    stop,
     block,
 ):
-    """Advance every member ``n_steps`` samples from sample ``k0``, in place.
+    """Advance members ``start .. stop - 1`` by ``n_steps`` samples from sample ``k0``, in
+    place, a block of ``block`` members at a time (each block's states stay in cache).
 
     Parameters
     ----------
@@ -180,16 +200,17 @@ def advance(
         Where the poses of every ``record_every``-th sample go (row ``k // record_every``).
     record_every : int
         0: no history.
+    start, stop : int
+        The members this call advances (calls on disjoint ranges may run at once).
     block : int
-        Members per parallel block.
+        Members per block.
     """
     numba.literally(drive_mode)
     numba.literally(noisy)
     numba.literally(series_only)
     numba.literally(exact)
-    n_blocks = (x.shape[0] + block - 1) // block
-    for b in numba.prange(n_blocks):
-        lo, hi = b * block, min(x.shape[0], (b + 1) * block)
+    for lo in range(start, stop, block):
+        hi = min(stop, lo + block)
         _advance_block(
             x, y, th, y_prev, j_prev, v_a, w_a, u_v, u_w, lo, hi, k0, n_steps, dither, noise,
             gains, drive, drive_mode, noisy, series_only, exact, history, record_every,
@@ -201,8 +222,7 @@ def _advance_block(
     x, y, th, y_prev, j_prev, v_a, w_a, u_v, u_w, lo, hi, k0, n_steps, dither, noise,
     gains, drive, drive_mode, noisy, series_only, exact, history, record_every,
 ):  # fmt: skip
-    """:func:`advance` for the members ``lo .. hi - 1``: its own function, so that LLVM
-    vectorises its loop over the members (it does not inside a ``prange`` body)."""
+    """:func:`advance` for the members ``lo .. hi - 1``."""
     R, pole, c_gain, b_gain, v_c, xi_scale, v_min, v_max, w_max, T = gains[:10]
     f_star, q_x, q_y, src_x, src_y = gains[10:]
     tau_v, tau_w, acc_v, acc_w = drive[0], drive[1], drive[2], drive[3]

@@ -7,7 +7,10 @@ this path or the NumPy model. Imports numba only when the kernel runs.
 
 from __future__ import annotations
 
+import inspect
+import itertools
 import math
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
@@ -24,7 +27,7 @@ __all__ = ["kernel_refusal", "run_kernel"]
 MAX_HEADING = 2.0**20 * math.pi / 2
 #: Samples per kernel call (the progress callback and the noise table follow it).
 SAMPLES_PER_CALL = 400
-#: Members per parallel block: a block's states stay in the core's cache.
+#: Members per block: a block's states stay in the core's cache.
 MEMBERS_PER_BLOCK = 512
 #: Largest half-turn ``Omega_max T / 2`` for which ``sin(u)/u`` is always its series.
 _SERIES_HALF_TURN = 0.0999
@@ -90,19 +93,24 @@ def _numbers(params: SourceSeekingParameters, drive: Drive | None, exact: bool):
     return gains, numbers, variant
 
 
-def _dither(params: SourceSeekingParameters, k0: int, n: int) -> np.ndarray:
-    """Per sample ``k0 .. k0 + n - 1``: the arm angle (Eq. 3-1.7), ``sin(omega t)`` and the
-    fixed sensor's ``alpha omega cos(omega t)`` (Eq. 3-1.4), by ``math`` as the model takes them."""
-    table = np.zeros((n, 3))
-    oscillating = params.sensor == "oscillating"
-    for j in range(n):
-        phase = params.omega * ((k0 + j) * params.T + params.dither_t0)
-        if oscillating:
-            table[j, 0] = params.alpha * math.sin(phase)
-        else:
-            table[j, 2] = params.alpha * params.omega * math.cos(phase)
-        table[j, 1] = math.sin(phase)
-    return table
+#: The compiled loop of each variant, called without numba's dispatcher (whose
+#: resolution of literal arguments costs tens of milliseconds a call).
+_ENTRY_POINTS: dict[tuple, object] = {}
+_VARIANT = ("drive_mode", "noisy", "series_only", "exact")
+
+
+def _call(advance, args: tuple, variant: tuple) -> None:
+    """``advance(*args)`` for this ``variant`` (the values of :data:`_VARIANT` in ``args``)."""
+    entry = _ENTRY_POINTS.get(variant)
+    if entry is not None:
+        entry(*args)
+        return
+    advance(*args)  # compiles the variant, or loads it from numba's cache, and runs it
+    names = list(inspect.signature(advance.py_func).parameters)
+    where = [names.index(name) for name in _VARIANT]
+    for signature, result in advance.overloads.items():
+        if tuple(getattr(signature[i], "literal_value", None) for i in where) == variant:
+            _ENTRY_POINTS[variant] = result.entry_point
 
 
 def _noise(streams, std: float, n_members: int, n: int) -> np.ndarray:
@@ -114,6 +122,14 @@ def _noise(streams, std: float, n_members: int, n: int) -> np.ndarray:
         streams.select(np.arange(n_members))
         return np.ascontiguousarray(streams.normal(0.0, std, size=(n_members, n)).T)
     return np.array([streams.normal(0.0, std, size=n_members) for _ in range(n)])
+
+
+def _ranges(n_members: int, workers: int) -> list[tuple[int, int]]:
+    """Contiguous ranges of members, whole blocks each, one per thread (at most ``workers``)."""
+    blocks = -(-n_members // MEMBERS_PER_BLOCK)
+    bounds = np.linspace(0, blocks, min(workers, max(blocks, 1)) + 1).round().astype(int)
+    edges = [min(n_members, int(b) * MEMBERS_PER_BLOCK) for b in bounds]
+    return [(a, b) for a, b in itertools.pairwise(edges) if b > a] or [(0, 0)]
 
 
 def run_kernel(
@@ -131,9 +147,8 @@ def run_kernel(
 ) -> EnsembleResult:
     """The loop of :func:`models.seeker.zoh_seeker` on the kernel; checked arguments.
     ``exact``: libm's cosine and sine, as the NumPy model (its bits; no SIMD)."""
-    import numba
-
     advance = compiled("models._seeker_compiled", "advance")
+    dither_table = compiled("models._seeker_compiled", "dither_table")
     B = plant0.shape[0]
     state = np.zeros((7, B))
     state[:3] = plant0.T
@@ -145,29 +160,23 @@ def run_kernel(
     rows = 0 if not every else n_samples // every + 1 + (n_samples % every != 0)
     history = np.zeros((rows, B, 3))
     gains, numbers, variant = _numbers(params, drive, exact)
-    threads = numba.get_num_threads()
-    numba.set_num_threads(min(workers, numba.config.NUMBA_NUM_THREADS))
-    try:
+    ranges = _ranges(B, workers)
+    with ThreadPoolExecutor(len(ranges)) as pool:
         for k0 in range(0, n_samples, SAMPLES_PER_CALL):
             n = min(SAMPLES_PER_CALL, n_samples - k0)
-            advance(
-                *state,
-                *inputs,
-                k0,
-                n,
-                _dither(params, k0, n),
-                _noise(streams, params.noise_std, B, n),
-                gains,
-                numbers,
-                *variant,
-                history,
-                every,
-                MEMBERS_PER_BLOCK,
-            )
+            dither = dither_table(
+                k0, n, params.T, params.omega, params.dither_t0, params.alpha,
+                params.sensor == "oscillating",
+            )  # fmt: skip
+            shared = (*state, *inputs, k0, n, dither, _noise(streams, params.noise_std, B, n),
+                      gains, numbers, *variant, history, every)  # fmt: skip
+            calls = [(*shared, a, b, MEMBERS_PER_BLOCK) for a, b in ranges]
+            if len(calls) == 1:
+                _call(advance, calls[0], variant)
+            else:
+                list(pool.map(lambda args: _call(advance, args, variant), calls))
             if progress is not None:
                 progress(k0 + n)
-    finally:
-        numba.set_num_threads(threads)
     if not np.all(np.isfinite(state)):
         raise FloatingPointError("the compiled seeker left finite numbers: a non-finite parameter?")
     if every:

@@ -171,7 +171,7 @@ def handle(args: argparse.Namespace) -> int:
         tracking=None if args.tracking is None else args.tracking == "on",
         plant=args.plant,
         animate=args.animate,
-        backend=args.backend,
+        backend=None if args.backend == "auto" else args.backend,  # None: the scenario's auto
     )
     workload = scenario.check(options)
     command = args.command_line
