@@ -5,4 +5,8 @@ imports) are not imported."""
 try:
     import numba  # noqa: F401
 except ImportError:
-    collect_ignore_glob = ["models/*/_compiled.py", "models/*/_*_compiled.py"]
+    collect_ignore_glob = [
+        "models/_*_compiled.py",
+        "models/*/_compiled.py",
+        "models/*/_*_compiled.py",
+    ]

@@ -258,7 +258,8 @@ def seeker_backend(
     Parameters
     ----------
     params, drive, plant0, n_samples
-        As in :func:`simulate_zoh_seeker` (``plant0`` None: no initial heading).
+        As in :func:`simulate_zoh_seeker` (``plant0`` None: headings of at most pi
+        at the start).
     backend : {"auto", "numpy", "numba"}
         ``"auto"`` is ``"numba"`` when numba is installed and the compiled
         kernel covers the loop (the quadratic field, no ``actuator_lag``, a
@@ -285,7 +286,7 @@ def seeker_backend(
     chosen = resolve_backend(backend)
     if chosen == "numpy":
         return chosen
-    poses = np.zeros((0, 3)) if plant0 is None else np.asarray(plant0, dtype=float)
+    poses = np.full((1, 3), np.pi) if plant0 is None else np.asarray(plant0, dtype=float)
     refusal = kernel_refusal(params, drive, poses.reshape(-1, 3), n_samples)
     if refusal is None:
         return chosen

@@ -94,7 +94,7 @@ def test_only_the_compiled_modules_import_numba_at_their_top():
     # (and models._backends.compiled imports them only on request)
     import conftest
 
-    globs = ["models/*/_compiled.py", "models/*/_*_compiled.py"]
+    globs = ["models/_*_compiled.py", "models/*/_compiled.py", "models/*/_*_compiled.py"]
     importing = sorted(
         path.relative_to(ROOT).as_posix()
         for package in ("hybrid", "models", "analysis")

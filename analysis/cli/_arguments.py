@@ -154,7 +154,8 @@ def check_backend(backend: str, available: tuple[str, ...], name: str) -> None:
         return
     if "numba" not in available:
         raise ValueError(
-            f"--backend numba: {name} has no compiled loop; use --backend auto or numpy"
+            f"--backend numba: {name} has no 'numba' backend; it has {', '.join(available)} "
+            "(--backend auto picks it)"
         )
     if not numba_installed():
         raise ValueError(

@@ -369,10 +369,5 @@ def resolve_run_backend(
         return "numpy"
     params = preset.params if params is None else params
     n_samples = sample_count(preset.t_final, params.T)
-    return seeker_backend(
-        params,
-        drive=preset.drive,
-        plant0=preset.initial_poses(),
-        n_samples=n_samples,
-        backend=backend,
-    )
+    # without the initial poses, which a check must not draw (--runs 1e9 is refused later)
+    return seeker_backend(params, drive=preset.drive, n_samples=n_samples, backend=backend)

@@ -22,8 +22,8 @@ from models.source_seeking import SourceSeekingParameters
 
 pytest.importorskip("numba", reason="the compiled backend is the optional extra")
 
-from models._seeker_compiled import cos_sin  # noqa: E402
-from models._seeker_kernel import run_kernel  # noqa: E402
+from models._seeker_compiled import cos_sin
+from models._seeker_kernel import run_kernel
 
 OSCILLATING = SourceSeekingParameters(
     sensor="oscillating", omega=20, h=1, c=80, alpha=1.8, R=0.1, b=0.0, V_c=0.1
@@ -159,7 +159,7 @@ def test_auto_runs_the_kernel_where_it_covers_the_loop():
     assert seeker_backend(field, backend="auto") == "numpy"
     with pytest.raises(ValueError, match="cannot run this loop: the kernel's field is"):
         seeker_backend(field, backend="numba")
-    with pytest.raises(ValueError, match="command_rate=10.0"):
+    with pytest.raises(ValueError, match=r"command_rate=10\.0"):
         seeker_backend(OSCILLATING, drive=Drive(command_rate=10.0), backend="numba")
     far = np.array([[0.0, 0.0, 1.7e6]])
     with pytest.raises(ValueError, match="headings could reach"):
