@@ -2,6 +2,7 @@
 
 import json
 import re
+import sys
 from importlib.metadata import PackageNotFoundError, version
 
 import jsonschema
@@ -189,3 +190,30 @@ def test_plant_kinematic_runs_eq_3_1_2_and_says_so(tmp_path):
     assert "drive" in drive["parameters"]["plant"].lower()
     assert "kinematic" in kinematic["parameters"]["plant"].lower()
     assert drive["runs"][0]["final_distance"] != kinematic["runs"][0]["final_distance"]
+
+
+def test_metrics_json_says_which_backend_ran(tmp_path, monkeypatch):
+    numba = pytest.importorskip("numba", reason="the compiled backend is the optional extra")
+    assert numba is not None
+    auto = _run(tmp_path / "auto", "fig3-8", "--runs", "2", "--t-final", "1")
+    numpy_run = _run(tmp_path / "numpy", "fig3-8", "--runs", "2", "--t-final", "1",
+                     "--backend", "numpy")  # fmt: skip
+    assert auto["parameters"]["backend"] == "numba"
+    assert numpy_run["parameters"]["backend"] == "numpy"
+    # one second of the loop: the two agree far below the printed digits
+    for a, b in zip(auto["runs"], numpy_run["runs"], strict=True):
+        assert a["final_distance"] == pytest.approx(b["final_distance"], abs=1e-12)
+    ball = _run(tmp_path / "ball", "bouncing-ball")
+    assert ball["parameters"]["backend"] == "numpy"  # no compiled loop: auto runs NumPy
+
+
+def test_without_numba_auto_runs_numpy_and_numba_is_refused(tmp_path, monkeypatch, capsys):
+    monkeypatch.setitem(sys.modules, "numba", None)  # import numba fails
+    metrics = _run(tmp_path / "auto", "fig3-8", "--runs", "1", "--t-final", "1")
+    assert metrics["parameters"]["backend"] == "numpy"
+    out = tmp_path / "numba"
+    assert main(["run", "fig3-8", "--backend", "numba", "--out", str(out)]) == 2
+    assert 'pip install "hybridkit[numba]"' in capsys.readouterr().err
+    assert not out.exists()
+    assert main(["run", "fig6-1", "--backend", "numba", "--out", str(out)]) == 2
+    assert "fig6-1 has no 'numba' backend; it has numpy" in capsys.readouterr().err
