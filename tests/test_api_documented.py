@@ -15,6 +15,7 @@ MODULES = (
     "hybrid.validate",
     "models.unicycle",
     "models.drive",
+    "models.backends",
     "models.fields",
     "models.source_seeking",
     "models.seeker",
