@@ -1,10 +1,11 @@
 """The backends of the batched models: NumPy, or loops compiled with numba.
 
 ``"numba"`` is the optional extra ``hybridkit[numba]``. ``"auto"``, the
-default wherever a backend is chosen (``hybridkit run``, ``hybridkit basin``,
-:func:`models.seeker.simulate_zoh_seeker`, :class:`analysis.studies.StudyConfig`),
-is the compiled path where numba is installed and the model has one, NumPy
-elsewhere; every result says which ran.
+default of ``hybridkit run``, ``hybridkit basin``,
+:func:`models.seeker.simulate_zoh_seeker` and
+:func:`analysis.seeking.run_preset` (and accepted by
+:class:`analysis.studies.StudyConfig`), is the compiled path where numba is
+installed and the model has one, NumPy elsewhere; every result says which ran.
 
 Examples
 --------

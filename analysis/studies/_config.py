@@ -105,9 +105,11 @@ class StudyConfig:
     backend : {"auto", "numpy", "numba"}
         The model code's backend (``"numba"``: the compiled HAF leader of
         :func:`models.avoidance.haf_zoh_leader`, and the analytic scan's compiled
-        walk, for the models that have it); ``"auto"`` (default) is ``"numba"``
-        where numba is installed and the model has it, and :func:`run_study`
-        stores the backend that ran.
+        walk, for the models that have it); ``"auto"`` (``hybridkit basin``'s
+        default) is ``"numba"`` where numba is installed and the model has it,
+        resolved before the study folder stores it. Default ``"numpy"``: a study
+        folder holds a resolved backend, and one made with an explicit config
+        must resume with the same.
     sensing : {"perfect", "analytic", "raycast"} or None
         How the 40 Hz leaders detect the obstacle (the RPLIDAR A2 at 10 Hz with
         its range noise, and the circle fit of Eq. 4-2.4; :class:`models.sensing.Sensing`);
@@ -143,7 +145,7 @@ class StudyConfig:
     sweep: tuple[tuple[str, tuple[float, ...]], ...] = ()
     t_final: float = 300.0
     chunk_size: int = 256
-    backend: str = "auto"
+    backend: str = "numpy"
     sensing: str | None = None
     tracking: bool | None = None
 

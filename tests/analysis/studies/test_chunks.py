@@ -95,8 +95,8 @@ def test_running_metrics_equal_the_shared_metrics_on_recorded_runs(noise):
 def test_a_grid_study_reproduces_individual_preset_runs_member_for_member(noise):
     """Each member equals run ``stream`` of the preset started at its position (heading to
     the source, no jitter), with the study's seed and noise, as ``hybridkit run`` runs it
-    (its default engine, one batch of the preset's runs): to rounding, not to the bit,
-    since the study's batch holds other starts."""
+    (its default engine, one batch of the preset's runs, on NumPy like the study's seeker):
+    to rounding, not to the bit, since the study's batch holds other starts."""
     config = StudyConfig(
         "fig3-8", region=(-1.0, 1.0, -1.0, 1.0), grid=(2, 2), noise=(noise,), seed=7,
         t_final=40.0, chunk_size=3,
@@ -109,7 +109,7 @@ def test_a_grid_study_reproduces_individual_preset_runs_member_for_member(noise)
         params = dataclasses.replace(base.params, noise_std=row.noise_std)
         preset = _member_preset(base, row, config, params=params)
         assert preset.initial_poses()[row.stream, 2] == pytest.approx(row.theta0, abs=1e-15)
-        t, poses = run_preset(preset, engine="ensemble").runs[row.stream]
+        t, poses = run_preset(preset, engine="ensemble", backend="numpy").runs[row.stream]
         metrics = run_metrics(t, poses, preset.params.field.source)
         assert row.outcome == metrics.outcome.value
         if metrics.time_to_source is None:
