@@ -371,8 +371,8 @@ def bench_seeker_kernel(quick: bool) -> list[dict]:
             rate / two,
             "traj-steps/s",
             rate / one,
-            f"the same on two threads (each a disjoint range of members, blocks of 512) vs one: scaling "
-            f"{one / two:.2f}x (target >= 1.9x); {rate / two / (rate / simd):.2f} of the SIMD "
+            "the same on two threads (each a disjoint range of members, blocks of 512) vs "
+            f"one: scaling {one / two:.2f}x (target >= 1.9x); {rate / two / (rate / simd):.2f} of the SIMD "
             f"build on one core; {load}",
         ),
     ]
