@@ -372,8 +372,8 @@ def bench_seeker_kernel(quick: bool) -> list[dict]:
             "traj-steps/s",
             rate / one,
             "the same on two threads (each a disjoint range of members, blocks of 512) vs "
-            f"one: scaling {one / two:.2f}x (target >= 1.9x); {rate / two / (rate / simd):.2f} of the SIMD "
-            f"build on one core; {load}",
+            f"one: scaling {one / two:.2f}x (target >= 1.9x); "
+            f"{rate / two / (rate / simd):.2f} of the SIMD build on one core; {load}",
         ),
     ]
     # a preset's 10 runs: per-call overhead vs the plain NumPy loop on the same 10 members
