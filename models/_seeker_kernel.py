@@ -42,7 +42,7 @@ def kernel_refusal(
     or a :class:`~models.drive.Drive` without a ``command_rate``, the filter of
     either sign, and headings that stay below :data:`MAX_HEADING`.
     """
-    if not isinstance(params.field, QuadraticField):
+    if type(params.field) is not QuadraticField:  # a subclass may compute another value
         name = type(params.field).__name__
         return f"the kernel's field is Eq. 3-1.5's QuadraticField, not {name}"
     if params.actuator_lag is not None:
