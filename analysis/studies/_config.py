@@ -29,13 +29,14 @@ import numpy as np
 import pandas as pd
 
 from analysis.avoidance import SENSING_MODELS
+from models.backends import BACKEND_CHOICES
 
 __all__ = ["BACKENDS", "SAMPLINGS", "SENSINGS", "StudyConfig"]
 
 #: How starts are laid out: a grid over the region or seeded uniform samples in it.
 SAMPLINGS = ("grid", "random")
-#: The backends of the model code.
-BACKENDS = ("numpy", "numba")
+#: The backends of the model code, and ``"auto"`` (:func:`models.backends.resolve_backend`).
+BACKENDS = BACKEND_CHOICES
 #: How a 40 Hz leader learns of the obstacle (:class:`models.sensing.Sensing`'s models).
 SENSINGS = SENSING_MODELS
 
@@ -101,10 +102,14 @@ class StudyConfig:
         Horizon of every member [s], finite and > 0.
     chunk_size : int
         Members per chunk, >= 1.
-    backend : {"numpy", "numba"}
+    backend : {"auto", "numpy", "numba"}
         The model code's backend (``"numba"``: the compiled HAF leader of
         :func:`models.avoidance.haf_zoh_leader`, and the analytic scan's compiled
-        walk, for the models that have it).
+        walk, for the models that have it); ``"auto"`` (``hybridkit basin``'s
+        default) is ``"numba"`` where numba is installed and the model has it,
+        resolved before the study folder stores it. Default ``"numpy"``: a study
+        folder holds a resolved backend, and one made with an explicit config
+        must resume with the same.
     sensing : {"perfect", "analytic", "raycast"} or None
         How the 40 Hz leaders detect the obstacle (the RPLIDAR A2 at 10 Hz with
         its range noise, and the circle fit of Eq. 4-2.4; :class:`models.sensing.Sensing`);
