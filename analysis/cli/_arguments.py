@@ -15,6 +15,7 @@ from pathlib import Path
 __all__ = [
     "EXIT_STATUSES",
     "add_command",
+    "add_reading_argument",
     "count",
     "finite_positive",
     "folder",
@@ -61,6 +62,22 @@ def add_command(
         formatter_class=argparse.RawDescriptionHelpFormatter,
         epilog="\n\n".join(textwrap.fill(p, 78) for p in paragraphs if p),
         **kwargs,
+    )
+
+
+def add_reading_argument(parser: argparse.ArgumentParser) -> None:
+    """Add ``--reading printed|calibrated|FILE.toml`` (the reading profile; default calibrated).
+
+    The value stays a string: ``analysis.scenarios.load_reading`` reads and
+    checks it before any work, so a bad file is refused with its field named.
+    """
+    parser.add_argument(
+        "--reading",
+        default=None,
+        metavar="printed|calibrated|FILE.toml",
+        help="the reading profile of Chapters 3-5 (the interpretations the thesis leaves "
+        "open): the literal text, the calibrated readings (default), or a TOML file with "
+        "every field (docs/thesis-mapping.md, 'Reading profiles')",
     )
 
 

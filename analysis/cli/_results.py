@@ -129,8 +129,9 @@ def metrics_document(result: ScenarioResult, command: Sequence[str]) -> dict[str
     -------
     dict
         Keys ``schema_version``, ``preset``, ``parameters``, ``runs``,
-        ``summary``, ``thesis``, ``figures`` (file names beside it) and
-        ``provenance``; JSON-ready (:func:`jsonable`).
+        ``summary``, ``thesis``, ``figures`` (file names beside it), ``reading``
+        (the reading profile by name and value, or null) and ``provenance``;
+        JSON-ready (:func:`jsonable`).
     """
     return jsonable(
         {
@@ -141,6 +142,7 @@ def metrics_document(result: ScenarioResult, command: Sequence[str]) -> dict[str
             "summary": dict(result.summary),
             "thesis": dict(result.thesis) if result.thesis is not None else None,
             "figures": list(result.figures),
+            "reading": None if result.reading is None else result.reading.record(),
             "provenance": provenance(command),
         }
     )

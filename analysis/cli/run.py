@@ -6,11 +6,18 @@ import argparse
 from pathlib import Path
 
 from analysis.avoidance import DEFAULT_SENSING, SENSING_MODELS
-from analysis.cli._arguments import add_command, count, finite_positive, folder, seed
+from analysis.cli._arguments import (
+    add_command,
+    add_reading_argument,
+    count,
+    finite_positive,
+    folder,
+    seed,
+)
 from analysis.cli._job import run_job
 from analysis.cli._results import result_files
 from analysis.formation import FORMATS, check_animation_format
-from analysis.scenarios import SCENARIOS, RunOptions
+from analysis.scenarios import SCENARIOS, RunOptions, load_reading
 from analysis.seeking import ENGINES, MODELS
 from hybrid.validate import did_you_mean
 
@@ -111,6 +118,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "partition lines, regions, mode); GIF unless mp4 is given (needs ffmpeg or the "
         "'video' extra)",
     )
+    add_reading_argument(parser)
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     parser.set_defaults(handler=handle)
 
@@ -154,6 +162,7 @@ def handle(args: argparse.Namespace) -> int:
         tracking=None if args.tracking is None else args.tracking == "on",
         plant=args.plant,
         animate=args.animate,
+        reading=None if args.reading is None else load_reading(args.reading),
     )
     workload = scenario.check(options)
     command = args.command_line

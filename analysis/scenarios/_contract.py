@@ -10,7 +10,7 @@ lock, atomic writing, provenance, progress bars), so every scenario's
     {"schema_version": ..., "preset": name, "parameters": {...},
      "runs": [{"seed": ..., "outcome": ..., ...}, ...],
      "summary": {...}, "thesis": {...} or null, "figures": [...],
-     "provenance": {...}}
+     "reading": {"name": ..., "values": {...}} or null, "provenance": {...}}
 
 Per-run records share their keys across scenarios where the quantity exists
 (``outcome``, ``time_to_source``, ``path_length``, ``convergence``, ...);
@@ -23,6 +23,8 @@ import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
+
+from analysis.scenarios._reading import ReadingProfile, load_reading
 
 __all__ = ["Progress", "RunOptions", "Scenario", "ScenarioResult", "Workload"]
 
@@ -62,6 +64,10 @@ class RunOptions:
     plant : str or None
         Chapter 3's vehicle: ``"drive"`` (the presets' ROSbot drive with bounded
         accelerations) or ``"kinematic"`` (Eq. 3-1.2 as printed).
+    reading : ReadingProfile or None
+        The interpretation choices of Chapters 3-5
+        (:class:`~analysis.scenarios.ReadingProfile`); None: the default
+        profile, ``calibrated`` (``--reading``).
 
     Raises
     ------
@@ -88,6 +94,7 @@ class RunOptions:
     tracking: bool | None = None
     animate: str | None = None
     plant: str | None = None
+    reading: ReadingProfile | None = None
 
     def __post_init__(self) -> None:
         if self.runs is not None and self.runs < 1:
@@ -100,6 +107,11 @@ class RunOptions:
     def given(self) -> dict[str, Any]:
         """The options the user set (not None), by field name."""
         return {k: v for k, v in vars(self).items() if v is not None}
+
+    @property
+    def profile(self) -> ReadingProfile:
+        """The reading profile in force: ``reading``, or the default one."""
+        return load_reading(self.reading)
 
 
 @dataclass(frozen=True)
@@ -154,6 +166,9 @@ class ScenarioResult:
         File name (``"fig3-7.png"``) to figure, written as PNG, or to a file's
         content (an animation, ``"fig6-1.gif"``), written as it is; the command
         line writes them beside ``metrics.json``. Default empty.
+    reading : ReadingProfile or None
+        The reading profile the runs used (``"reading"`` in ``metrics.json``,
+        by name and value); None for a scenario it does not concern.
     """
 
     preset: str
@@ -163,6 +178,7 @@ class ScenarioResult:
     table: str
     thesis: Mapping[str, Any] | None = None
     figures: Mapping[str, Any] = field(default_factory=dict)
+    reading: ReadingProfile | None = None
 
 
 @dataclass(frozen=True)

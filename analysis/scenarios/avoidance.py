@@ -29,11 +29,14 @@ from analysis.scenarios.source_seeking import BYTES_PER_SAMPLE
 from analysis.seeking import sample_count
 from models.avoidance import AvoidancePreset, get_avoidance_preset, list_avoidance_presets
 
-__all__ = ["check", "preset_for", "run", "scenarios"]
+__all__ = ["check", "preset_for", "run", "scenarios", "with_reading"]
 
 
 def preset_for(name: str, options: RunOptions) -> AvoidancePreset:
-    """The preset ``name`` with the user's ``--runs``, ``--seed`` and ``--t-final``.
+    """The preset ``name`` under the reading profile, with ``--runs``, ``--seed``, ``--t-final``.
+
+    The profile (``options.profile``, default ``calibrated``) writes the laws'
+    readings of Chapter 4 and the seeker's of Chapter 3.
 
     Parameters
     ----------
@@ -53,7 +56,33 @@ def preset_for(name: str, options: RunOptions) -> AvoidancePreset:
     """
     changes = {"n_runs": options.runs, "seed": options.seed, "t_final": options.t_final}
     changes = {k: v for k, v in changes.items() if v is not None}
-    return dataclasses.replace(get_avoidance_preset(name), **changes)
+    return dataclasses.replace(options.profile.avoidance(get_avoidance_preset(name)), **changes)
+
+
+def with_reading(name: str, options: RunOptions) -> RunOptions:
+    """``options`` with the reading profile's sensing, tracking and plant where none is given.
+
+    The profile's ``obstacle_sensing``, ``obstacle_tracking`` and
+    ``avoidance_plant`` fill ``--sensing``, ``--tracking`` and ``--plant`` only
+    for the runs that use them (a 40 Hz unicycle leader with an avoidance law;
+    tracking only with a sensing model other than ``perfect``).
+
+    Examples
+    --------
+    >>> with_reading("figB-3", RunOptions()).sensing, with_reading("figB-1", RunOptions()).sensing
+    ('analytic', None)
+    """
+    preset, profile = get_avoidance_preset(name), options.profile
+    zoh = preset.plant == "unicycle" and (options.model or "zoh") == "zoh"
+    senses = zoh and preset.law != "none"
+    changes = {}
+    if senses and options.sensing is None:
+        changes["sensing"] = profile.obstacle_sensing
+    if senses and options.tracking is None:
+        changes["tracking"] = profile.obstacle_tracking
+    if zoh and options.plant is None:
+        changes["plant"] = profile.avoidance_plant
+    return dataclasses.replace(options, **changes)
 
 
 def check(name: str, options: RunOptions) -> Workload:
@@ -91,6 +120,7 @@ def check(name: str, options: RunOptions) -> Workload:
     ...
     ValueError: --sensing feeds the 40 Hz leaders (--model zoh); figB-1 runs a law without ...
     """
+    options = with_reading(name, options)
     preset = preset_for(name, options)
     model, engine, sensing = resolve_run(preset, options.model, options.engine, options.sensing)
     tracking = resolve_tracking(sensing, options.tracking)
@@ -169,6 +199,7 @@ def run(name: str, options: RunOptions, progress: Progress | None = None) -> Sce
     ScenarioResult
         Records per run, the summary, the thesis's report and ``NAME.png``.
     """
+    options = with_reading(name, options)
     preset = preset_for(name, options)
     runs = run_avoidance(
         preset,
@@ -208,6 +239,7 @@ def run(name: str, options: RunOptions, progress: Progress | None = None) -> Sce
         table=outcome_table(preset, metrics, runs.context),
         thesis=dict(preset.reported),
         figures={f"{name}.png": avoidance_figure(runs, metrics)},
+        reading=options.profile,
     )
 
 

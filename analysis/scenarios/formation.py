@@ -46,7 +46,10 @@ _PERIOD = 0.025  # the group's controller period (40 Hz, Section 3-2)
 
 
 def preset_for(name: str, options: RunOptions) -> FormationPreset:
-    """Preset ``name`` with the user's ``--runs``, ``--seed`` and ``--t-final``.
+    """Preset ``name`` under the reading profile, with ``--runs``, ``--seed`` and ``--t-final``.
+
+    The profile (``options.profile``, default ``calibrated``) writes the
+    followers' readings of Chapter 5 and the leader's of Chapters 3 and 4.
 
     Examples
     --------
@@ -62,7 +65,7 @@ def preset_for(name: str, options: RunOptions) -> FormationPreset:
         )
         if value is not None
     }
-    return formation_preset(name).replace(**changes)
+    return options.profile.formation(formation_preset(name)).replace(**changes)
 
 
 def check(name: str, options: RunOptions) -> Workload:
@@ -180,6 +183,7 @@ def run(name: str, options: RunOptions, progress: Progress | None = None) -> Sce
         summary=summary,
         table=formation_table(preset, metrics, report),
         figures=figures,
+        reading=options.profile,
     )
 
 

@@ -43,7 +43,10 @@ BYTES_PER_SAMPLE = 16 * 8
 
 
 def preset_for(name: str, options: RunOptions) -> Preset:
-    """The preset ``name`` with the user's ``--runs``, ``--seed`` and ``--t-final``.
+    """The preset ``name`` with the user's ``--runs``, ``--seed``, ``--t-final`` and reading.
+
+    The reading profile (``options.profile``) sets Eq. 3-2.1's difference
+    equation and, unless ``--plant`` is given, the vehicle.
 
     Parameters
     ----------
@@ -63,14 +66,15 @@ def preset_for(name: str, options: RunOptions) -> Preset:
     2
     """
     preset = get_preset(name)
-    changes = {}
+    profile = options.profile
+    changes = {"params": profile.seeking(preset.params)}
     if options.t_final is not None:
         changes["t_final"] = options.t_final
     if options.runs is not None:
         changes["n_runs"] = options.runs
     if options.seed is not None:
         changes["seed"] = options.seed
-    if options.plant == "kinematic":
+    if (options.plant or profile.seeking_plant) == "kinematic":
         changes["drive"] = None
     return dataclasses.replace(preset, **changes)
 
@@ -253,6 +257,7 @@ def run(name: str, options: RunOptions, progress: Progress | None = None) -> Sce
         table=comparison_table(preset, metrics, runs),
         thesis=thesis,
         figures={f"{name}.png": _figure(runs)},
+        reading=options.profile,
     )
 
 

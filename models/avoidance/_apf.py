@@ -53,9 +53,15 @@ class ApfParameters:
     potential : {"log-barrier", "printed"}
         Eq. 4-2.2 in the squared distance (default), or Eq. 4-1.1a as printed in
         the distance (not a barrier: see :func:`~models.avoidance.printed_potential`).
-    evaluate_at : {"sensor", "centre"}
+    evaluate_at : {"sensor", "centre", "lidar"}
         Where the closed loop evaluates the potential: at the signal sensor
-        (default) or at the robot's centre, where the LiDAR sits.
+        (default), at the robot's centre, or at the ROSbot's LiDAR, 0.02 m ahead
+        of the centre (``models.avoidance._options.LIDAR_OFFSET``).
+    sensor_fraction : float
+        ``beta`` in ``[0, 1]``: with ``evaluate_at="sensor"`` the barrier is
+        evaluated at ``r_c + beta (r_s - r_c)``, between the centre and the
+        sensor (default 1: the sensor itself; see docs/thesis-mapping.md,
+        "Where the barrier is evaluated").
 
     Examples
     --------
@@ -71,10 +77,13 @@ class ApfParameters:
     h: float = 0.5
     shape: Literal["circle", "diamond"] = "circle"
     potential: Literal["log-barrier", "printed"] = "log-barrier"
-    evaluate_at: Literal["sensor", "centre"] = "sensor"
+    evaluate_at: Literal["sensor", "centre", "lidar"] = "sensor"
+    sensor_fraction: float = 1.0
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "rho", validate.positive("rho", self.rho))
+        fraction = validate.in_range("sensor_fraction", self.sensor_fraction, 0.0, 1.0)
+        object.__setattr__(self, "sensor_fraction", fraction)
         object.__setattr__(self, "h", validate.nonnegative("h", self.h))
         check_choice("shape", self.shape, SHAPES)
         check_choice("potential", self.potential, POTENTIALS)

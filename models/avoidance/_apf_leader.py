@@ -22,11 +22,11 @@ from ..source_seeking import (
     discrete_hpf_step,
     es_inputs,
     measure,
-    sensor_position,
 )
 from ..unicycle import saturate, unicycle_rates
 from ._apf import ApfParameters, floored_apf_signal
 from ._leader import Z_FLOOR, check_leader, unicycle_at_samples
+from ._options import barrier_point
 from ._sensed import SensedObstacle
 
 __all__ = ["apf_leader", "apf_zoh_leader"]
@@ -36,7 +36,8 @@ def _signal(pose, t, J, c, radius, apf, seeking):
     """The APF signal at the evaluation point, the diamond's corner towards the centre."""
     offset = pose[..., :2] - c
     axis = np.arctan2(offset[..., 1], offset[..., 0])
-    point = sensor_position(pose, t, seeking) if apf.evaluate_at == "sensor" else pose[..., :2]
+    point = barrier_point(pose, t, seeking, apf)
+    point = pose[..., :2] if point is None else point
     return floored_apf_signal(J, point, c, radius, apf, axis, Z_FLOOR)
 
 

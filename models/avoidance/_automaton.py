@@ -42,7 +42,8 @@ def ratio_margin(c_num, c_den, params: HafParameters):
     """Continuous margin of the ratio test ``c_num >= (mu - lambda) c_den`` of Algorithm 1.
 
     ``log c_num - log c_den - log(mu - lambda)`` for the positive costs (scale-free),
-    ``c_num - (mu - lambda) c_den`` for the printed ones; ``-inf`` where both
+    ``c_num - (mu - lambda) c_den`` for the printed ones and the barriers alone
+    (zero where both barriers are: the test holds); ``-inf`` where both
     costs are infinite (both points in their cuts: no ratio).
 
     Parameters

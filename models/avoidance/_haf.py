@@ -10,7 +10,12 @@ costs and means something only when both are positive; the printed
 ``J > 0``). With ``ratio_costs="positive"`` (default) the test compares
 ``P_q = |J| + 1 + B(d_q, J) >= 1``, which equals ``-J + B + 1`` wherever
 ``J <= 0`` (everywhere within the detection perimeter in the thesis's
-scenarios) and needs no knowledge of ``f*``; ``"printed"`` compares ``-J + B``.
+scenarios) and needs no knowledge of ``f*``; ``"printed"`` compares ``-J + B``;
+``"barrier"`` compares the mode's barrier alone, ``B(d_q, J)``: where both
+barriers are zero (both cuts farther than ``sqrt(rho)``) the test
+``0 >= (mu - lambda) 0`` holds in either mode, and the law toggles between 1
+and 2 at every evaluation (the reading that gives Fig. 4-13b's switching, see
+docs/thesis-mapping.md).
 """
 
 from __future__ import annotations
@@ -35,7 +40,7 @@ __all__ = [
     "ratio_costs",
 ]
 
-RATIO_COSTS = ("positive", "printed")
+RATIO_COSTS = ("positive", "printed", "barrier")
 ROTATIONS = ("lines", "figure")
 PHI_FILTERS = ("moving-average", "first-order")
 ENTRIES = ("nearer-cut", "mode-1")
@@ -61,11 +66,18 @@ class HafParameters:
     h : float
         Clearance between the detected circle and the faces of the virtual box
         [m], >= 0. Thesis: 0.5.
-    evaluate_at : {"sensor", "centre"}
+    evaluate_at : {"sensor", "centre", "lidar"}
         Where a closed loop evaluates ``d_q`` and the barrier: at the signal
-        sensor (default) or at the robot's centre.
-    ratio_costs : {"positive", "printed"}
-        The costs the ratio test compares (module docstring). Default ``"positive"``.
+        sensor (default), at the robot's centre, or at the ROSbot's LiDAR,
+        0.02 m ahead of the centre.
+    sensor_fraction : float
+        ``beta`` in ``[0, 1]``: with ``evaluate_at="sensor"`` the barrier is
+        evaluated at ``r_c + beta (r_s - r_c)``, between the centre and the
+        sensor (default 1: the sensor itself; see docs/thesis-mapping.md,
+        "Where the barrier is evaluated").
+    ratio_costs : {"positive", "printed", "barrier"}
+        The costs the ratio test compares (module docstring): ``|J| + 1 + B``
+        (default), ``-J + B`` or ``B`` alone.
     phi_samples : int
         Length ``N`` of the moving average of ``phi`` (Section 4-2-2), >= 1.
         Thesis: 2500.
@@ -109,8 +121,9 @@ class HafParameters:
     lam: float
     rho: float = 0.75
     h: float = 0.5
-    evaluate_at: Literal["sensor", "centre"] = "sensor"
-    ratio_costs: Literal["positive", "printed"] = "positive"
+    evaluate_at: Literal["sensor", "centre", "lidar"] = "sensor"
+    sensor_fraction: float = 1.0
+    ratio_costs: Literal["positive", "printed", "barrier"] = "positive"
     phi_samples: int = 2500
     phi_rate: float = 100.0
     phi_filter: Literal["moving-average", "first-order"] = "moving-average"
@@ -130,6 +143,8 @@ class HafParameters:
         object.__setattr__(self, "rho", validate.positive("rho", self.rho))
         object.__setattr__(self, "h", validate.nonnegative("h", self.h))
         check_choice("evaluate_at", self.evaluate_at, EVALUATION_POINTS)
+        fraction = validate.in_range("sensor_fraction", self.sensor_fraction, 0.0, 1.0)
+        object.__setattr__(self, "sensor_fraction", fraction)
         check_choice("ratio_costs", self.ratio_costs, RATIO_COSTS)
         check_choice("rotate", self.rotate, ROTATIONS)
         check_choice("phi_filter", self.phi_filter, PHI_FILTERS)
@@ -210,7 +225,7 @@ def ratio_costs(J, z1, z2, params: HafParameters):
     z1, z2 : array_like
         ``d_1`` and ``d_2``.
     params : HafParameters
-        ``ratio_costs`` selects ``|J| + 1 + B`` (default) or ``-J + B``.
+        ``ratio_costs`` selects ``|J| + 1 + B`` (default), ``-J + B`` or ``B``.
 
     Returns
     -------
@@ -222,9 +237,14 @@ def ratio_costs(J, z1, z2, params: HafParameters):
     >>> p = HafParameters(kappa=3.0, mu=2.0, lam=0.5)
     >>> [float(c) for c in ratio_costs(0.5, 2.0, 2.0, p)]
     [1.5, 1.5]
+    >>> barrier = HafParameters(kappa=3.0, mu=2.0, lam=0.5, ratio_costs="barrier")
+    >>> [float(c) for c in ratio_costs(0.5, 2.0, 2.0, barrier)]
+    [0.0, 0.0]
     """
     if params.ratio_costs == "printed":
         return haf_cost(J, z1, params.rho), haf_cost(J, z2, params.rho)
+    if params.ratio_costs == "barrier":
+        return log_barrier(z1, J, params.rho), log_barrier(z2, J, params.rho)
     base = abs(operand(J)) + 1.0
     return base + log_barrier(z1, J, params.rho), base + log_barrier(z2, J, params.rho)
 

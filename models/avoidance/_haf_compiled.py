@@ -19,6 +19,8 @@ import math
 import numba
 import numpy as np
 
+from ._haf import RATIO_COSTS
+
 __all__ = ["mode_and_signal", "sensed_mode_and_signal", "sensed_mode_signal_function"]
 
 _SQRT2 = math.sqrt(2.0)
@@ -153,7 +155,7 @@ def _mode(q, z1, z2, signed1, signed2, c1, c2, ratio, entry_one):
 @jit
 def _vehicle(x, y, px, py, J, q, phi_f, cx, cy, radius, constants):
     """``(q+, J - B(d_q, J))`` of one vehicle and its obstacle ``(cx, cy, radius)``."""
-    h, kappa, kappa2, rho, ratio, z_floor, rotate_lines, printed, entry_one = constants
+    h, kappa, kappa2, rho, ratio, z_floor, rotate_lines, costs, entry_one = constants
     ox, oy = x - cx, y - cy
     z = ox * ox + oy * oy
     if not z <= kappa2:  # beyond the perimeter: q+ = 0 whatever the clearances
@@ -163,7 +165,7 @@ def _vehicle(x, y, px, py, J, q, phi_f, cx, cy, radius, constants):
     figure = _figure(cx, cy, radius, h, axis, bearing if rotate_lines else axis, kappa)
     z1, signed1 = _cut(x, y, figure, kappa, 1)
     z2, signed2 = _cut(x, y, figure, kappa, 2)
-    base = -J if printed else abs(J) + 1.0
+    base = -J if costs == 1 else 0.0 if costs == 2 else abs(J) + 1.0  # _haf.RATIO_COSTS
     c1, c2 = base + _barrier(z1, J, rho), base + _barrier(z2, J, rho)
     mode = _mode(q, z1, z2, signed1, signed2, c1, c2, ratio, entry_one)
     z_q = _cut(px, py, figure, kappa, mode)[0]
@@ -188,7 +190,8 @@ def mode_and_signal(x, y, px, py, J, q, phi_f, constants, q_out, signal_out):
         Filtered heading offset.
     constants : tuple
         ``(cx, cy, radius, h, kappa, kappa**2, rho, mu - lambda, z_floor,
-        rotate_lines, printed, entry_one)``.
+        rotate_lines, costs, entry_one)``;
+        ``costs`` is the index of ``ratio_costs`` in ``RATIO_COSTS``.
     q_out, signal_out : ndarray, shape (n,)
         Outputs.
     """
@@ -214,7 +217,8 @@ def sensed_mode_and_signal(x, y, px, py, J, q, phi_f, circle, detected, constant
     detected : ndarray of bool, shape (n,)
         Where a circle is detected; elsewhere ``z`` is infinite: ``q+ = 0``, the signal ``J``.
     constants : tuple
-        ``(h, kappa, kappa**2, rho, mu - lambda, z_floor, rotate_lines, printed, entry_one)``.
+        ``(h, kappa, kappa**2, rho, mu - lambda, z_floor, rotate_lines, costs, entry_one)``;
+        ``costs`` is the index of ``ratio_costs`` in ``RATIO_COSTS``.
     q_out, signal_out : ndarray, shape (n,)
         Outputs.
     """
@@ -241,7 +245,7 @@ def sensed_mode_signal_function(haf):
 
     constants = (
         haf.h, haf.kappa, haf.kappa**2, haf.rho, haf.ratio, Z_FLOOR, haf.rotate == "lines",
-        haf.ratio_costs == "printed", haf.entry == "mode-1",
+        RATIO_COSTS.index(haf.ratio_costs), haf.entry == "mode-1",
     )  # fmt: skip
 
     def flat(a):

@@ -27,11 +27,12 @@ import numpy as np
 from hybrid import HybridAutomaton, SampledDataSystem, validate
 
 from ..drive import Drive, drive_interval
-from ..source_seeking import SourceSeekingParameters, es_inputs, measure, sensor_position
+from ..source_seeking import SourceSeekingParameters, es_inputs, measure
 from ..unicycle import saturate, unicycle_arc, unicycle_rates
 from ._automaton import haf_automaton
 from ._geometry import heading_offset, robot_cut_clearance
 from ._haf import HafParameters, ModeInputs, haf_signal, ratio_costs
+from ._options import barrier_point
 
 __all__ = [
     "DRIVE_NAMES",
@@ -168,7 +169,8 @@ def haf_leader(
             J = measure(pose, t, seeking)
             signal = J
             if q:
-                point = sensor_position(pose, t, seeking) if haf.evaluate_at == "sensor" else x[:2]
+                point = barrier_point(pose, t, seeking, haf)
+                point = x[:2] if point is None else point
                 z_q = max(float(clearance(point, x, q).z), Z_FLOOR)
                 signal = float(haf_signal(J, z_q, q, haf.rho))
             xi = signal - x[3]

@@ -15,7 +15,7 @@ import numpy as np
 from .._backends import BACKENDS, compiled
 from .._operands import maximum, where
 from ._geometry import _clearances, robot_figure
-from ._haf import HafParameters, ModeInputs, haf_signal, mode_update, ratio_costs
+from ._haf import RATIO_COSTS, HafParameters, ModeInputs, haf_signal, mode_update, ratio_costs
 from ._leader import Z_FLOOR
 
 __all__ = ["BACKENDS", "mode_signal_function", "sensed_mode_signal"]
@@ -83,7 +83,7 @@ def _compiled(center, radius, haf):
     mode_and_signal = compiled("models.avoidance._haf_compiled", "mode_and_signal")
     constants = (
         float(center[0]), float(center[1]), float(radius), haf.h, haf.kappa, haf.kappa**2,
-        haf.rho, haf.ratio, Z_FLOOR, haf.rotate == "lines", haf.ratio_costs == "printed",
+        haf.rho, haf.ratio, Z_FLOOR, haf.rotate == "lines", RATIO_COSTS.index(haf.ratio_costs),
         haf.entry == "mode-1",
     )  # fmt: skip
 

@@ -48,14 +48,13 @@ from ..source_seeking import (
     discrete_hpf_step,
     es_inputs,
     measure,
-    sensor_position,
 )
 from ..unicycle import saturate
 from ._geometry import heading_offset
 from ._haf import HafParameters
 from ._leader import DRIVE_NAMES, check_drive, check_leader, unicycle_at_samples
 from ._mode_signal import BACKENDS, mode_signal_function, sensed_mode_signal
-from ._options import check_choice
+from ._options import barrier_point, check_choice
 from ._sensed import SensedObstacle
 
 __all__ = [
@@ -262,7 +261,7 @@ def haf_zoh_leader(
         if sensed is not None:
             step = np.where(detected, step, 0.0)  # nothing detected: phi holds
         phi_f = _phi_filter_step(memory, k, n_phi, step, newest, gain, first_order)
-        point = sensor_position(pose, t, seeking) if haf.evaluate_at == "sensor" else None
+        point = barrier_point(pose, t, seeking, haf)
         q_prev = np.rint(memory[..., 2]).astype(int)
         if sensed is None:
             q, signal = mode_signal(pose, point, J, q_prev, phi_f)

@@ -141,7 +141,7 @@ def test_mode_zero_signal_is_the_measurement():
         ({"h": -0.5}, r"`h` must be >= 0, got -0\.5"),
         ({"shape": "square"}, r"`shape` must be one of \('circle', 'diamond'\), got 'square'"),
         ({"potential": "U"}, r"`potential` must be one of \('log-barrier', 'printed'\), got 'U'"),
-        ({"evaluate_at": "lidar"}, r"`evaluate_at` must be one of \('sensor', 'centre'\)"),
+        ({"evaluate_at": "bump"}, r"`evaluate_at` must be one of \('sensor', 'centre', 'lidar'\)"),
     ],
 )
 def test_bad_apf_parameters_raise_clear_errors(kwargs, message):

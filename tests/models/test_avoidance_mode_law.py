@@ -183,7 +183,8 @@ def test_positive_costs_keep_the_ratio_test_meaningful_where_the_printed_costs_a
         ({"mu": 2.0, "lam": 0.5, "h": -0.1}, "`h` must be >= 0, got -0.1"),
         ({"mu": 2.0, "lam": 0.5, "phi_samples": 0}, "`phi_samples` must be an integer >= 1"),
         ({"mu": 2.0, "lam": 0.5, "ratio_costs": "raw"}, "`ratio_costs` must be one of"),
-        ({"mu": 2.0, "lam": 0.5, "evaluate_at": "lidar"}, "`evaluate_at` must be one of"),
+        ({"mu": 2.0, "lam": 0.5, "evaluate_at": "bumper"}, "`evaluate_at` must be one of"),
+        ({"mu": 2.0, "lam": 0.5, "sensor_fraction": 1.5}, "`sensor_fraction` must be in"),
     ],
 )
 def test_bad_parameters_raise_clear_errors(kwargs, message):
