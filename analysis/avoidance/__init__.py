@@ -12,6 +12,7 @@ thesis's (:func:`outcome_table`); draw the paths about the obstacle and
 from analysis.avoidance._outcomes import AvoidanceMetrics as AvoidanceMetrics
 from analysis.avoidance._outcomes import avoidance_metrics as avoidance_metrics
 from analysis.avoidance._outcomes import failed as failed
+from analysis.avoidance._outcomes import mode_switch_split as mode_switch_split
 from analysis.avoidance._outcomes import mode_switches as mode_switches
 from analysis.avoidance._outcomes import outcome_table as outcome_table
 from analysis.avoidance._outcomes import safety_clearance as safety_clearance
@@ -48,6 +49,7 @@ __all__ = [
     "avoidance_figure",
     "avoidance_metrics",
     "failed",
+    "mode_switch_split",
     "mode_switches",
     "outcome_table",
     "plot_distances",

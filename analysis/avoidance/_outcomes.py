@@ -61,6 +61,9 @@ class AvoidanceMetrics:
     min_clearance : float
     safety_clearance : float or None
     mode_switches : int or None
+    perimeter_switches, cross_switches : int or None
+        ``mode_switches`` split into ``0 <-> q`` and ``1 <-> 2`` changes
+        (:func:`mode_switch_split`).
     time_in_mode : dict or None
         Mode name to seconds.
     seeking : RunMetrics
@@ -74,6 +77,8 @@ class AvoidanceMetrics:
     min_clearance: float
     safety_clearance: float | None
     mode_switches: int | None
+    perimeter_switches: int | None
+    cross_switches: int | None
     time_in_mode: dict[str, float] | None
     seeking: RunMetrics
     samples: int
@@ -134,6 +139,35 @@ def mode_switches(q) -> int:
     """
     q = np.asarray(q)
     return int(np.count_nonzero(q[1:] != q[:-1]))
+
+
+def mode_switch_split(q) -> tuple[int, int]:
+    """The mode's changes along a run, split: ``(0 <-> q, 1 <-> 2)``.
+
+    A change into or out of mode 0 is Algorithm 1's perimeter test (``sqrt z``
+    against ``kappa``); a change between 1 and 2 is its set or ratio test
+    (Fig. 4-13b's "rapid switching between q = 1 and q = 2"). The two add up
+    to :func:`mode_switches`.
+
+    Parameters
+    ----------
+    q : array_like, shape (n,)
+        The mode at each sample.
+
+    Returns
+    -------
+    (int, int)
+
+    Examples
+    --------
+    >>> mode_switch_split([0, 0, 1, 2, 2, 1, 0])
+    (2, 2)
+    """
+    q = np.asarray(q)
+    before, after = q[:-1], q[1:]
+    changed = before != after
+    perimeter = changed & ((before == 0) | (after == 0))
+    return int(np.count_nonzero(perimeter)), int(np.count_nonzero(changed & ~perimeter))
 
 
 def time_in_mode(t, q) -> dict[str, float]:
@@ -208,12 +242,15 @@ def avoidance_metrics(preset: AvoidancePreset, t, poses, q=None) -> AvoidanceMet
     window = min(STUCK_WINDOW, preset.t_final / 4.0)
     seeking = run_metrics(t, poses, preset.source, stuck_window=window)
     safety = safety_clearance(preset, poses)
+    split = (None, None) if q is None else mode_switch_split(q)
     return AvoidanceMetrics(
         outcome=Outcome.CRASHED if contact is not None else seeking.outcome,
         crash_time=None if contact is None else float(t[-1]),
         min_clearance=float(clearance.min()),
         safety_clearance=None if safety is None else float(safety.min()),
         mode_switches=None if q is None else mode_switches(q),
+        perimeter_switches=split[0],
+        cross_switches=split[1],
         time_in_mode=None if q is None else time_in_mode(t, q),
         seeking=seeking,
         samples=end,
@@ -262,11 +299,14 @@ def summary(preset: AvoidancePreset, metrics: list[AvoidanceMetrics]) -> dict:
         ``n_runs``, ``n_<outcome>`` for each outcome, ``n_entered_safety_region``
         (None without a safety region), ``failure`` and ``n_failed`` (the
         thesis's count), ``min_clearance``, mean and largest ``mode_switches``
-        (None without modes), mean ``time_to_source`` over the runs that reached it.
+        (None without modes) and their split, mean ``perimeter_switches``
+        (``0 <-> q``) and ``cross_switches`` (``1 <-> 2``), mean
+        ``time_to_source`` over the runs that reached it.
     """
     counts = {f"n_{o.value}": sum(m.outcome is o for m in metrics) for o in Outcome}
     entered = [m.entered_safety_region for m in metrics]
     switches = [m.mode_switches for m in metrics if m.mode_switches is not None]
+    crossings = [m.cross_switches for m in metrics if m.cross_switches is not None]
     return {
         "n_runs": len(metrics),
         **counts,
@@ -276,6 +316,9 @@ def summary(preset: AvoidancePreset, metrics: list[AvoidanceMetrics]) -> dict:
         "min_clearance": min(m.min_clearance for m in metrics),
         "mean_mode_switches": float(np.mean(switches)) if switches else None,
         "max_mode_switches": max(switches) if switches else None,
+        "mean_perimeter_switches": _mean(m.perimeter_switches for m in metrics),
+        "mean_cross_switches": _mean(m.cross_switches for m in metrics),
+        "max_cross_switches": max(crossings) if crossings else None,
         "time_to_source": _mean(m.seeking.time_to_source for m in metrics),
     }
 
@@ -305,14 +348,23 @@ def outcome_table(preset: AvoidancePreset, metrics: list[AvoidanceMetrics], cont
     str
     """
     lines = [f"{preset.name} ({preset.figure}): {preset.description}", context, ""]
-    header = ("run", "outcome", "clearance [m]", "safety [m]", "switches", "to source [s]")
+    header = (
+        "run",
+        "outcome",
+        "clearance [m]",
+        "safety [m]",
+        "switches 0<->q",
+        "1<->2",
+        "to source [s]",
+    )
     rows = [
         (
             str(i),
             m.outcome.value,
             _cell(m.min_clearance, 3),
             _cell(m.safety_clearance, 3),
-            _cell(m.mode_switches),
+            _cell(m.perimeter_switches),
+            _cell(m.cross_switches),
             _cell(m.seeking.time_to_source, 1),
         )
         for i, m in enumerate(metrics[:MAX_TABLE_RUNS])

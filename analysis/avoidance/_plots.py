@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from analysis.avoidance._outcomes import AvoidanceMetrics
+from analysis.avoidance._outcomes import AvoidanceMetrics, mode_switch_split
 from analysis.avoidance._runs import AvoidanceRuns
 from analysis.metrics import Outcome, distance_to_source
 from models.avoidance import MODE_NAMES, line_m_axis, partition_lines, virtual_box
@@ -118,7 +118,12 @@ def plot_modes(runs: AvoidanceRuns, *, ax: Any = None) -> Any:
     ax.set_xlabel("t [s]")
     ax.set_ylabel("q")
     n = len(runs.runs)
-    ax.set_title("hybrid mode q" + (f" (first {len(shown)} of {n} runs)" if n > len(shown) else ""))
+    perimeter, cross = np.mean([mode_switch_split(q) for _, _, q in runs.runs], axis=0)
+    ax.set_title(
+        "hybrid mode q"
+        + (f" (first {len(shown)} of {n} runs)" if n > len(shown) else "")
+        + f"\nswitches per run: 0<->q {perimeter:.1f}, 1<->2 {cross:.1f}"
+    )
     if len(shown) > 1:
         ax.legend(loc="upper right", fontsize="small")
     return ax

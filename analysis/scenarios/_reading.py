@@ -23,7 +23,6 @@ can be compared field by field (:meth:`ReadingProfile.diff`).
 from __future__ import annotations
 
 import dataclasses
-import json
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
@@ -56,6 +55,7 @@ _CHOICES: dict[str, tuple[str, ...]] = {
     "haf_rotate": ("lines", "figure"),
     "apf_potential": ("log-barrier", "printed"),
     "safe_front_speed": ("reverse", "forward"),
+    "safe_front_turn": ("printed", "away"),
     "theta_dot_saturation": ("symmetric", "upper"),
     "obstacle_distance": ("surface", "centre"),
     "target_match": ("normalised", "bearing"),
@@ -99,6 +99,8 @@ class ReadingProfile:
         The APF's potential: Eq. 4-2.2's barrier or Eq. 4-1.1a as printed.
     safe_front_speed : {"reverse", "forward"}
         The speed's sign in Θ_SF (Algorithm 2 prints ``+v_avoid``; Appendix D says negative).
+    safe_front_turn : {"printed", "away"}
+        The turn's sign in Θ_SF: Algorithm 2's ``-theta_dot_avoid`` or ``+theta_dot_avoid``.
     theta_dot_saturation : {"symmetric", "upper"}
         Θ_TF's ``min{., theta_dot_sat}``: both sides or the printed upper bound.
     obstacle_distance : {"surface", "centre"}
@@ -140,6 +142,7 @@ class ReadingProfile:
     haf_rotate: str
     apf_potential: str
     safe_front_speed: str
+    safe_front_turn: str
     theta_dot_saturation: str
     obstacle_distance: str
     target_match: str
@@ -228,6 +231,7 @@ class ReadingProfile:
         return dataclasses.replace(
             params,
             safe_front_speed=self.safe_front_speed,
+            safe_front_turn=self.safe_front_turn,
             saturation=self.theta_dot_saturation,
             obstacle_distance=self.obstacle_distance,
             match=self.target_match,
@@ -265,11 +269,19 @@ class ReadingProfile:
 
 
 def _toml_value(value: Any) -> str:
-    """One TOML value: a boolean, a string (JSON's quoting is TOML's basic string) or a float."""
+    """One TOML value: a boolean, a basic string or a float.
+
+    A string escapes ``"``, ``\\`` and the control characters TOML forbids
+    unescaped (U+0000-U+001F, U+007F); every other character is written as it is.
+    """
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, str):
-        return json.dumps(value)
+        escaped = "".join(
+            f"\\{c}" if c in '"\\' else f"\\u{ord(c):04x}" if ord(c) < 0x20 or c == "\x7f" else c
+            for c in value
+        )
+        return f'"{escaped}"'
     return repr(float(value))
 
 

@@ -222,6 +222,8 @@ def run(name: str, options: RunOptions, progress: Progress | None = None) -> Sce
             "safety_clearance": m.safety_clearance,
             "entered_safety_region": m.entered_safety_region,
             "mode_switches": m.mode_switches,
+            "perimeter_switches": m.perimeter_switches,
+            "cross_switches": m.cross_switches,
             "time_in_mode": m.time_in_mode,
             "time_to_source": m.seeking.time_to_source,
             "path_length": m.seeking.path_length,

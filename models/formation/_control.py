@@ -77,7 +77,8 @@ def avoidance_command(region, v_track, omega_track, psi_obs, params: FollowerPar
 
     ``sat`` clips to ``[-theta_dot_sat, theta_dot_sat]`` (``saturation="upper"``:
     ``min{., theta_dot_sat}`` as printed); with ``safe_front_speed="forward"``
-    SF drives at ``+v_avoid``.
+    SF drives at ``+v_avoid``; with ``safe_front_turn="away"`` SF turns at
+    ``+theta_dot_avoid``.
 
     Parameters
     ----------
@@ -113,7 +114,8 @@ def avoidance_command(region, v_track, omega_track, psi_obs, params: FollowerPar
     front, back = region == _SF, region == _SB
     v = np.where(front, front_speed, np.where(back, params.v_avoid, v_track))
     omega = np.where(region == _TF, turned, omega_track)
-    omega = np.where(front, -avoid, np.where(back, avoid, omega))
+    front_turn = -avoid if params.safe_front_turn == "printed" else avoid
+    omega = np.where(front, front_turn, np.where(back, avoid, omega))
     return v, omega
 
 

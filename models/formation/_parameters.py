@@ -14,6 +14,7 @@ __all__ = ["FollowerParameters"]
 
 _CHOICES = {
     "safe_front_speed": ("reverse", "forward"),
+    "safe_front_turn": ("printed", "away"),
     "saturation": ("symmetric", "upper"),
     "obstacle_distance": ("surface", "centre"),
     "match": ("bearing", "normalised"),
@@ -65,6 +66,10 @@ class FollowerParameters:
     safe_front_speed : {"reverse", "forward"}
         Forward speed in Θ_SF: ``-v_avoid`` (back away, as Appendix D states) or
         ``+v_avoid`` (the same constant as in Θ_SB). Θ_SB always uses ``+v_avoid``.
+    safe_front_turn : {"printed", "away"}
+        Angular velocity in Θ_SF: Algorithm 2's ``-theta_dot_avoid`` (default;
+        backing, it turns to face the obstacle) or ``+theta_dot_avoid`` (it
+        turns away from it while backing, as in Θ_TF).
     saturation : {"symmetric", "upper"}
         Θ_TF's ``min{., theta_dot_sat}``: clipped to ``[-sat, sat]``, or the
         printed upper bound only.
@@ -111,6 +116,7 @@ class FollowerParameters:
     hysteresis: float = 0.0
     limits: UnicycleLimits = field(default_factory=UnicycleLimits)
     safe_front_speed: str = "reverse"
+    safe_front_turn: str = "printed"
     saturation: str = "symmetric"
     obstacle_distance: str = "surface"
     match: str = "normalised"
