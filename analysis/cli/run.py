@@ -169,7 +169,10 @@ def handle(args: argparse.Namespace) -> int:
 
     def work(progress):
         result = scenario.run(options, progress)
-        return result.table, result_files(result, command)
+        table = result.table
+        if result.reading is not None:
+            table += f"\nreading profile: {result.reading.name} (metrics.json: reading)"
+        return table, result_files(result, command)
 
     return run_job(
         work,

@@ -65,7 +65,18 @@ def with_reading(name: str, options: RunOptions) -> RunOptions:
     The profile's ``obstacle_sensing``, ``obstacle_tracking`` and
     ``avoidance_plant`` fill ``--sensing``, ``--tracking`` and ``--plant`` only
     for the runs that use them (a 40 Hz unicycle leader with an avoidance law;
-    tracking only with a sensing model other than ``perfect``).
+    tracking wherever a sensing model is used).
+
+    Parameters
+    ----------
+    name : str
+        A preset of :func:`models.avoidance.list_avoidance_presets`.
+    options : RunOptions
+        The user's options and reading profile.
+
+    Returns
+    -------
+    RunOptions
 
     Examples
     --------

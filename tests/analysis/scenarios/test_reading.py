@@ -141,7 +141,7 @@ def test_a_profile_writes_the_models_parameters_and_nothing_else():
     assert formation.haf.ratio_costs == "printed" and formation.haf.evaluate_at == "centre"
     assert formation.seeking.discrete_filter_sign == "thesis-printed"
     haf = avoidance_preset_for("fig4-13", RunOptions())
-    assert haf.haf.ratio_costs == "barrier" and haf.haf.sensor_fraction == 0.2
+    assert haf.haf.ratio_costs == "barrier" and haf.haf.sensor_fraction == 1.0
     assert haf.haf.rho == 0.75 and haf.haf.ratio == 1e4
     apf = avoidance_preset_for("figB-3", printed)
     assert apf.apf.potential == "printed" and apf.apf.evaluate_at == "centre"
