@@ -8,13 +8,17 @@ panels of Figs. C-7/C-8 (``NAME.png``, the first run; with ``--animate`` also
 per run: the run's outcome, the leader's ``time_to_source``, per robot
 outcomes, ``min_inter_robot_distance`` and one record per follower (ISE,
 minimum obstacle clearance, leader-lost and leader-mistaken events, time in
-each region).
+each region), and the HAF leader's mode switches, ``perimeter_switches``
+(``0 <-> q``) and ``cross_switches`` (``1 <-> 2``).
 """
 
 from __future__ import annotations
 
 from functools import partial
 
+import numpy as np
+
+from analysis.avoidance import mode_switch_split
 from analysis.formation import (
     FormationPreset,
     formation_animation,
@@ -120,6 +124,14 @@ def check(name: str, options: RunOptions) -> Workload:
     )
 
 
+def _leader_switches(run) -> dict:
+    """The HAF leader's mode switches, ``0 <-> q`` and ``1 <-> 2`` (None without a HAF)."""
+    if np.isnan(run.leader_mode).all():
+        return {"perimeter_switches": None, "cross_switches": None}
+    perimeter, cross = mode_switch_split(np.rint(run.leader_mode).astype(int))
+    return {"perimeter_switches": perimeter, "cross_switches": cross}
+
+
 def run(name: str, options: RunOptions, progress: Progress | None = None) -> ScenarioResult:
     """Check the gains, run the preset's runs, compute the metrics, plot the first run.
 
@@ -154,6 +166,7 @@ def run(name: str, options: RunOptions, progress: Progress | None = None) -> Sce
             "collisions": list(m.collisions),
             "end_time": r.end_time,
             "followers": [f.record() for f in m.followers],
+            **_leader_switches(r),
         }
         for i, (r, m) in enumerate(zip(runs, metrics, strict=True))
     ]

@@ -178,3 +178,14 @@ def test_the_schema_lists_every_field_of_the_profile():
     assert list(values["properties"]) == FIELDS[1:]
     for key, allowed in _CHOICES.items():
         assert values["properties"][key]["enum"] == list(allowed)
+
+
+def test_a_formation_run_records_its_profile_and_the_leaders_switch_split(tmp_path):
+    out = tmp_path / "out"
+    assert main(["run", "fig6-1", "--t-final", "2", "--out", str(out), "--quiet"]) == 0
+    metrics = json.loads((out / "metrics.json").read_text())
+    jsonschema.validate(metrics, SCHEMA)
+    assert metrics["reading"] == shipped_reading("calibrated").record()
+    (record,) = metrics["runs"]
+    assert (record["perimeter_switches"], record["cross_switches"]) == (0, 0)  # 2 s: beyond kappa
+    assert metrics["parameters"]["followers"]["z_obs_safe"] == 0.1
