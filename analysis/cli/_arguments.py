@@ -65,19 +65,20 @@ def add_command(
     )
 
 
-def add_reading_argument(parser: argparse.ArgumentParser) -> None:
-    """Add ``--reading printed|calibrated|FILE.toml`` (the reading profile; default calibrated).
+def add_reading_argument(parser: argparse.ArgumentParser, default: str = "calibrated") -> None:
+    """Add ``--reading printed|calibrated|FILE.toml``, the reading profile.
 
     The value stays a string: ``analysis.scenarios.load_reading`` reads and
     checks it before any work, so a bad file is refused with its field named.
+    ``default`` says, in the help, what runs without the option.
     """
     parser.add_argument(
         "--reading",
         default=None,
         metavar="printed|calibrated|FILE.toml",
         help="the reading profile of Chapters 3-5 (the interpretations the thesis leaves "
-        "open): the literal text, the calibrated readings (default), or a TOML file with "
-        "every field (docs/thesis-mapping.md, 'Reading profiles')",
+        "open): the literal text, the calibrated readings, or a TOML file with every field "
+        f"(default: {default}; docs/thesis-mapping.md, 'Reading profiles')",
     )
 
 

@@ -17,12 +17,19 @@ import sys
 from pathlib import Path
 
 from analysis.avoidance import DEFAULT_SENSING, SENSING_MODELS
-from analysis.cli._arguments import add_command, count, finite_positive, folder, seed
+from analysis.cli._arguments import (
+    add_command,
+    add_reading_argument,
+    count,
+    finite_positive,
+    folder,
+    seed,
+)
 from analysis.cli._job import working
 from analysis.cli._progress import chunk_bar
 from analysis.cli._resources import check_memory
 from analysis.cli._results import encode_json, png, provenance
-from analysis.scenarios import Workload
+from analysis.scenarios import Workload, load_reading
 from analysis.seeking import MAX_SAMPLES
 
 __all__ = ["balanced_chunk", "handle", "register"]
@@ -222,6 +229,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="pass the leaders' detections through the obstacle_detector's Kalman tracker "
         "(default on where a leader senses, as hybridkit run); stored with the study",
     )
+    add_reading_argument(parser, default="the presets' own parameters")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     parser.set_defaults(handler=handle)
 
@@ -261,6 +269,7 @@ def _config(args, model):
         backend=args.backend,
         sensing=args.sensing,
         tracking=None if args.tracking is None else args.tracking == "on",
+        reading=None if args.reading is None else load_reading(args.reading),
     )
     if args.chunk_size is not None:
         return config

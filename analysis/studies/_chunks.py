@@ -242,7 +242,7 @@ def run_chunk(
     0  1.0  timeout            NaN
     1  2.0  timeout            NaN
     """
-    model = get_basin_model(config.model, models)
+    model = get_basin_model(config.model, models, config.reading)
     config = with_default_sensing(config, model)
     point, first, _ = config.chunk(index)
     members = config.chunk_members(index, model.source)

@@ -29,6 +29,7 @@ import numpy as np
 import pandas as pd
 
 from analysis.avoidance import SENSING_MODELS
+from analysis.scenarios import ReadingProfile
 
 __all__ = ["BACKENDS", "SAMPLINGS", "SENSINGS", "StudyConfig"]
 
@@ -115,6 +116,11 @@ class StudyConfig:
         pipeline (:class:`models.sensing.CircleTracker`), as ``hybridkit run
         --tracking on|off``; None: on where the model senses (stored like
         ``sensing``), and the only value for a model that senses nothing.
+    reading : ReadingProfile or None
+        The reading profile the leaders' laws run under
+        (:class:`analysis.scenarios.ReadingProfile`, ``hybridkit basin --reading``);
+        None (default): the presets' own parameters. Stored in ``study.json`` by
+        name and value.
 
     Examples
     --------
@@ -143,6 +149,7 @@ class StudyConfig:
     backend: str = "numpy"
     sensing: str | None = None
     tracking: bool | None = None
+    reading: ReadingProfile | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.model, str) or not self.model:
@@ -153,6 +160,8 @@ class StudyConfig:
             raise ValueError(f"sensing must be one of {SENSINGS} or None, got {self.sensing!r}")
         if self.tracking is not None and not isinstance(self.tracking, bool):
             raise ValueError(f"tracking must be True, False or None, got {self.tracking!r}")
+        if self.reading is not None and not isinstance(self.reading, ReadingProfile):
+            raise ValueError(f"reading must be a ReadingProfile or None, got {self.reading!r}")
         if self.sampling not in SAMPLINGS:
             raise ValueError(f"sampling must be one of {SAMPLINGS}, got {self.sampling!r}")
         region = tuple(self.region)
@@ -384,6 +393,8 @@ class StudyConfig:
             "backend": self.backend,
             "sensing": self.sensing,
             "tracking": self.tracking,
+            # written only when given, so the studies stored before profiles still resume
+            **({} if self.reading is None else {"reading": self.reading.record()}),
         }
 
     @classmethod
@@ -394,4 +405,7 @@ class StudyConfig:
         for key in ("region", "frame", "grid", "noise"):
             if key in data:
                 data[key] = tuple(data[key])
+        reading = data.get("reading")
+        if isinstance(reading, Mapping):
+            data["reading"] = ReadingProfile(name=reading.get("name"), **reading.get("values", {}))
         return cls(**data)

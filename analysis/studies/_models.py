@@ -164,6 +164,11 @@ class BasinModel:
     sensings : tuple of str
         The sensing models ``build`` takes, the default first; empty: the
         model senses nothing.
+    read : callable or None
+        ``read(profile) -> BasinModel``: the same model under a reading profile
+        (:class:`analysis.scenarios.ReadingProfile`: the laws' readings of
+        Chapter 4; the model's own barrier point stays); None: no reading
+        applies (Chapter 3's seekers and [19]'s point mass keep their parameters).
     """
 
     name: str
@@ -188,6 +193,7 @@ class BasinModel:
     line_m: bool = field(default=False)
     backends: tuple[str, ...] = ("numpy",)
     sensings: tuple[str, ...] = ()
+    read: Callable[[Any], BasinModel] | None = None
 
     def __post_init__(self) -> None:
         if self.engine not in ENGINES:
@@ -246,10 +252,13 @@ def _seeker(name: str) -> BasinModel:
 _SEEKING = ("omega", "c", "alpha", "b", "V_c")
 
 
-def _leader(name: str, base: str, evaluate_at: str, **changes) -> BasinModel:
+def _leader(name: str, base: str, evaluate_at: str, profile=None, **changes) -> BasinModel:
     """The 40 Hz leader of the avoidance preset ``base``, its barrier evaluated at
-    ``evaluate_at``, fed the obstacle by a sensing model."""
+    ``evaluate_at``, fed the obstacle by a sensing model; under the reading
+    ``profile`` (:class:`analysis.scenarios.ReadingProfile`) if one is given."""
     preset = get_avoidance_preset(base)
+    if profile is not None:
+        preset = profile.avoidance(preset)
     center, radius, law = preset.obstacle_center, preset.obstacle_radius, preset.law
     if law == "apf":
         default = dataclasses.replace(preset.apf, evaluate_at=evaluate_at)
@@ -297,6 +306,7 @@ def _leader(name: str, base: str, evaluate_at: str, **changes) -> BasinModel:
         "line_m": True,
         "backends": ("numpy",) if law == "apf" else ("numpy", "numba"),
         "sensings": (DEFAULT_SENSING, *(m for m in SENSING_MODELS if m != DEFAULT_SENSING)),
+        "read": lambda reading: _leader(name, base, evaluate_at, reading, **changes),
     }
     fields.update(changes)
     return BasinModel(**fields)
@@ -376,6 +386,7 @@ def _green_region(model: BasinModel) -> BasinModel:
     axis = line_m_axis(preset.source, preset.obstacle_center)
     return dataclasses.replace(
         model,
+        read=lambda reading: _green_region(model.read(reading)),
         region=(*map(float, along), *map(float, across)),
         frame=(*preset.obstacle_center, axis),
         sampling="random",
@@ -411,8 +422,13 @@ def basin_models() -> Mapping[str, BasinModel]:
     return MappingProxyType({m.name: m for m in models})
 
 
-def get_basin_model(name: str, models: Mapping[str, BasinModel] | None = None) -> BasinModel:
+def get_basin_model(
+    name: str, models: Mapping[str, BasinModel] | None = None, reading=None
+) -> BasinModel:
     """The basin model ``name``, from ``models`` (default :func:`basin_models`).
+
+    With a ``reading`` (:class:`analysis.scenarios.ReadingProfile`), the model
+    under it (:attr:`BasinModel.read`; unchanged for a model no reading applies to).
 
     Raises
     ------
@@ -426,4 +442,5 @@ def get_basin_model(name: str, models: Mapping[str, BasinModel] | None = None) -
     ...
     ValueError: unknown basin model 'fig9-9' (did you mean 'figA-9'?); valid: fig3-7, ...
     """
-    return validate.named("basin model", name, basin_models() if models is None else models)
+    model = validate.named("basin model", name, basin_models() if models is None else models)
+    return model if reading is None or model.read is None else model.read(reading)

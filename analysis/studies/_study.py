@@ -53,7 +53,7 @@ def check_study(config: StudyConfig, models: Mapping[str, BasinModel] | None = N
     ...
     ValueError: fig3-8 has no parameter 'mu' to sweep; it has omega, h, c, alpha, R, b, V_c
     """
-    model = get_basin_model(config.model, models)
+    model = get_basin_model(config.model, models, config.reading)
     for name, _ in config.sweep:
         if name not in model.parameters:
             raise ValueError(

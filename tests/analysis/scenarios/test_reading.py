@@ -189,3 +189,30 @@ def test_a_formation_run_records_its_profile_and_the_leaders_switch_split(tmp_pa
     (record,) = metrics["runs"]
     assert (record["perimeter_switches"], record["cross_switches"]) == (0, 0)  # 2 s: beyond kappa
     assert metrics["parameters"]["followers"]["z_obs_safe"] == 0.1
+
+
+def test_a_basin_study_runs_its_leaders_under_the_profile_and_stores_it(tmp_path):
+    from analysis.studies import StudyConfig, get_basin_model
+
+    printed = shipped_reading("printed")
+    config = StudyConfig("fig4-13", region=(5.0, 6.0, 5.0, 6.0), reading=printed)
+    assert StudyConfig.from_dict(json.loads(json.dumps(config.to_dict()))) == config
+    assert config.to_dict()["reading"] == printed.record()
+    model = get_basin_model("fig4-13", reading=printed)
+    # the model's named point (the sensor) stays; the profile's other readings apply
+    assert get_basin_model("fig4-14", reading=printed).sampling == "random"
+    assert model.read is not None and get_basin_model("fig3-7", reading=printed).read is None
+    out = tmp_path / "basin"
+    args = ["basin", "fig4-13", "--grid", "2", "1", "--t-final", "1", "--reading", "printed"]
+    assert main([*args, "--out", str(out), "--quiet"]) == 0
+    stored = json.loads((out / "study.json").read_text())["config"]["reading"]
+    assert stored == printed.record()
+
+
+def test_a_basin_study_is_not_resumed_under_another_profile(tmp_path, capsys):
+    out = tmp_path / "basin"
+    args = ["basin", "fig4-13", "--grid", "2", "1", "--t-final", "1", "--out", str(out), "--quiet"]
+    assert main([*args, "--reading", "printed"]) == 0
+    capsys.readouterr()
+    assert main([*args, "--resume"]) == 2
+    assert "reading" in capsys.readouterr().err
