@@ -132,6 +132,16 @@ def _leader_switches(run) -> dict:
     return {"perimeter_switches": perimeter, "cross_switches": cross}
 
 
+def _switch_lines(records) -> str:
+    """One line per run with the HAF leader's switches (empty without a HAF)."""
+    return "".join(
+        f"\nrun {r['run']}: leader's mode switches 0<->q {r['perimeter_switches']}, "
+        f"1<->2 {r['cross_switches']}"
+        for r in records
+        if r["perimeter_switches"] is not None
+    )
+
+
 def run(name: str, options: RunOptions, progress: Progress | None = None) -> ScenarioResult:
     """Check the gains, run the preset's runs, compute the metrics, plot the first run.
 
@@ -194,7 +204,7 @@ def run(name: str, options: RunOptions, progress: Progress | None = None) -> Sce
         parameters=parameters,
         runs=records,
         summary=summary,
-        table=formation_table(preset, metrics, report),
+        table=formation_table(preset, metrics, report) + _switch_lines(records),
         figures=figures,
         reading=options.profile,
     )

@@ -167,3 +167,10 @@ def test_the_printed_profile_runs_every_preset(name):
     result = scenario.run(options, None)
     assert result.reading == PRINTED
     assert len(result.runs) == 1
+
+
+def test_fig6_1s_leader_toggles_between_1_and_2_as_fig4_13b_shows():
+    result = SCENARIOS["fig6-1"].run(RunOptions(t_final=50.0), None)
+    (record,) = result.runs
+    assert record["perimeter_switches"] == 1 and record["cross_switches"] >= 20
+    assert "1<->2" in result.table and result.reading == CALIBRATED
