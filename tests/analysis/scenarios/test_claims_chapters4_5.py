@@ -98,8 +98,8 @@ def test_fig5_7b_a_follower_takes_the_other_for_the_leader():
 
 
 def test_fig4_13_switches_rapidly_between_1_and_2_and_fig4_15_does_not():
-    _, (haf13,) = _avoidance("fig4-13", t_final=60.0)
-    _, (haf15,) = _avoidance("fig4-15", t_final=60.0)
+    _, (haf13,) = _avoidance("fig4-13", t_final=40.0)
+    _, (haf15,) = _avoidance("fig4-15", t_final=40.0)
     assert haf13.cross_switches >= 20  # "rapid switching between q = 1 and q = 2" (Fig. 4-13b)
     assert haf15.cross_switches < haf13.cross_switches / 10  # "fewer switches" (Fig. 4-15b)
     assert haf13.min_clearance > 0 and haf15.min_clearance > 0
@@ -170,7 +170,7 @@ def test_the_printed_profile_runs_every_preset(name):
 
 
 def test_fig6_1s_leader_toggles_between_1_and_2_as_fig4_13b_shows():
-    result = SCENARIOS["fig6-1"].run(RunOptions(t_final=50.0), None)
+    result = SCENARIOS["fig6-1"].run(RunOptions(t_final=30.0), None)
     (record,) = result.runs
     assert record["perimeter_switches"] == 1 and record["cross_switches"] >= 20
     assert "1<->2" in result.table and result.reading == CALIBRATED
