@@ -17,6 +17,7 @@ from models.backends import numba_installed
 __all__ = [
     "EXIT_STATUSES",
     "add_command",
+    "add_reading_argument",
     "check_backend",
     "count",
     "finite_positive",
@@ -64,6 +65,23 @@ def add_command(
         formatter_class=argparse.RawDescriptionHelpFormatter,
         epilog="\n\n".join(textwrap.fill(p, 78) for p in paragraphs if p),
         **kwargs,
+    )
+
+
+def add_reading_argument(parser: argparse.ArgumentParser, default: str = "calibrated") -> None:
+    """Add ``--reading printed|calibrated|FILE.toml``, the reading profile.
+
+    The value stays a string: ``analysis.scenarios.load_reading`` reads and
+    checks it before any work, so a bad file is refused with its field named.
+    ``default`` says, in the help, what runs without the option.
+    """
+    parser.add_argument(
+        "--reading",
+        default=None,
+        metavar="printed|calibrated|FILE.toml",
+        help="the reading profile of Chapters 3-5 (the interpretations the thesis leaves "
+        "open): the literal text, the calibrated readings, or a TOML file with every field "
+        f"(default: {default}; docs/thesis-mapping.md, 'Reading profiles')",
     )
 
 

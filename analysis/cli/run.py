@@ -8,6 +8,7 @@ from pathlib import Path
 from analysis.avoidance import DEFAULT_SENSING, SENSING_MODELS
 from analysis.cli._arguments import (
     add_command,
+    add_reading_argument,
     check_backend,
     count,
     finite_positive,
@@ -17,7 +18,7 @@ from analysis.cli._arguments import (
 from analysis.cli._job import run_job
 from analysis.cli._results import result_files
 from analysis.formation import FORMATS, check_animation_format
-from analysis.scenarios import SCENARIOS, RunOptions
+from analysis.scenarios import SCENARIOS, RunOptions, load_reading
 from analysis.seeking import ENGINES, MODELS
 from hybrid.validate import did_you_mean
 from models.backends import BACKEND_CHOICES
@@ -127,6 +128,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "the scenario has one, Chapter 3's ZOH ensemble), numpy, or numba "
         '(pip install "hybridkit[numba]"); metrics.json records which ran',
     )
+    add_reading_argument(parser)
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     parser.set_defaults(handler=handle)
 
@@ -172,13 +174,17 @@ def handle(args: argparse.Namespace) -> int:
         plant=args.plant,
         animate=args.animate,
         backend=None if args.backend == "auto" else args.backend,  # None: the scenario's auto
+        reading=None if args.reading is None else load_reading(args.reading),
     )
     workload = scenario.check(options)
     command = args.command_line
 
     def work(progress):
         result = scenario.run(options, progress)
-        return result.table, result_files(result, command)
+        table = result.table
+        if result.reading is not None:
+            table += f"\nreading profile: {result.reading.name} (metrics.json: reading)"
+        return table, result_files(result, command)
 
     return run_job(
         work,

@@ -10,7 +10,7 @@ lock, atomic writing, provenance, progress bars), so every scenario's
     {"schema_version": ..., "preset": name, "parameters": {...},
      "runs": [{"seed": ..., "outcome": ..., ...}, ...],
      "summary": {...}, "thesis": {...} or null, "figures": [...],
-     "provenance": {...}}
+     "reading": {"name": ..., "values": {...}} or null, "provenance": {...}}
 
 Per-run records share their keys across scenarios where the quantity exists
 (``outcome``, ``time_to_source``, ``path_length``, ``convergence``, ...);
@@ -24,6 +24,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+from analysis.scenarios._reading import ReadingProfile, load_reading
 from models.backends import BACKEND_CHOICES
 
 __all__ = ["Progress", "RunOptions", "Scenario", "ScenarioResult", "Workload"]
@@ -68,6 +69,10 @@ class RunOptions:
         The model code: ``"auto"`` (the default, also for None: compiled where
         numba is installed and the scenario has a compiled loop), ``"numpy"`` or
         ``"numba"`` (refused by a scenario without one; see :attr:`Scenario.backends`).
+    reading : ReadingProfile or None
+        The interpretation choices of Chapters 3-5
+        (:class:`~analysis.scenarios.ReadingProfile`); None: the default
+        profile, ``calibrated`` (``--reading``).
 
     Raises
     ------
@@ -95,6 +100,7 @@ class RunOptions:
     animate: str | None = None
     plant: str | None = None
     backend: str | None = None
+    reading: ReadingProfile | None = None
 
     def __post_init__(self) -> None:
         if self.runs is not None and self.runs < 1:
@@ -111,6 +117,11 @@ class RunOptions:
     def given(self) -> dict[str, Any]:
         """The options the user set (not None), by field name."""
         return {k: v for k, v in vars(self).items() if v is not None}
+
+    @property
+    def profile(self) -> ReadingProfile:
+        """The reading profile in force: ``reading``, or the default one."""
+        return load_reading(self.reading)
 
 
 @dataclass(frozen=True)
@@ -168,6 +179,9 @@ class ScenarioResult:
     backend : str
         The model code that ran, ``"numpy"`` (default) or ``"numba"``; the
         command line records it as ``parameters.backend``.
+    reading : ReadingProfile or None
+        The reading profile the runs used (``"reading"`` in ``metrics.json``,
+        by name and value); None for a scenario it does not concern.
     """
 
     preset: str
@@ -178,6 +192,7 @@ class ScenarioResult:
     thesis: Mapping[str, Any] | None = None
     figures: Mapping[str, Any] = field(default_factory=dict)
     backend: str = "numpy"
+    reading: ReadingProfile | None = None
 
 
 @dataclass(frozen=True)

@@ -8,13 +8,17 @@ panels of Figs. C-7/C-8 (``NAME.png``, the first run; with ``--animate`` also
 per run: the run's outcome, the leader's ``time_to_source``, per robot
 outcomes, ``min_inter_robot_distance`` and one record per follower (ISE,
 minimum obstacle clearance, leader-lost and leader-mistaken events, time in
-each region).
+each region), and the HAF leader's mode switches, ``perimeter_switches``
+(``0 <-> q``) and ``cross_switches`` (``1 <-> 2``).
 """
 
 from __future__ import annotations
 
 from functools import partial
 
+import numpy as np
+
+from analysis.avoidance import mode_switch_split
 from analysis.formation import (
     FormationPreset,
     formation_animation,
@@ -46,7 +50,10 @@ _PERIOD = 0.025  # the group's controller period (40 Hz, Section 3-2)
 
 
 def preset_for(name: str, options: RunOptions) -> FormationPreset:
-    """Preset ``name`` with the user's ``--runs``, ``--seed`` and ``--t-final``.
+    """Preset ``name`` under the reading profile, with ``--runs``, ``--seed`` and ``--t-final``.
+
+    The profile (``options.profile``, default ``calibrated``) writes the
+    followers' readings of Chapter 5 and the leader's of Chapters 3 and 4.
 
     Examples
     --------
@@ -62,7 +69,7 @@ def preset_for(name: str, options: RunOptions) -> FormationPreset:
         )
         if value is not None
     }
-    return formation_preset(name).replace(**changes)
+    return options.profile.formation(formation_preset(name)).replace(**changes)
 
 
 def check(name: str, options: RunOptions) -> Workload:
@@ -117,6 +124,24 @@ def check(name: str, options: RunOptions) -> Workload:
     )
 
 
+def _leader_switches(run) -> dict:
+    """The HAF leader's mode switches, ``0 <-> q`` and ``1 <-> 2`` (None without a HAF)."""
+    if np.isnan(run.leader_mode).all():
+        return {"perimeter_switches": None, "cross_switches": None}
+    perimeter, cross = mode_switch_split(np.rint(run.leader_mode).astype(int))
+    return {"perimeter_switches": perimeter, "cross_switches": cross}
+
+
+def _switch_lines(records) -> str:
+    """One line per run with the HAF leader's switches (empty without a HAF)."""
+    return "".join(
+        f"\nrun {r['run']}: leader's mode switches 0<->q {r['perimeter_switches']}, "
+        f"1<->2 {r['cross_switches']}"
+        for r in records
+        if r["perimeter_switches"] is not None
+    )
+
+
 def run(name: str, options: RunOptions, progress: Progress | None = None) -> ScenarioResult:
     """Check the gains, run the preset's runs, compute the metrics, plot the first run.
 
@@ -151,6 +176,7 @@ def run(name: str, options: RunOptions, progress: Progress | None = None) -> Sce
             "collisions": list(m.collisions),
             "end_time": r.end_time,
             "followers": [f.record() for f in m.followers],
+            **_leader_switches(r),
         }
         for i, (r, m) in enumerate(zip(runs, metrics, strict=True))
     ]
@@ -178,8 +204,9 @@ def run(name: str, options: RunOptions, progress: Progress | None = None) -> Sce
         parameters=parameters,
         runs=records,
         summary=summary,
-        table=formation_table(preset, metrics, report),
+        table=formation_table(preset, metrics, report) + _switch_lines(records),
         figures=figures,
+        reading=options.profile,
     )
 
 
