@@ -57,7 +57,13 @@ class HybridArc:
     x : ndarray, shape (n_points, n)
     termination_cause : TerminationCause
     message : str
-        The solver's message when ``termination_cause`` is ``SOLVER_FAILED``, else ``""``.
+        What happened and where (``t``, ``j``, ``x``), with what to try, for every
+        cause but the horizons: the ODE solver's message (``SOLVER_FAILED``), the
+        map that returned a NaN or inf and where, or the finite escape
+        (``STATE_IS_NAN``, ``STATE_IS_INFINITE``), the point outside C ∪ D
+        (``STATE_NOT_IN_C_UNION_D``), the run of jumps (``ZENO_SUSPECTED``) or
+        the revisited state (``INSTANT_JUMP_CYCLE``); ``""`` for
+        ``T_REACHED_END_OF_TSPAN`` and ``J_REACHED_END_OF_JSPAN``.
     state_names : tuple of str
     pieces : tuple of FlowPiece
         Dense interpolants, one per solver step (empty when simulated with

@@ -13,11 +13,16 @@ every mode) followed by the index ``q`` of the current mode in ``modes``
   the maximum of the margins of the guards of the edges leaving ``q``
   (``-inf`` for a mode without edges).
 - ``g(x, q) = (reset_e(x), target_e)`` for the *first* edge ``e`` leaving
-  ``q``, in the order of ``edges``, whose guard contains ``x``: overlapping
-  guards are resolved by edge order. Where none contains it (the solver
-  jumps where D's margin is within its grazing tolerance of 0, so a guard of
-  measure zero entered a rounding error short), the edge whose guard has the
-  largest margin, the first among equal ones.
+  ``q``, in the order of ``edges``, whose guard holds within the default
+  ``boundary_tol`` of :func:`~hybrid.simulate` (its margin ``>= -1e-10``;
+  membership for a guard without a margin): overlapping guards are resolved
+  by edge order, and a guard of measure zero (``{x = 1}``), which a located
+  jump enters a rounding error short, counts as holding wherever the solver
+  jumps for it. This is the solver's own rule (it jumps where D's margin is
+  within ``boundary_tol`` of 0), so the edge taken does not depend on which
+  side of a shared boundary the located state fell. Where no guard holds
+  within it (``simulate`` given a larger ``boundary_tol``), the edge whose
+  guard has the largest margin, the first among equal ones.
 
 Invariants and guards are ordinary hybrid sets of ``x`` (functions of ``x``,
 ``(x, t)`` or ``(x, t, j)``, with ``j`` the automaton's jump count); where
@@ -38,8 +43,9 @@ from typing import Any
 import numpy as np
 
 from hybrid._arc import HybridArc
+from hybrid._options import BOUNDARY_TOL
 from hybrid._reducer import INTERSECTION, UNION, Reduced, Reducer
-from hybrid._sets import Everywhere, HybridSet, as_set
+from hybrid._sets import Everywhere, HybridSet, as_set, reads_of
 from hybrid._signature import as_ode_rhs, as_xtj
 from hybrid._system import HybridSystem
 
@@ -125,6 +131,14 @@ def _signed_margin(s: HybridSet, x: np.ndarray, t: float, j: int) -> float:
     return 1.0 if s.contains(x, t, j) else -1.0
 
 
+def _holds_within(s: HybridSet, x: np.ndarray, t: float, j: int) -> bool:
+    """Whether ``x`` is in ``s`` within the default ``boundary_tol`` of
+    :func:`~hybrid.simulate` (in its margin; exactly, for a set without one)."""
+    if s.has_margin:
+        return s.margin(x, t, j) >= -BOUNDARY_TOL
+    return s.contains(x, t, j)
+
+
 class _ModeSet(Reduced, HybridSet):
     """``{(x, q) : x in the member sets of mode q}``, the members combined by ``reducer``.
 
@@ -160,6 +174,10 @@ class _ModeSet(Reduced, HybridSet):
     @property
     def members(self) -> tuple[HybridSet, ...]:
         return tuple(s for ms in self._members for s in ms)
+
+    @property
+    def reads(self) -> frozenset[str]:
+        return frozenset().union(*(s.reads for s in self.members))
 
 
 @dataclass(frozen=True, eq=False)
@@ -261,20 +279,26 @@ class HybridAutomaton:
         def continuous_flow(x, j):
             return ode_rhs[int(x[-1] + 0.5)](j)  # the mode is fixed while the state flows
 
-        def jump_map(x, t, j):
+        def jump(x, t, j):
             q = int(x[-1] + 0.5)
             xc = x[:-1]
             edges = outgoing[q]
-            taken = next((e for e in edges if e[0].contains(xc, t, j)), None)
+            # the first edge whose guard holds within boundary_tol (a guard of measure
+            # zero, {x = 1}, is entered a rounding error short); past a larger tolerance
+            # given to simulate, the edge of the largest margin
+            taken = next((e for e in edges if _holds_within(e[0], xc, t, j)), None)
             if taken is None:
-                # the solver jumps where D's margin (the largest guard margin) is within
-                # its grazing tolerance of 0: a guard of measure zero ({x = 1}) entered
-                # a rounding error short; the edge of that largest margin is taken
                 taken = max(edges, key=lambda e: _signed_margin(e[0], xc, t, j))
             _, reset, target = taken
             new = xc if reset is None else reset(xc, t, j)
             return np.concatenate((np.asarray(new, dtype=float).reshape(-1), [target]))
 
+        # the jump map takes j only where a guard or a reset reads it, so that simulate
+        # knows when a state revisited at one instant is a jump cycle (rule R9)
+        reads_j = any("j" in e.guard.reads for e in edges) or any(
+            e.reset is not None and "j" in reads_of(e.reset, "reset") for e in edges
+        )
+        jump_map = jump if reads_j else (lambda x, t: jump(x, t, 0))
         state_names = None
         if self.state_names is not None:
             object.__setattr__(self, "state_names", tuple(self.state_names))

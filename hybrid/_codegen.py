@@ -68,6 +68,9 @@ class CompiledPlan:
         ``check(t, x)``: every map evaluated, its shape checked.
     signals : callable
         ``signals(t, x)``: the vector of all slots.
+    reads_counter : tuple of bool
+        For each subsystem, whether its jump map or output map reads its jump
+        counter ``j_k``.
     source : str
         The generated code.
     """
@@ -79,6 +82,7 @@ class CompiledPlan:
     components: dict[str, Callable[[float, np.ndarray], np.ndarray | None]]
     check: Callable[[float, np.ndarray], None]
     signals: Callable[[float, np.ndarray], np.ndarray]
+    reads_counter: tuple[bool, ...]
     source: str
 
 
@@ -221,12 +225,14 @@ def _rates(w: _Writer) -> list[str]:
 
 
 def _jump(w: _Writer, check: bool) -> list[str]:
-    """The jump map: every subsystem in its jump set jumps (from the pre-jump inputs).
-    Where none is in it, the solver jumped because the composite's jump set, their
-    union, is within its grazing tolerance (a jump set of measure zero entered a
-    rounding error short): the subsystems within the default ``boundary_tol`` of their
-    jump sets jump, or, if none is, those of the largest jump-set margin. The
-    check (``check_jump``, run once on the initial state) calls the jump maps of the
+    """The jump map: every subsystem whose jump set holds within the default
+    ``boundary_tol`` of :func:`~hybrid.simulate` (its margin ``>= -GRAZE``; membership
+    for a set without a margin) jumps, from the pre-jump inputs. That is the solver's
+    own rule for jumping (D's margin, the largest of theirs, within the tolerance), so
+    a jump set of measure zero reached a rounding error short jumps beside one that
+    holds exactly. Where none is within it (``simulate`` given a larger
+    ``boundary_tol``), those of the largest jump-set margin jump. The check
+    (``check_jump``, run once on the initial state) calls the jump maps of the
     subsystems in their jump sets only."""
     plan, subs = w.plan, w.subs
     name = "check_jump" if check else "jump"
@@ -235,6 +241,12 @@ def _jump(w: _Writer, check: bool) -> list[str]:
         return [f"def {name}(t, x):", "    return array(x, dtype=float)"]
     preamble = w.preamble(check=check, maps=("jump_map", "output_map"))
     lines = [f"def {name}(t, x):", *preamble, "    out = array(x, dtype=float)"]
+    graded = [] if check else [k for k in jumping if subs[k].jump_set.has_margin]
+    if graded:
+        for k in graded:
+            w.ns[f"Dm{k}"] = subs[k].jump_set.margin
+        margins = ", ".join(f"Dm{k}({w.x(k)}, {w.u(k)}, t)" for k in graded)
+        lines.append(f"    margins = ({margins},)")
     lines += [] if check else ["    hit = False"]
 
     def take(k: int, indent: str) -> list[str]:
@@ -246,19 +258,15 @@ def _jump(w: _Writer, check: bool) -> list[str]:
         return [indent + line for line in body]
 
     for k in jumping:
-        w.ns[f"D{k}"] = subs[k].jump_set.contains
         hit = [] if check else ["        hit = True"]
-        lines += [f"    if D{k}({w.x(k)}, {w.u(k)}, t):", *hit, *take(k, " " * 8)]
-    graded = [] if check else [k for k in jumping if subs[k].jump_set.has_margin]
+        if k in graded:
+            condition = f"margins[{graded.index(k)}] >= -GRAZE"
+        else:
+            w.ns[f"D{k}"] = subs[k].jump_set.contains
+            condition = f"D{k}({w.x(k)}, {w.u(k)}, t)"
+        lines += [f"    if {condition}:", *hit, *take(k, " " * 8)]
     if graded:
-        for k in graded:
-            w.ns[f"Dm{k}"] = subs[k].jump_set.margin
-        margins = ", ".join(f"Dm{k}({w.x(k)}, {w.u(k)}, t)" for k in graded)
-        lines += [
-            "    if not hit:",
-            f"        margins = ({margins},)",
-            "        floor = min(max(margins), -GRAZE)",
-        ]
+        lines += ["    if not hit:", "        floor = max(margins)"]
         for i, k in enumerate(graded):
             lines += [f"        if margins[{i}] >= floor:", *take(k, " " * 12)]
     return [*lines, "    return out"]
@@ -346,6 +354,9 @@ def compile_plan(plan: WiringPlan) -> CompiledPlan:
         components={a: ns[f"{a}_components"] for a in SETS if f"{a}_components" in ns},
         check=check,
         signals=ns["signals"],
+        reads_counter=tuple(
+            w.takes_j(k, ("jump_map", "output_map")) for k in range(len(plan.subsystems))
+        ),
         source=source,
     )
     weakref.finalize(compiled, linecache.cache.pop, filename, None)

@@ -13,9 +13,14 @@ in dependency order), once per evaluation.
 - ``D`` is the union: the composite jumps if some ``(x_i, u_i)`` is in its
   ``D_i``; its margin is the maximum of theirs.
 - The jump map applies, *simultaneously*, the jump of every subsystem whose
-  ``(x_i, u_i)`` is in ``D_i`` at that instant, with the inputs evaluated at
-  the pre-jump state, and adds one to those subsystems' counters; the other
-  subsystems keep their state and counter. A subsystem that enters its jump
+  ``(x_i, u_i)`` is in ``D_i`` within the default ``boundary_tol`` of
+  :func:`~hybrid.simulate` (``D_i``'s margin ``>= -1e-10``; membership for a
+  set without a margin) at that instant, with the inputs evaluated at the
+  pre-jump state, and adds one to those subsystems' counters; the other
+  subsystems keep their state and counter. The tolerance is the solver's own
+  rule for jumping, so a jump set of measure zero (a point ``{x_i = 1}``)
+  crossed at the same instant as another subsystem's half-line jumps with it,
+  whichever side of its boundary the located state fell. A subsystem that enters its jump
   set *because* another jumped jumps at the next jump of the composite, at
   the same ``t`` (restart rule R3 of :mod:`hybrid._simulate`).
 - A map that takes ``j`` gets its own subsystem's counter ``j_i``.
@@ -38,6 +43,7 @@ from hybrid._arc import HybridArc
 from hybrid._codegen import SETS, CompiledPlan, compile_plan
 from hybrid._reducer import Reduced
 from hybrid._sets import HybridSet
+from hybrid._signature import SUBSYSTEM_ARGUMENTS, arity
 from hybrid._subsystem import EMPTY, HybridSubsystem
 from hybrid._system import HybridSystem
 from hybrid._wiring import EXTERNAL, WiringPlan, plan_wiring
@@ -56,6 +62,7 @@ class _CompositeSet(Reduced, HybridSet):
             self._contains, self._margin = code.contains[tag], code.margin[tag]
             self._components = code.components[tag]
         self._has_margin = all(getattr(s, tag).has_margin for s in plan.subsystems)
+        self._reads = frozenset(("t",)) if _reads_t(plan, tag) else frozenset()
 
     def contains(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> bool:
         if self._trivial:
@@ -78,6 +85,27 @@ class _CompositeSet(Reduced, HybridSet):
     def has_margin(self) -> bool:
         return self._has_margin
 
+    @property
+    def reads(self) -> frozenset[str]:
+        """``{"t"}`` where a member set, an output or an external input reads time (the
+        composite's own ``j`` is read by nothing: each subsystem reads its counter,
+        which is part of the state)."""
+        return self._reads
+
+
+def _reads_t(plan: WiringPlan, tag: str) -> bool:
+    """Whether the composite's set ``tag`` depends on ``t``: a member set of ``(x, u,
+    t)`` (its third slot, ``"j"`` in a system's terms), an output map of ``(x, u, t)``
+    or more, or an external input ``w(t)``."""
+    return (
+        any(e.function is not None for e in plan.external)
+        or any("j" in getattr(s, tag).reads for s in plan.subsystems)
+        or any(
+            s.output_map is not None and arity(s.output_map, "output_map", SUBSYSTEM_ARGUMENTS) >= 3
+            for s in plan.subsystems
+        )
+    )
+
 
 def _compile_system(plan: WiringPlan, code: CompiledPlan) -> HybridSystem:
     """The composite as a :class:`~hybrid.HybridSystem` (semantics in the module docstring)."""
@@ -96,6 +124,7 @@ def _compile_system(plan: WiringPlan, code: CompiledPlan) -> HybridSystem:
         state_names=tuple(f"{s.name}.{n}" for s in subs for n in s.state_names)
         + tuple(f"{s.name}.j" for s in subs),
         discrete_states=plan.counter_index,
+        jump_counters=tuple(c for k, c in zip(code.reads_counter, plan.counter_index) if not k),
         # the counters are fixed while the composite flows
         continuous_flow=lambda x, j: rates_for(x[nx:]),
     )

@@ -21,7 +21,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from hybrid._reducer import INTERSECTION, UNION, Reducer
-from hybrid._signature import as_xtj
+from hybrid._signature import arity, as_xtj
 
 __all__ = [
     "Complement",
@@ -34,6 +34,7 @@ __all__ = [
     "SetValueError",
     "Union",
     "as_set",
+    "reads_of",
 ]
 
 
@@ -67,28 +68,45 @@ def _describe(fn: Callable[..., Any]) -> str:
     return f"{getattr(fn, '__qualname__', repr(fn))}{where}"
 
 
-def _real_values(values: Any, owner: HybridSet, x: np.ndarray) -> np.ndarray:
+def _where(x: np.ndarray, t: float, j: int) -> str:
+    """Where a set was evaluated, for messages."""
+    return f"t={float(t)!r}, j={j}, x={np.asarray(x).tolist()}"
+
+
+#: What to try for a NaN component.
+_NAN_HINT = (
+    "an inequality component must not be NaN; check the function for 0/0, inf - inf "
+    "or a NaN in the state it was given"
+)
+
+
+def _real_values(values: Any, owner: HybridSet, x: np.ndarray, t: float, j: int) -> np.ndarray:
     """``values`` as a 1-D float array; a bool, a non-number or a NaN is an error."""
     if type(values) is np.ndarray and values.dtype == np.float64 and values.ndim == 1:
         return values  # the common case, at no cost
     if isinstance(values, float):
         if values != values:  # NaN
-            raise SetValueError(
-                f"{owner!r} returned nan at x={np.asarray(x).tolist()}: an inequality "
-                "component must not be NaN",
-                owner,
-            )
+            raise SetValueError(f"{owner!r} returned nan at {_where(x, t, j)}: {_NAN_HINT}", owner)
         return np.array([values])
     array = np.asarray(values)
     if array.dtype.kind not in "fiu" or array.ndim > 1:
         raise SetValueError(
             f"{owner!r} returned {values!r} of type {type(values).__name__} at "
-            f"x={np.asarray(x).tolist()}; Inequalities functions return real numbers (a scalar "
+            f"{_where(x, t, j)}; Inequalities functions return real numbers (a scalar "
             "or a 1-D array), signed distances that are >= 0 on the set; for a boolean "
             "membership test use Indicator(fn)",
             owner,
         )
     return array.reshape(-1).astype(float, copy=False)
+
+
+_BOTH = frozenset(("t", "j"))
+_NONE: frozenset[str] = frozenset()
+
+
+def reads_of(fn: Callable[..., Any], name: str) -> frozenset[str]:
+    """The hybrid-time arguments a function of ``x``, ``(x, t)`` or ``(x, t, j)`` reads."""
+    return frozenset(("t", "j")[: arity(fn, name) - 1])
 
 
 class HybridSet:
@@ -120,8 +138,8 @@ class HybridSet:
         if not functions:
             return None
         if len(functions) == 1:
-            return _real_values(functions[0](x, t, j), self, x)
-        return np.concatenate([_real_values(fn(x, t, j), self, x) for fn in functions])
+            return _real_values(functions[0](x, t, j), self, x, t, j)
+        return np.concatenate([_real_values(fn(x, t, j), self, x, t, j) for fn in functions])
 
     @property
     def is_everywhere(self) -> bool:
@@ -130,6 +148,14 @@ class HybridSet:
     @property
     def is_nowhere(self) -> bool:
         return False
+
+    @property
+    def reads(self) -> frozenset[str]:
+        """The hybrid-time arguments, of ``"t"`` and ``"j"``, that the set's functions
+        read (both, for a subclass that does not say): a set that reads ``t`` can
+        change along a flow without the state moving, and :func:`~hybrid.simulate`
+        checks it at its time resolution."""
+        return _BOTH
 
     @property
     def members(self) -> tuple[HybridSet, ...]:
@@ -182,21 +208,23 @@ class Inequalities(HybridSet):
     def __repr__(self) -> str:
         return f"Inequalities({_describe(self.fn)})"
 
+    @property
+    def reads(self) -> frozenset[str]:
+        return reads_of(self.fn, "fn")
+
     def margin(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> float:
-        return self.margin_of(_real_values(self._fn(x, t, j), self, x), x)
+        return self.margin_of(_real_values(self._fn(x, t, j), self, x, t, j), x, t, j)
 
     def components(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> np.ndarray:
-        return _real_values(self._fn(x, t, j), self, x)
+        return _real_values(self._fn(x, t, j), self, x, t, j)
 
-    def margin_of(self, values: np.ndarray, x: np.ndarray) -> float:
-        """The margin from the components ``values`` at ``x`` (their minimum)."""
+    def margin_of(self, values: np.ndarray, x: np.ndarray, t: float = 0.0, j: int = 0) -> float:
+        """The margin from the components ``values`` at ``(x, t, j)`` (their minimum)."""
         n = values.shape[0]
         m = float(values[0]) if n == 1 else float(values.min()) if n else math.inf
         if m != m:
             raise SetValueError(
-                f"{self!r} returned {values.tolist()} at x={np.asarray(x).tolist()}: "
-                "an inequality component must not be NaN",
-                self,
+                f"{self!r} returned {values.tolist()} at {_where(x, t, j)}: {_NAN_HINT}", self
             )
         return m
 
@@ -231,6 +259,10 @@ class Indicator(HybridSet):
     def __repr__(self) -> str:
         return f"Indicator({_describe(self.fn)})"
 
+    @property
+    def reads(self) -> frozenset[str]:
+        return reads_of(self.fn, "fn")
+
     def contains(self, x: np.ndarray, t: float = 0.0, j: int = 0) -> bool:
         value = self._fn(x, t, j)
         if value is True or value is False:
@@ -241,7 +273,7 @@ class Indicator(HybridSet):
             return bool(value)
         raise SetValueError(
             f"{self!r} returned {value!r} of type {type(value).__name__} at "
-            f"x={np.asarray(x).tolist()}; an Indicator must return a bool (for a function "
+            f"{_where(x, t, j)}; an Indicator must return a bool (for a function "
             "that is >= 0 on the set, use Inequalities(fn))",
             self,
         )
@@ -265,6 +297,10 @@ class Everywhere(HybridSet):
     def is_everywhere(self) -> bool:
         return True
 
+    @property
+    def reads(self) -> frozenset[str]:
+        return _NONE
+
 
 @dataclass(frozen=True)
 class Nowhere(HybridSet):
@@ -279,6 +315,10 @@ class Nowhere(HybridSet):
     @property
     def is_nowhere(self) -> bool:
         return True
+
+    @property
+    def reads(self) -> frozenset[str]:
+        return _NONE
 
 
 @dataclass(frozen=True, eq=False)
@@ -308,6 +348,10 @@ class _Combination(HybridSet):
     @property
     def members(self) -> tuple[HybridSet, ...]:
         return (self.a, self.b)
+
+    @property
+    def reads(self) -> frozenset[str]:
+        return self.a.reads | self.b.reads
 
     @property
     def is_everywhere(self) -> bool:
@@ -363,6 +407,10 @@ class Complement(HybridSet):
     @property
     def members(self) -> tuple[HybridSet, ...]:
         return (self.a,)
+
+    @property
+    def reads(self) -> frozenset[str]:
+        return self.a.reads
 
     @property
     def is_everywhere(self) -> bool:

@@ -50,6 +50,9 @@ R6 *Zeno.* More than ``zeno.max_jumps`` consecutive jumps each preceded by a
 R7 *Horizons.* The arc is the solution restricted to ``t_span x j_span``: it
    flows until ``t_end`` and jumps while ``j < j_end`` (jumps at ``t_end``
    included); a jump due at ``j_end`` ends it with ``J_REACHED_END_OF_JSPAN``.
+   A flow that reaches ``t_end`` is continued on its last step's interpolant
+   by one event tolerance (``max(event_tol, 4 ulp(t_end))``): a jump due there
+   is taken at ``t_end``, whatever the method's rounding at ``t_end``.
 R8 *Causes.* A state that becomes NaN or infinite ends the solution with
    ``STATE_IS_NAN``/``STATE_IS_INFINITE``. When the ODE solver fails, the
    failed step is run again with the flow map watched: a NaN or inf it returns
@@ -57,6 +60,19 @@ R8 *Causes.* A state that becomes NaN or infinite ends the solution with
    a state that grows faster than the float grid of ``t`` can resolve (finite
    escape, as ``x' = x^2``) gives ``STATE_IS_INFINITE``; any other failure is
    ``SOLVER_FAILED`` with the solver's message.
+R10 *Time stamps.* The solver's steps advance on the float grid of ``t``
+   (each step the exact difference of its ends), and a located point is at an
+   offset from its step's start; its stamp is the nearest float to the exact
+   time, whose rounding error is carried to the next flow (two-sum), so the
+   ``k``-th sample of a periodic component is at ``first + k T`` to within one
+   ulp at any ``t0``, not ``k`` half-ulps away.
+R9 *Jump cycles.* Under jump or flow priority, a jump at an instant whose value
+   is a state already visited at that instant (compared bit for bit, leaving
+   out the system's ``jump_counters``) ends the solution with
+   ``INSTANT_JUMP_CYCLE``, the sets and the state in ``HybridArc.message``: a
+   jump map whose values keep landing in D (two closed sets sharing a
+   boundary) is a cycle, not a run of legitimate jumps for ``j_span`` or R6 to
+   end. A system whose jump map or sets read ``j`` is left to R6.
 """
 
 from __future__ import annotations
@@ -70,6 +86,7 @@ from scipy.integrate import OdeSolver
 
 from hybrid._arc import FlowPiece, HybridArc
 from hybrid._causes import diagnose_failure, non_finite_cause
+from hybrid._cycles import InstantCycles
 from hybrid._layout import as_index
 from hybrid._locate import Stop, Watch, first_stop
 from hybrid._options import BOUNDARY_TOL, Settings, ZenoGuard, check_options, check_spans
@@ -83,14 +100,13 @@ from hybrid._termination import TerminationCause
 __all__ = ["ZenoGuard", "simulate"]
 
 
-def _discrete_indices(system: HybridSystem, n: int) -> set[int]:
-    """The system's ``discrete_states`` as indices into a state of ``n`` components."""
-    for i in system.discrete_states:
+def _indices(indices: tuple[int, ...], n: int, name: str) -> set[int]:
+    """The system's ``discrete_states`` or ``jump_counters`` (``name``) as indices into a
+    state of ``n`` components."""
+    for i in indices:
         if not -n <= i < n:
-            raise ValueError(
-                f"`discrete_states` of the system names component {i}, but the state has {n}"
-            )
-    return {i % n for i in system.discrete_states}
+            raise ValueError(f"`{name}` of the system names component {i}, but the state has {n}")
+    return {i % n for i in indices}
 
 
 def _at_rest(x: np.ndarray, t: float, j: int, dt: float) -> np.ndarray:
@@ -98,10 +114,19 @@ def _at_rest(x: np.ndarray, t: float, j: int, dt: float) -> np.ndarray:
     return x
 
 
-def _checked(value: Any, n: int, name: str) -> np.ndarray:
+def _where(t: float, j: int, x: np.ndarray) -> str:
+    """A hybrid time and state, for messages."""
+    return f"t={float(t)!r}, j={j}, x={np.asarray(x).tolist()}"
+
+
+def _checked(value: Any, n: int, name: str, t: float, j: int, x: np.ndarray) -> np.ndarray:
+    """A map's ``value`` at ``(t, j, x)`` as a state of ``n`` components."""
     out = np.asarray(value, dtype=float)
     if out.shape != (n,):
-        raise ValueError(f"`{name}` returned shape {out.shape} for a state of shape ({n},)")
+        raise ValueError(
+            f"`{name}` returned shape {out.shape} at {_where(t, j, x)}, for a state of shape "
+            f"({n},); it must return a 1-D array with one entry per state component"
+        )
     return out
 
 
@@ -144,7 +169,7 @@ class _SetWatch(Watch):
         c = None
         if self.kind == "plain":  # one evaluation gives membership, value and components
             c = self.s.components(x, t, self.j)
-            margin = self.s.margin_of(c, x)
+            margin = self.s.margin_of(c, x, t, self.j)
         else:
             margin = self.s.margin(x, t, self.j)
         if self.leaving:
@@ -162,15 +187,30 @@ class _SetWatch(Watch):
 _LEFT_C, _ENTERED_D, _T_END = "left C", "entered D", "t_end"
 
 
+def _advance(t: float, lo: float, s: float) -> tuple[float, float]:
+    """The time ``t + lo + s`` as the nearest float and its rounding error (rule R10):
+    ``t`` a float time, ``lo`` its error from the exact time, ``s`` an offset.
+    Knuth's two-sum, twice, so the stamps of a long run of located jumps carry no
+    accumulated rounding."""
+    c = lo + s
+    e1 = (lo - (c - (c - lo))) + (s - (c - lo))
+    total = t + c
+    e2 = (t - (total - (total - t))) + (c - (total - t))
+    rounded = total + (e1 + e2)
+    return rounded, (total - rounded) + (e1 + e2)
+
+
 class _FlowEnd:
     """Where and why a flow ended: ``(t, x)`` the point handed on (``x`` is ``None`` when
     the flow's last point is already recorded); for a flow that left C, ``(t_in,
-    x_in)`` is the last point of C."""
+    x_in)`` is the last point of C. ``lo`` and ``lo_in`` are the rounding errors of
+    ``t`` and ``t_in`` (rule R10)."""
 
-    __slots__ = ("t", "t_in", "why", "x", "x_in")
+    __slots__ = ("lo", "lo_in", "t", "t_in", "why", "x", "x_in")
 
-    def __init__(self, why, t, x, t_in=None, x_in=None) -> None:
+    def __init__(self, why, t, x, t_in=None, x_in=None, lo=0.0, lo_in=0.0) -> None:
         self.why, self.t, self.x, self.t_in, self.x_in = why, t, x, t_in, x_in
+        self.lo, self.lo_in = lo, lo_in
 
 
 class _Run:
@@ -181,7 +221,8 @@ class _Run:
         self.C, self.D = system.flow_set, system.jump_set
         self.kinds = (_kind(self.C), _kind(self.D))
         self.ode_rhs = as_ode_rhs(system.flow_map, "flow_map")
-        discrete = _discrete_indices(system, n)
+        discrete = _indices(system.discrete_states, n, "discrete_states")
+        _indices(system.jump_counters, n, "jump_counters")
         # the components the ODE solver integrates (None: all of them)
         self.continuous = as_index([i for i in range(n) if i not in discrete]) if discrete else None
         self.jac = jacobian(settings.jac, n, self.continuous)
@@ -207,14 +248,14 @@ class _Run:
         c_components = d_components = None
         if type(C) is Inequalities:
             c_components = C.components(x, t, j)
-            in_c = C.margin_of(c_components, x) >= -self.opts.boundary_tol
+            in_c = C.margin_of(c_components, x, t, j) >= -self.opts.boundary_tol
         elif C.has_margin:
             in_c = C.margin(x, t, j) >= -self.opts.boundary_tol
         else:
             in_c = C.contains(x, t, j)
         if type(D) is Inequalities:
             d_components = D.components(x, t, j)
-            in_d = D.margin_of(d_components, x) >= 0.0
+            in_d = D.margin_of(d_components, x, t, j) >= 0.0
         else:
             in_d = D.contains(x, t, j)
         self.classified = (x, {_ENTERED_D: d_components, _LEFT_C: c_components})
@@ -239,7 +280,7 @@ class _Run:
         n = self.n
         if not in_c:
             return
-        rate = _checked(self.system.f(x, t, j), n, "flow_map")
+        rate = _checked(self.system.f(x, t, j), n, "flow_map", t, j, x)
         if self.continuous is None:
             return
         discrete = np.ones(n, dtype=bool)
@@ -255,7 +296,9 @@ class _Run:
             )
         if self.system.continuous_flow is not None:
             y = x[self.continuous]
-            given = _checked(self.system.continuous_flow(x, j)(t, y), y.size, "continuous_flow")
+            given = _checked(
+                self.system.continuous_flow(x, j)(t, y), y.size, "continuous_flow", t, j, x
+            )
             if not np.allclose(given, rate[self.continuous], rtol=1e-9, atol=1e-12):
                 raise ValueError(
                     f"`continuous_flow` gives {given} at t={t}, but the flow map gives the "
@@ -276,7 +319,10 @@ class _Run:
             floor = 0.0
             if self.C.has_margin:
                 known = self.classified[1].get(_LEFT_C) if self.classified[0] is x else None
-                margin = self.C.margin_of(known, x) if known is not None else self.C.margin(x, t, j)
+                if known is not None:
+                    margin = self.C.margin_of(known, x, t, j)
+                else:
+                    margin = self.C.margin(x, t, j)
                 floor = min(0.0, margin)
             watches.append(
                 (_LEFT_C, _SetWatch(self.C, j, self.kinds[0], leaving=True, floor=floor))
@@ -302,8 +348,9 @@ class _Run:
             self.first_step,
         )  # fmt: skip
 
-    def flow(self, t, j, x, t_end, flow_only, bar) -> _FlowEnd:
-        """Flow from ``(t, j, x)`` until a stop condition or ``t_end`` (rules R4, R5).
+    def flow(self, t, j, x, t_end, flow_only, bar, lo=0.0) -> _FlowEnd:
+        """Flow from ``(t, j, x)`` until a stop condition or ``t_end`` (rules R4, R5),
+        ``lo`` the rounding error of ``t`` (R10).
 
         Records the samples of the flow except its last point, which the caller
         records once it knows which of a located bracket's ends the solution goes on
@@ -326,6 +373,10 @@ class _Run:
             t_new, x_new = stepper.t, stepper.x
             cause = non_finite_cause(x_new)
             if cause is not None:
+                self.message = (
+                    f"the flow reached x={x_new.tolist()} at t={t_new!r} (j={j}) from "
+                    f"{_where(t_prev, j, x_prev)}; check the flow map there, or shorten `t_span`"
+                )
                 return _FlowEnd(cause, t_new, x_new)
             if stepper.step_size:
                 self.first_step = stepper.step_size
@@ -337,16 +388,42 @@ class _Run:
                     watches, interpolant, t_prev, h, x_prev, x_new, components,
                     self.checks_for(h), opts.event_tol,
                 )  # fmt: skip
-            t_last = t_new if stop is None else t_prev + stop.b
+            if stop is None:
+                t_last = t_new
+            else:  # R10: the stamp of the located point, from the flow's exact start
+                t_last, lo_last = _advance(t_prev, lo, stop.b)
             if opts.dense_output:
                 self.pieces.append(FlowPiece(j, t_prev, t_last, _absolute(interpolant, t_prev)))
             if bar is not None:
                 bar.update(t_last - t_prev)
             if stop is not None:
-                return _FlowEnd(reasons[stop.index], t_last, stop.xb, t_prev + stop.a, stop.xa)
+                t_in, lo_in = _advance(t_prev, lo, stop.a)
+                return _FlowEnd(reasons[stop.index], t_last, stop.xb, t_in, stop.xa, lo_last, lo_in)
             if stepper.t < t_end:
                 self.record(t_new, j, x_new)
-        return _FlowEnd(_T_END, stepper.t, stepper.x)
+        end = _FlowEnd(_T_END, stepper.t, stepper.x)
+        if watches and stepper.t > t:
+            return self.due_at_end(end, reasons, watches, interpolant, h, components, j)
+        return end
+
+    def due_at_end(self, end, reasons, watches, interpolant, h, components, j) -> _FlowEnd:
+        """Rule R7 for a flow that reached ``t_end`` (``end``) on the last step's
+        ``interpolant`` of length ``h``: a jump due within the event tolerance after
+        ``t_end`` (a timer a rounding error short of its period at ``t_end = N T``) is
+        taken at ``t_end``, so that whether it is does not depend on rounding or on the
+        method. The step's interpolant is continued that far, and searched as a step."""
+        t_end = end.t
+        probe = max(self.opts.event_tol, 4.0 * math.ulp(t_end))
+        continued = lambda s: interpolant(h + s)  # noqa: E731
+        stop, _ = first_stop(
+            watches, continued, t_end, probe, end.x, continued(probe), components, 0, probe
+        )
+        if stop is None:
+            return end
+        due = _FlowEnd(reasons[stop.index], t_end, stop.xb, t_end, stop.xa)
+        if due.why == _LEFT_C and not self.exit_jump(due, j)[3]:
+            return end  # leaving C there without a jump: the arc ends at t_end in C
+        return due
 
     def checks_for(self, h: float) -> int:
         """Rule R5's interior check points of a step of length ``h``: ``checks``, and
@@ -392,9 +469,18 @@ class _Run:
         C, D, g = self.C, self.D, self.system.g
         t, j, x = t0, j0, x0
         self.record(t, j, x)
-        in_c, in_d = self.classify(x, t, j)
-        self.check_maps(x, t, j, in_c)
+        try:
+            in_c, in_d = self.classify(x, t, j)
+            self.check_maps(x, t, j, in_c)
+        except IndexError as error:  # a map or set indexing past a short x0
+            raise ValueError(
+                f"`x0` has {n} components, and evaluating the system at it ({_where(t, j, x)}) "
+                f"raised IndexError: {error}; give x0 one entry per component of the "
+                "system's state"
+            ) from error
         instant_jumps, last_flow = 0, math.inf
+        lo = 0.0  # R10: the exact time is t + lo
+        cycles = InstantCycles(self.system, n, opts.priority)
         bar = _progress_bar(t0, t_end) if opts.progress else None
         try:
             while True:
@@ -404,31 +490,49 @@ class _Run:
                         return self.arc(TerminationCause.J_REACHED_END_OF_JSPAN)
                     instant_jumps = instant_jumps + 1 if self.is_instant(last_flow, t) else 1
                     if instant_jumps > opts.zeno.max_jumps:
+                        self.message = (
+                            f"{instant_jumps - 1} jumps up to {_where(t, j, x)} without a flow "
+                            f"longer than zeno.min_flow ({opts.zeno.min_flow!r}) or ten event "
+                            "tolerances"
+                        )
                         return self.arc(TerminationCause.ZENO_SUSPECTED)
-                    x = _checked(g(x, t, j), n, "jump_map")
+                    before, x = x, _checked(g(x, t, j), n, "jump_map", t, j, x)
                     j += 1
                     self.record(t, j, x)
                     last_flow = 0.0
                     cause = non_finite_cause(x)
                     if cause is not None:
+                        self.message = (
+                            f"the jump map (`jump_map`) returned {x.tolist()} at "
+                            f"{_where(t, j - 1, before)}; check it for 0/0, inf - inf or an "
+                            "overflow at that state"
+                        )
                         return self.arc(cause)
+                    first = cycles.revisit(t, j - 1, before, x)
+                    if first is not None:  # R9
+                        self.message = cycles.message(t, first, j - 1, x, before)
+                        return self.arc(TerminationCause.INSTANT_JUMP_CYCLE)
                     in_c, in_d = self.classify(x, t, j)
                     continue
                 if not in_c:
+                    self.message = (
+                        f"at {_where(t, j, x)} the state is neither in the flow set "
+                        "(`flow_set`) nor in the jump set (`jump_set`)"
+                    )
                     return self.arc(TerminationCause.STATE_NOT_IN_C_UNION_D)
                 if t >= t_end:
                     return self.arc(TerminationCause.T_REACHED_END_OF_TSPAN)
                 t_start = t
-                end = self.flow(t, j, x, t_end, flow_only, bar)
+                end = self.flow(t, j, x, t_end, flow_only, bar, lo)
                 if isinstance(end.why, TerminationCause):
                     if end.x is not None:
                         self.record(end.t, j, end.x)
                     return self.arc(end.why)
-                t, x = end.t, end.x
+                t, x, lo = end.t, end.x, end.lo
                 if end.why == _LEFT_C:
                     # R5: jump from the last point of C or the first point outside it,
                     # else end outside C
-                    in_c, t, x, in_d = False, *self.exit_jump(end, t, x, j)
+                    in_c, (t, x, lo, in_d) = False, self.exit_jump(end, j)
                 elif end.why == _ENTERED_D:
                     in_c, in_d = C.contains(x, t, j), True
                 else:  # t_end
@@ -439,23 +543,24 @@ class _Run:
             if bar is not None:
                 bar.close()
 
-    def exit_jump(self, end: _FlowEnd, t: float, x: np.ndarray, j: int):
-        """Rule R5 for a flow that left C at ``(t, x)``, the first point outside, with
-        ``(end.t_in, end.x_in)`` the last point of C: ``(t, x, in D)`` of the candidate
-        the solution goes on from. The first candidate in D; else, as for a located
-        entry into D, the first within ``boundary_tol`` of D in its margin (a jump set
-        of measure zero on C's exit boundary, such as the point ``{0}`` at the end of
-        ``C = [0, 1]``); else the point outside C, not in D."""
+    def exit_jump(self, end: _FlowEnd, j: int):
+        """Rule R5 for a flow that left C at ``(end.t, end.x)``, the first point outside,
+        with ``(end.t_in, end.x_in)`` the last point of C: ``(t, x, lo, in D)`` of the
+        candidate the solution goes on from (``lo`` the rounding error of its ``t``).
+        The first candidate in D; else, as for a located entry into D, the first within
+        ``boundary_tol`` of D in its margin (a jump set of measure zero on C's exit
+        boundary, such as the point ``{0}`` at the end of ``C = [0, 1]``); else the
+        point outside C, not in D."""
         D = self.D
-        candidates = ((end.t_in, end.x_in), (t, x))
-        for s, y in candidates:
+        candidates = ((end.t_in, end.x_in, end.lo_in), (end.t, end.x, end.lo))
+        for s, y, lo in candidates:
             if D.contains(y, s, j):
-                return s, y, True
+                return s, y, lo, True
         if D.has_margin:
-            for s, y in candidates:
+            for s, y, lo in candidates:
                 if D.margin(y, s, j) >= -self.opts.boundary_tol:
-                    return s, y, True
-        return t, x, False
+                    return s, y, lo, True
+        return end.t, end.x, end.lo, False
 
     def decide(self, in_c: bool, in_d: bool) -> tuple[bool, bool]:
         """Rule R2: whether to jump, and whether a flow runs under the flow-priority rule."""
@@ -620,4 +725,10 @@ def simulate(
         rng=rng,
     )
     x0, t0, t_end, j0, j_end = check_spans(x0, t_span, j_span, settings.event_tol)
+    names = system.state_names
+    if names and len(names) != x0.shape[0]:
+        raise ValueError(
+            f"`x0` has {x0.shape[0]} components, but the system's state has {len(names)}: "
+            f"{', '.join(names)}"
+        )
     return _Run(system, x0.shape[0], settings).run(x0, t0, t_end, j0, j_end)

@@ -155,6 +155,9 @@ class ClosedFormStepper:
         h = min(self.max_step, self.t_end - self.t)
         self.t_step, self.x_old = self.t, self.x
         self.t = self.t_end if h == self.t_end - self.t else self.t + h
+        # the step actually taken on the float grid of t (exact, as a difference of
+        # nearby floats), so the state stays at its time stamp (rule R10)
+        h = self.t - self.t_step
         self.x = np.asarray(self.phi(self.x_old, self.t_step, self.j, h), float)
         self.step_size = h
         return None

@@ -48,6 +48,12 @@ class HybridSystem:
         tolerance on the others by ``sqrt(n / (n - m))`` for ``m`` of ``n``):
         ``rtol`` and ``atol`` mean what they would without them, and a system
         padded with such components takes the steps of the unpadded one.
+    jump_counters
+        Indices (among ``discrete_states``, or any) of components that only count
+        jumps and that no map or set reads. :func:`~hybrid.simulate` leaves them
+        out when it compares the states visited at one instant for a jump cycle
+        (``INSTANT_JUMP_CYCLE``); a composite declares the counters of the
+        subsystems whose jump and output maps do not take ``j``.
     continuous_flow
         Optional ``F = continuous_flow(x, j)``: the right-hand side of the ODE
         the solver integrates during a flow that starts at ``x``, with the
@@ -84,6 +90,7 @@ class HybridSystem:
     state_names: Sequence[str] | None = None
     flow_solution: Callable[..., Any] | None = None
     discrete_states: Sequence[int] = ()
+    jump_counters: Sequence[int] = ()
     continuous_flow: Callable[[np.ndarray, int], Callable[..., Any]] | None = None
     f: Callable[[Any, float, int], Any] = field(init=False, repr=False)
     g: Callable[[Any, float, int], Any] = field(init=False, repr=False)
@@ -101,10 +108,11 @@ class HybridSystem:
             raise TypeError(
                 f"`continuous_flow` must be callable F(x, j), got {self.continuous_flow!r}"
             )
-        indices = tuple(self.discrete_states)
-        if not all(isinstance(i, (int, np.integer)) for i in indices):
-            raise TypeError(f"`discrete_states` must be integer indices, got {indices!r}")
-        object.__setattr__(self, "discrete_states", tuple(int(i) for i in indices))
+        for name in ("discrete_states", "jump_counters"):
+            indices = tuple(getattr(self, name))
+            if not all(isinstance(i, (int, np.integer)) for i in indices):
+                raise TypeError(f"`{name}` must be integer indices, got {indices!r}")
+            object.__setattr__(self, name, tuple(int(i) for i in indices))
         if self.state_names is not None:
             names = tuple(self.state_names)
             if not all(isinstance(n, str) for n in names) or len(set(names)) != len(names):

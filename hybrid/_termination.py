@@ -1,4 +1,4 @@
-"""Why a hybrid solution ended (the causes of the HyEQ Toolbox, and two more)."""
+"""Why a hybrid solution ended (the causes of the HyEQ Toolbox, and three more)."""
 
 from __future__ import annotations
 
@@ -27,6 +27,13 @@ class TerminationCause(enum.Enum):
     SOLVER_FAILED = (
         "The ODE solver failed during a flow (its message is in `HybridArc.message`). "
         "Try another `method`, looser tolerances or a smaller `max_step`."
+    )
+    INSTANT_JUMP_CYCLE = (
+        "Jumps at one instant returned to a state already visited at that instant, so "
+        "they would repeat for ever without time advancing (a Zeno-type cycle between "
+        "sets that share a boundary). `HybridArc.message` names the time, the state and "
+        "the sets; add hysteresis, or make one of the two sets open, so that a jump's "
+        "value is not in the jump set again."
     )
     ZENO_SUSPECTED = (
         "Too many consecutive jumps without time advancing (Zeno behaviour suspected). "

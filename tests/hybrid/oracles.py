@@ -96,8 +96,11 @@ def interval_reference(
     priority draws ``rng.random() < 0.5`` (jump) at every point of C ∩ D where a flow
     starts or a flow enters D, and a flow chosen there runs under the flow rule.
 
+    Under jump or flow priority a jump to a state ``(p, v)`` already visited at the
+    same instant ends the solution (rule R9, cause ``"cycle"``), that jump included.
+
     Returns the jumps as ``(t, j, p before the jump)``, the cause (``"t_end"``,
-    ``"j_end"`` or ``"outside"``) and the final time. Events are assumed not to fall
+    ``"j_end"``, ``"outside"`` or ``"cycle"``) and the final time. Events are assumed not to fall
     exactly on ``t_end`` (choose the span off them).
     """
     (c0, c1), (d0, d1) = c, d
@@ -121,13 +124,20 @@ def interval_reference(
         return jump, not jump
 
     inside_c, inside_d = in_c(p), in_d(p)
+    visited: set[tuple[float, float]] = set()  # the states visited by jumps at instant t
+    instant = None
     while True:
         jump, flow_only = decide(inside_c, inside_d)
         if jump:
             if j >= j_end:
                 return jumps, "j_end", t
+            if t != instant:
+                instant, visited = t, {(p, v)}
             jumps.append((t, j, p))
             p, v, j = reset, -v, j + 1
+            if priority != "random" and (p, v) in visited:
+                return jumps, "cycle", t
+            visited.add((p, v))
             inside_c, inside_d = in_c(p), in_d(p)
             continue
         if not inside_c:

@@ -46,6 +46,7 @@ CAUSES = {
     "t_end": TerminationCause.T_REACHED_END_OF_TSPAN,
     "j_end": TerminationCause.J_REACHED_END_OF_JSPAN,
     "outside": TerminationCause.STATE_NOT_IN_C_UNION_D,
+    "cycle": TerminationCause.INSTANT_JUMP_CYCLE,
 }
 
 # positions on a grid of 1/8 and speeds that are powers of two make the sets touch,
@@ -285,7 +286,12 @@ def test_unconnected_subsystems_keep_the_jumps_they_have_alone(cases, max_step):
         alone.append(simulate(system, [p, v], (0.0, 3.0), 30, max_step=max_step))
     composite = interconnect(subsystems)
     arc = simulate(composite, composite.initial_state(), (0.0, 3.0), 60, max_step=max_step)
-    assume(arc.termination_cause is not TerminationCause.J_REACHED_END_OF_JSPAN)
+    # a subsystem that cycles at one instant (R9) is seen to by the composite only when
+    # the whole state repeats, so it counts its jumps there differently
+    assume(
+        arc.termination_cause
+        not in (TerminationCause.J_REACHED_END_OF_JSPAN, TerminationCause.INSTANT_JUMP_CYCLE)
+    )
     for (name, own), single in zip(composite.split(arc).items(), alone):
         # the composite ends where either subsystem ends: compare up to its end
         expected = single.jump_times[single.jump_times <= arc.t_final + 1e-9]

@@ -37,7 +37,8 @@ def test_bad_j_span(j_span):
 
 def test_flow_map_of_wrong_shape_is_caught_before_integration():
     system = HybridSystem(lambda x: np.ones(3), lambda x: x, Everywhere(), Nowhere())
-    with pytest.raises(ValueError, match=r"`flow_map` returned shape \(3,\) for a state"):
+    match = r"`flow_map` returned shape \(3,\) at t=0.0, j=0, x=\[0.0, 0.0\], for a state"
+    with pytest.raises(ValueError, match=match):
         simulate(system, [0.0, 0.0], (0, 1), 1)
 
 
