@@ -68,6 +68,11 @@ class HybridArc:
     pieces : tuple of FlowPiece
         Dense interpolants, one per solver step (empty when simulated with
         ``dense_output=False``).
+    warnings : tuple of str
+        What :func:`~hybrid.simulate` could not rule out, with where and what to
+        try: a solver step longer than its time ``resolution`` inside which a
+        set's component changed direction (a visit to the set shorter than the
+        resolution could have been missed there). Empty when there is none.
     """
 
     t: np.ndarray
@@ -77,6 +82,7 @@ class HybridArc:
     message: str = ""
     state_names: tuple[str, ...] = ()
     pieces: tuple[FlowPiece, ...] = field(default=(), repr=False)
+    warnings: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         t = np.asarray(self.t, dtype=float)
@@ -95,6 +101,7 @@ class HybridArc:
         object.__setattr__(self, "x", _readonly(x))
         object.__setattr__(self, "state_names", names)
         object.__setattr__(self, "pieces", tuple(self.pieces))
+        object.__setattr__(self, "warnings", tuple(self.warnings))
 
     # -- the hybrid time domain -------------------------------------------------
     def __len__(self) -> int:

@@ -6,7 +6,8 @@ or leaves the flow set C. Each is a :class:`Watch`. After every solver step,
 interpolant (a function of the offset ``s`` from the step's start):
 
 1. *Check points.* The stop condition is tested at the step's end and at
-   ``checks`` evenly spaced interior points.
+   ``checks`` evenly spaced interior points (the caller raises ``checks`` to
+   keep them within its time resolution).
 2. *Components.* For a set built from :class:`~hybrid.Inequalities`, every
    component that changes sign between the step's two ends is located on its
    own, and the set is tested just past that crossing, or for an entry into D
@@ -23,7 +24,8 @@ state is in D (outside C) at a check point. Nothing is missed when each
 component is monotone along the step, as for affine components along
 constant-rate flows; a component that crosses zero and crosses back within
 one step, with the stay shorter than the spacing of the check points, can be
-missed: raise ``checks`` or lower ``max_step``.
+missed: raise ``checks`` or lower ``max_step``. :func:`turning` tells, from the
+components at the check points, whether one turned inside a step.
 
 :func:`locate` then shrinks the bracket to the event tolerance and returns its
 two ends: the last point off the stop side and the first on it. The state
@@ -39,7 +41,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-__all__ = ["Stop", "Watch", "first_stop", "locate"]
+__all__ = ["Stop", "Watch", "first_stop", "locate", "turning"]
 
 _EPS = float(np.finfo(float).eps)
 
@@ -166,9 +168,10 @@ class _Step:
         return self.states[i]
 
 
-def _earliest_for(watch, step, t0, x0, c0, span, x_span, at_span, c_span, tol):
+def _earliest_for(watch, step, t0, x0, c0, span, x_span, at_span, c_span, tol, trace=None):
     """The earliest stop of ``watch`` on ``[0, span]``; ``at_span`` is its test
-    ``(holds, value)`` at ``span``."""
+    ``(holds, value)`` at ``span``. ``trace``, where given, collects the components at
+    the check points passed (for :func:`turning`)."""
     previous, x_previous, c_previous, v_previous = 0.0, x0, c0, None
     found = None
     for i, s in enumerate(step.offsets):
@@ -179,6 +182,8 @@ def _earliest_for(watch, step, t0, x0, c0, span, x_span, at_span, c_span, tol):
         if holds:
             found = (s, xs, v)
             break
+        if trace is not None:
+            trace.append(watch.components(xs, t0 + s) if cs is None else cs)
         previous, x_previous, c_previous, v_previous = s, xs, cs, v
     if found is None and at_span[0]:
         found = (span, x_span, at_span[1])
@@ -221,13 +226,16 @@ def first_stop(
     start_components: list[np.ndarray | None],
     checks: int,
     tol: float,
+    traces: list[list[np.ndarray | None]] | None = None,
 ) -> tuple[Stop | None, list[np.ndarray | None]]:
     """The earliest stop inside the step from offset 0 (state ``x0``) to ``h`` (``x1``),
     and each watch's components at the step's end (for the next step's start).
 
     ``start_components`` holds each watch's components at the start (``None`` for a
     watch without them). A later watch's stop replaces an earlier one's only when it
-    comes more than ``2 tol`` before it (the earlier watch wins a tie).
+    comes more than ``2 tol`` before it (the earlier watch wins a tie). ``traces``,
+    where given, receives for each watch searched before a stop was found its
+    components at the start, at the check points and at the end (:func:`turning`).
     """
     step = _Step(interpolant, h, x1, checks)
     best: Stop | None = None
@@ -239,7 +247,10 @@ def first_stop(
             if c1 is None:
                 c1 = watch.components(x1, t0 + h)
             end_components.append(c1)
-            found = _earliest_for(watch, step, t0, x0, c0, h, x1, (holds, v), c1, tol)
+            trace = None if traces is None else [c0]
+            found = _earliest_for(watch, step, t0, x0, c0, h, x1, (holds, v), c1, tol, trace)
+            if trace is not None:
+                traces.append([*trace, c1])
         else:
             end_components.append(None)  # the flow stops in this step: no next step
             # a later watch comes first only if it holds before the earlier one's
@@ -253,3 +264,22 @@ def first_stop(
         if found is not None:
             best = Stop(index, *found)
     return best, end_components
+
+
+def turning(trace: list[np.ndarray | None]) -> int | None:
+    """The first inequality component whose values along a step (``trace``: at its
+    start, check points and end) change direction, beyond rounding; ``None`` when
+    every component is monotone there (or the set has none)."""
+    if any(c is None for c in trace) or len({c.shape for c in trace}) != 1:
+        return None
+    values = np.array(trace)
+    if values.shape[0] < 3:
+        return None
+    steps = np.diff(values, axis=0)
+    noise = 8.0 * _EPS * np.max(np.abs(values), axis=0)
+    signs = np.where(np.abs(steps) > noise, np.sign(steps), 0.0)
+    for k in range(values.shape[1]):
+        moving = signs[:, k][signs[:, k] != 0.0]
+        if moving.size > 1 and np.any(moving[1:] != moving[0]):
+            return k
+    return None

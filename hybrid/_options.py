@@ -56,6 +56,7 @@ class Settings:
     event_tol: float
     boundary_tol: float
     checks: int
+    resolution: float | None
     zeno: ZenoGuard
     dense_output: bool
     progress: bool
@@ -87,6 +88,7 @@ def check_options(
     event_tol: Any,
     boundary_tol: Any,
     checks: Any,
+    resolution: Any,
     zeno: Any,
     dense_output: bool,
     progress: bool,
@@ -104,6 +106,8 @@ def check_options(
     boundary_tol = validate.nonnegative("boundary_tol", boundary_tol)
     if not (isinstance(checks, (int, np.integer)) and not isinstance(checks, bool) and checks >= 0):
         raise ValueError(f"`checks` must be an integer >= 0, got {checks!r}")
+    if resolution is not None:
+        resolution = validate.positive("resolution", resolution)
     if not isinstance(zeno, ZenoGuard):
         raise TypeError(f"`zeno` must be a ZenoGuard, got {zeno!r}")
     if jac is not None and not callable(jac):
@@ -134,6 +138,7 @@ def check_options(
         event_tol=event_tol,
         boundary_tol=boundary_tol,
         checks=int(checks),
+        resolution=resolution,
         zeno=zeno,
         dense_output=bool(dense_output),
         progress=bool(progress),

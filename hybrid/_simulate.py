@@ -30,9 +30,12 @@ R4 *Flows* watch only the stop conditions whose start is off the stop side:
    drops below its value at the start: at once if it moves outward, else at
    the crossing.
 R5 *Location.* Every solver step is searched for the earliest stop as
-   :mod:`hybrid._locate` describes (check points, at most a tenth of
-   ``t_span`` apart, and a sign change of each inequality component, so a
-   bounded D that a long step passes through is found), and located to
+   :mod:`hybrid._locate` describes (check points, at most ``resolution``
+   apart, by default a thousandth of ``t_span`` when a set reads ``t`` and a
+   hundredth otherwise, and a sign change of each inequality component, so a
+   bounded D that a long step passes through is found; a step longer than the
+   resolution inside which a component changed direction is noted in
+   ``HybridArc.warnings``), and located to
    ``event_tol`` in the offset from the step's start. A flow that entered D
    ends at the first point in D. A flow that left C has two candidates, the
    last point of C and the first point outside it: the solution jumps from
@@ -88,7 +91,7 @@ from hybrid._arc import FlowPiece, HybridArc
 from hybrid._causes import diagnose_failure, non_finite_cause
 from hybrid._cycles import InstantCycles
 from hybrid._layout import as_index
-from hybrid._locate import Stop, Watch, first_stop
+from hybrid._locate import Stop, Watch, first_stop, turning
 from hybrid._options import BOUNDARY_TOL, Settings, ZenoGuard, check_options, check_spans
 from hybrid._sets import HybridSet, Inequalities, SetValueError
 from hybrid._signature import as_ode_rhs
@@ -233,6 +236,8 @@ class _Run:
         self.pieces: list[FlowPiece] = []
         self.first_step: float | None = None
         self.message = ""
+        self.warnings: list[str] = []
+        self.turned: set[str] = set()  # the sets warned about (note_turns)
         self.classified: tuple[Any, dict] = (None, {})  # classify's last point, components
 
     def record(self, t: float, j: int, x: np.ndarray) -> None:
@@ -384,10 +389,13 @@ class _Run:
             if watches or opts.dense_output:
                 interpolant, h = stepper.interpolant()
             if watches:
+                traces = [] if h > self.resolution and len(self.turned) < len(watches) else None
                 stop, components = first_stop(
                     watches, interpolant, t_prev, h, x_prev, x_new, components,
-                    self.checks_for(h), opts.event_tol,
+                    self.checks_for(h), opts.event_tol, traces,
                 )  # fmt: skip
+                if traces and stop is None:
+                    self.note_turns(traces, reasons, t_prev, h)
             if stop is None:
                 t_last = t_new
             else:  # R10: the stamp of the located point, from the flow's exact start
@@ -427,14 +435,31 @@ class _Run:
 
     def checks_for(self, h: float) -> int:
         """Rule R5's interior check points of a step of length ``h``: ``checks``, and
-        more where that leaves them further apart than a tenth of ``t_span`` (the
-        default ``MaxStep`` of MATLAB's ode45, which spaces the points HyEQ's event
-        search sees): a long step of a polynomial flow, which the error control does
-        not shorten, cannot fly through a set that the flow stays out of for that long."""
+        more where that leaves them further apart than the time resolution: a long
+        step of a polynomial flow, which the error control does not shorten, or a
+        constant-rate flow past a set that moves with ``t``, cannot fly through a set
+        that the flow stays in for longer than that."""
         checks = self.opts.checks
-        if h > self.check_spacing * (checks + 1):
-            checks = math.ceil(h / self.check_spacing) - 1
+        if h > self.resolution * (checks + 1):
+            checks = math.ceil(h / self.resolution) - 1
         return checks
+
+    def note_turns(self, traces, reasons, t_prev: float, h: float) -> None:
+        """Rule R5's warning: a step longer than the resolution inside which a component
+        of a set changed direction (once per set)."""
+        for trace, why in zip(traces, reasons):
+            k = turning(trace) if why not in self.turned else None
+            if k is None:
+                continue
+            self.turned.add(why)
+            role = "jump_set" if why == _ENTERED_D else "flow_set"
+            self.warnings.append(
+                f"the solver step from t={float(t_prev)!r} to t={float(t_prev + h)!r} is "
+                f"longer than the time resolution ({self.resolution!r}), and component {k} "
+                f"of the {role} changed direction inside it: a visit to the set shorter than "
+                "the resolution may have been missed there; lower `resolution` (or "
+                "`max_step`) to the shortest stay that matters"
+            )
 
     def failed(self, failure, stepper, t_prev, x_prev, j) -> _FlowEnd:
         """The cause of a failed solver step (rule R8)."""
@@ -465,7 +490,7 @@ class _Run:
 
     def _run(self, x0, t0, t_end, j0, j_end) -> HybridArc:
         opts, n = self.opts, self.n
-        self.check_spacing = 0.1 * (t_end - t0)  # R5
+        self.resolution = self.opts.resolution or _default_resolution(self.C, self.D, t_end - t0)
         C, D, g = self.C, self.D, self.system.g
         t, j, x = t0, j0, x0
         self.record(t, j, x)
@@ -588,7 +613,18 @@ class _Run:
             message=self.message,
             state_names=self.system.state_names or (),
             pieces=tuple(self.pieces),
+            warnings=tuple(self.warnings),
         )
+
+
+def _default_resolution(C: HybridSet, D: HybridSet, span: float) -> float:
+    """Rule R5's time resolution when the user gives none: a thousandth of ``t_span``
+    where a set reads ``t`` (it can move while the state does not), else a hundredth
+    (a state set is missed only by a stay shorter than that inside one step)."""
+    if span <= 0.0:
+        return math.inf
+    moving = "t" in C.reads or "t" in D.reads
+    return span / (1000.0 if moving else 100.0)
 
 
 def _absolute(interpolant, t0: float):
@@ -621,6 +657,7 @@ def simulate(
     event_tol: float = 1e-12,
     boundary_tol: float = BOUNDARY_TOL,
     checks: int = 3,
+    resolution: float | None = None,
     zeno: ZenoGuard = _DEFAULT_ZENO,
     dense_output: bool = True,
     progress: bool = False,
@@ -671,6 +708,14 @@ def simulate(
         addition to the step's ends and the sign changes of their inequality
         components (the guarantee is stated in the user guide's page on set
         boundaries, ``docs/semantics.md``).
+    resolution
+        The time resolution of the search for set entries inside a solver step:
+        the sets are also tested at check points no further apart than this, so
+        a stay in D (outside C) longer than ``resolution`` is never stepped over,
+        however the sets move with ``t`` (rule R5). Default: a thousandth of the
+        span when a set reads ``t``, else a hundredth. A step longer than it in
+        which a set's component changed direction is noted in
+        ``HybridArc.warnings``.
     zeno
         When to end a run of jumps without time advancing (``ZENO_SUSPECTED``).
     dense_output
@@ -719,6 +764,7 @@ def simulate(
         event_tol=event_tol,
         boundary_tol=boundary_tol,
         checks=checks,
+        resolution=resolution,
         zeno=zeno,
         dense_output=dense_output,
         progress=progress,

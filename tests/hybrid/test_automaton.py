@@ -97,7 +97,8 @@ def _counted_chain(second_guard, first_as=Inequalities):
         [Mode(name, lambda x: np.ones(1)) for name in "abc"],
         [Edge("a", "b", first_as(first)), Edge("b", "c", second_guard)],
     )
-    arc = simulate(chain, chain.initial_state("a", [0.0]), (0, 2), 5)
+    # check points a tenth of the span apart, so the calls counted are the location's
+    arc = simulate(chain, chain.initial_state("a", [0.0]), (0, 2), 5, resolution=0.2)
     return arc, len(calls)
 
 

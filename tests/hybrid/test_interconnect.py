@@ -52,11 +52,12 @@ def test_state_feedback_through_zoh_matches_c2d_at_every_sample():
     arc = simulate(loop, loop.initial_state(), (0.0, 1.0), 1000, **TIGHT)
     arcs = loop.split(arc)
     samples = arcs["zoh"].jump_indices
-    assert len(samples) == 40
-    np.testing.assert_allclose(arc.t[samples], T * np.arange(40), rtol=0, atol=1e-12)
-    np.testing.assert_allclose(arcs["plant"].x[samples], _c2d_samples(40), rtol=0, atol=1e-9)
+    # 41 samples: the one due at t_end = 40 T is part of the arc (rule R7)
+    assert len(samples) == 41
+    np.testing.assert_allclose(arc.t[samples], T * np.arange(41), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(arcs["plant"].x[samples], _c2d_samples(41), rtol=0, atol=1e-9)
     # the plant never jumps; the hold jumped at every sample
-    assert arcs["plant"].n_jumps == 0 and arcs["zoh"].n_jumps == 40
+    assert arcs["plant"].n_jumps == 0 and arcs["zoh"].n_jumps == 41
 
 
 def test_discrete_lti_state_feedback_matches_c2d_at_every_sample():
