@@ -191,6 +191,77 @@ def bench_bouncing_ball(quick: bool) -> dict:
 
 
 # -- the ensemble engine ----------------------------------------------------------
+def _stiff_sampled_loop():
+    """A stiff plant (eigenvalues -1000 and -1) under a 100 Hz sampled feedback, with
+    its timer: ``(rate, system, x0, event)``, one right-hand side for both engines."""
+    T, K = 0.01, 2.0
+
+    def rate(y, u):
+        return np.array([-1000.0 * y[0] + 1000.0 * u, y[0] - y[1], 1.0])
+
+    def f(x):
+        out = np.zeros(4)
+        out[[0, 1, 3]] = rate(x[[0, 1, 3]], x[2])
+        return out
+
+    system = HybridSystem(
+        f,
+        lambda x: np.array([x[0], x[1], 1.0 - K * x[1], 0.0]),
+        Inequalities(lambda x: T - x[3]),
+        Inequalities(lambda x: x[3] - T),
+        discrete_states=(2,),
+        continuous_flow=lambda x, j: lambda t, y, u=x[2]: rate(y, u),
+    )
+
+    def event(t, y):
+        return y[2] - T
+
+    event.terminal, event.direction = True, 1
+    return rate, system, np.array([0.0, 0.0, 1.0, 0.0]), event, K
+
+
+def bench_stiff_restarts(quick: bool) -> list[dict]:
+    """LSODA and BDF on a stiff sampled loop (300 samples) vs a solve_ivp loop restarted
+    at each sample event with the same right-hand side."""
+    rate, system, x0, event, K = _stiff_sampled_loop()
+    t_end = 0.995 if quick else 2.995
+    records = []
+    for method in ("LSODA", "BDF"):
+
+        def scipy_loop(method=method):
+            y, u, t, jumps = np.zeros(3), 1.0, 0.0, 0
+            while t < t_end:
+                sol = solve_ivp(
+                    lambda s, z, u=u: rate(z, u), (t, t_end), y, method=method,
+                    events=event, rtol=1e-6, atol=1e-9,
+                )  # fmt: skip
+                t = sol.t[-1]
+                if sol.status != 1:
+                    break
+                y = sol.y_events[0][0].copy()
+                y[2], u, jumps = 0.0, 1.0 - K * y[1], jumps + 1
+            return jumps
+
+        timed = _timed(
+            3,
+            ours=lambda method=method: simulate(
+                system, x0, (0.0, t_end), 10**4, method=method, dense_output=False
+            ),
+            base=scipy_loop,
+        )
+        (ours, arc), (base, jumps) = timed["ours"], timed["base"]
+        records.append(
+            _record(
+                f"stiff_{method.lower()}",
+                1e3 * ours,
+                "ms",
+                1e3 * base,
+                f"{arc.n_jumps} samples (loop: {jumps}), {method}; target ratio <= 1.2",
+            )
+        )
+    return records
+
+
 def _reference_init(n: int) -> np.ndarray:
     """The reference's initial states: seed 12345, x, y ~ U(4, 8), theta ~ U(-pi, pi)."""
     rng = np.random.default_rng(12345)
@@ -1029,6 +1100,7 @@ def bench_basin_10000(quick: bool) -> list[dict]:
 BENCHMARKS: dict[str, Callable[[bool], dict | list[dict]]] = {
     "timer40hz": bench_timer40hz,
     "bouncing_ball": bench_bouncing_ball,
+    "stiff_restarts": bench_stiff_restarts,
     "ensemble_zoh": bench_ensemble_zoh,
     "continuous_loop": bench_continuous_loop,
     "preset": bench_preset,

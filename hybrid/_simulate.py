@@ -188,6 +188,7 @@ class _SetWatch(Watch):
 
 # why a flow ended, besides a TerminationCause
 _LEFT_C, _ENTERED_D, _T_END = "left C", "entered D", "t_end"
+_DUE_AT_END = "a jump due at t_end"  # R7
 
 
 def _advance(t: float, lo: float, s: float) -> tuple[float, float]:
@@ -401,7 +402,8 @@ class _Run:
             else:  # R10: the stamp of the located point, from the flow's exact start
                 t_last, lo_last = _advance(t_prev, lo, stop.b)
             if opts.dense_output:
-                self.pieces.append(FlowPiece(j, t_prev, t_last, _absolute(interpolant, t_prev)))
+                piece = _absolute(interpolant.built(), t_prev)
+                self.pieces.append(FlowPiece(j, t_prev, t_last, piece))
             if bar is not None:
                 bar.update(t_last - t_prev)
             if stop is not None:
@@ -419,7 +421,9 @@ class _Run:
         ``interpolant`` of length ``h``: a jump due within the event tolerance after
         ``t_end`` (a timer a rounding error short of its period at ``t_end = N T``) is
         taken at ``t_end``, so that whether it is does not depend on rounding or on the
-        method. The step's interpolant is continued that far, and searched as a step."""
+        method. The step's interpolant is continued that far, and searched as a step;
+        the jump is taken from the state at ``t_end`` (a rounding error short of D), so
+        the arc stays in ``t_span`` and the state at its stamp."""
         t_end = end.t
         probe = max(self.opts.event_tol, 4.0 * math.ulp(t_end))
         continued = lambda s: interpolant(h + s)  # noqa: E731
@@ -428,10 +432,10 @@ class _Run:
         )
         if stop is None:
             return end
-        due = _FlowEnd(reasons[stop.index], t_end, stop.xb, t_end, stop.xa)
-        if due.why == _LEFT_C and not self.exit_jump(due, j)[3]:
+        located = _FlowEnd(reasons[stop.index], t_end, stop.xb, t_end, stop.xa)
+        if located.why == _LEFT_C and not self.exit_jump(located, j)[3]:
             return end  # leaving C there without a jump: the arc ends at t_end in C
-        return due
+        return _FlowEnd(_DUE_AT_END, t_end, end.x)
 
     def checks_for(self, h: float) -> int:
         """Rule R5's interior check points of a step of length ``h``: ``checks``, and
@@ -560,6 +564,8 @@ class _Run:
                     in_c, (t, x, lo, in_d) = False, self.exit_jump(end, j)
                 elif end.why == _ENTERED_D:
                     in_c, in_d = C.contains(x, t, j), True
+                elif end.why == _DUE_AT_END:  # R7: the jump is taken, whatever the priority
+                    in_c, in_d = False, True
                 else:  # t_end
                     in_c, in_d = True, D.contains(x, t, j)
                 self.record(t, j, x)
@@ -656,7 +662,7 @@ def simulate(
     jac_sparsity: Any = None,
     event_tol: float = 1e-12,
     boundary_tol: float = BOUNDARY_TOL,
-    checks: int = 3,
+    checks: int = 0,
     resolution: float | None = None,
     zeno: ZenoGuard = _DEFAULT_ZENO,
     dense_output: bool = True,
@@ -705,9 +711,12 @@ def simulate(
         flow (rule R1 of the restart protocol in this module's docstring).
     checks
         Interior points of every solver step at which the sets are tested, in
-        addition to the step's ends and the sign changes of their inequality
-        components (the guarantee is stated in the user guide's page on set
-        boundaries, ``docs/semantics.md``).
+        addition to the step's ends, the sign changes of their inequality
+        components and the points that keep the tests within ``resolution`` of
+        each other (the guarantee is stated in the user guide's page on set
+        boundaries, ``docs/semantics.md``). Default 0: the resolution, a time,
+        places the tests the same way under every method; points per step cost
+        the implicit methods, whose steps are many and short, most of their time.
     resolution
         The time resolution of the search for set entries inside a solver step:
         the sets are also tested at check points no further apart than this, so

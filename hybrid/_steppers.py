@@ -22,7 +22,15 @@ from scipy.integrate import BDF, DOP853, LSODA, RK23, RK45, OdeSolver, Radau
 
 from hybrid._signature import as_xtj
 
-__all__ = ["METHODS", "ClosedFormStepper", "Held", "ODEStepper", "jacobian", "sparsity"]
+__all__ = [
+    "METHODS",
+    "ClosedFormStepper",
+    "Held",
+    "ODEStepper",
+    "OnFirstCall",
+    "jacobian",
+    "sparsity",
+]
 
 #: scipy's public solver classes by the names ``solve_ivp`` accepts.
 METHODS: dict[str, type[OdeSolver]] = {
@@ -85,6 +93,29 @@ def _rk_offset_interpolant(solver: OdeSolver) -> Interpolant | None:
     return _RkOffsetInterpolant(y_old, h, k.T.dot(p))
 
 
+class OnFirstCall:
+    """A step's interpolant, built when it is first evaluated or asked for: most steps
+    of a flow need none (no check point, no crossing, no stop), and building one is a
+    dense-output set-up per step. Valid until the stepper's next step."""
+
+    __slots__ = ("build", "fn")
+
+    def __init__(self, build: Callable[[], Interpolant]) -> None:
+        self.build, self.fn = build, None
+
+    def built(self) -> Interpolant:
+        """The interpolant itself (built now if it was not)."""
+        if self.fn is None:
+            self.fn = self.build()
+        return self.fn
+
+    def __call__(self, s: float) -> np.ndarray:
+        fn = self.fn
+        if fn is None:
+            fn = self.fn = self.build()
+        return fn(s)
+
+
 class ODEStepper:
     """One flow interval, its continuous components integrated by a scipy ``OdeSolver``.
 
@@ -128,18 +159,19 @@ class ODEStepper:
         message = self.solver.step()
         return message if self.solver.status == "failed" else None
 
-    def interpolant(self) -> tuple[Interpolant, float]:
+    def interpolant(self) -> tuple[OnFirstCall, float]:
         """The last step's state as a function of the offset from its start, and the
-        step's length in that offset (the step the solver took)."""
+        step's length in that offset (the step the solver took, the exact difference
+        of its float ends)."""
+        return OnFirstCall(self._dense), self.solver.t - self.t_step
+
+    def _dense(self) -> Interpolant:
         dense = _rk_offset_interpolant(self.solver)
         if dense is None:
             absolute, t0 = self.solver.dense_output(), self.t_step
-            length = self.solver.t - t0
             dense = lambda s: absolute(t0 + s)  # noqa: E731
-        else:
-            length = dense.h
         held = self.held
-        return (dense if held is None else (lambda s: held.state(dense(s)))), length
+        return dense if held is None else (lambda s: held.state(dense(s)))
 
 
 class ClosedFormStepper:
@@ -162,9 +194,11 @@ class ClosedFormStepper:
         self.step_size = h
         return None
 
-    def interpolant(self) -> tuple[Interpolant, float]:
+    def interpolant(self) -> tuple[OnFirstCall, float]:
         phi, x0, t0, j = self.phi, self.x_old, self.t_step, self.j
-        return (lambda s: np.asarray(phi(x0, t0, j, s), dtype=float)), self.step_size
+        return OnFirstCall(lambda: lambda s: np.asarray(phi(x0, t0, j, s), dtype=float)), (
+            self.step_size
+        )
 
 
 def jacobian(jac, n: int, continuous):

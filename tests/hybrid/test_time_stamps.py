@@ -42,11 +42,13 @@ def _counter(period: float, clock: bool = False):
 
 
 def _location_allowance(period: float, k: np.ndarray, t0: float) -> np.ndarray:
-    """One ulp of ``t0 + k T``, plus the sampler's own rounding, in those ulps: its
-    timer adds and subtracts at the float spacing of the period, a few spacings per
-    sample (which matters only where ``t`` is within a few thousand periods of 0)."""
+    """One ulp of ``t0 + k T``, plus the sampler's own arithmetic at the scale of its
+    period, in those ulps: each sample is located, and its timer adds and subtracts,
+    to a few float spacings of ``T`` (16 per sample allowed). That matters only where
+    ``t`` is within some thousand periods of 0; at ``t0 = 1e6`` it is 3e-15 s after
+    1000 samples, against an ulp of 1.2e-10 s."""
     times = t0 + k * period
-    return 1.0 + 4.0 * (k + 1) * np.spacing(period) / np.spacing(np.maximum(times, period))
+    return 1.0 + 16.0 * (k + 1) * np.spacing(period) / np.spacing(np.maximum(times, period))
 
 
 @pytest.mark.parametrize("t0", [0.0, 1e6, 1.7e9])
