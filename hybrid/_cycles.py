@@ -34,13 +34,12 @@ def _reads_j(system: HybridSystem) -> bool:
 class InstantCycles:
     """The states visited by the jumps at the current instant, to find a revisit."""
 
-    __slots__ = ("counted", "instant", "names", "visited")
+    __slots__ = ("counted", "names", "visited")
 
     def __init__(self, system: HybridSystem, n: int, priority: str) -> None:
         counters = {i % n for i in system.jump_counters if -n <= i < n}
         self.counted = np.array([i not in counters for i in range(n)])
         self.names = system.state_names or tuple(f"x{i}" for i in range(n))
-        self.instant: float | None = None
         # None: cycles are not looked for (the sets or the jump map read j, or random)
         self.visited: dict[bytes, int] | None = (
             None if priority == "random" or _reads_j(system) else {}
@@ -49,15 +48,19 @@ class InstantCycles:
     def _key(self, x: np.ndarray) -> bytes:
         return (x[self.counted] + 0.0).tobytes()  # + 0.0: -0.0 is the state 0.0
 
-    def revisit(self, t: float, j: int, before: np.ndarray, after: np.ndarray) -> int | None:
-        """Note the jump at ``t`` from ``before`` (at ``j``) to ``after`` (at ``j + 1``);
-        return the ``j`` at which ``after`` was visited at this instant, or ``None``."""
+    def revisit(
+        self, new_instant: bool, j: int, before: np.ndarray, after: np.ndarray
+    ) -> int | None:
+        """Note the jump from ``before`` (at ``j``) to ``after`` (at ``j + 1``), the first
+        at a new instant if ``new_instant`` (time advanced since the last jump, in the
+        sense of the Zeno rule R6: a flow of a few event tolerances, such as a located
+        exit from C a rounding error after its start, does not advance it); return the
+        ``j`` at which ``after`` was visited at this instant, or ``None``."""
         visited = self.visited
         if visited is None:
             return None
-        if t != self.instant:
+        if new_instant:
             visited.clear()
-            self.instant = t
             visited[self._key(before)] = j
         key = self._key(after)
         first = visited.get(key)

@@ -11,9 +11,18 @@ import numpy as np
 from scipy.integrate import OdeSolver
 
 from hybrid import validate
+from hybrid._sets import HybridSet
 from hybrid._steppers import METHODS
 
-__all__ = ["BOUNDARY_TOL", "PRIORITIES", "Settings", "ZenoGuard", "check_options", "check_spans"]
+__all__ = [
+    "BOUNDARY_TOL",
+    "PRIORITIES",
+    "Settings",
+    "ZenoGuard",
+    "check_options",
+    "check_spans",
+    "default_resolution",
+]
 
 PRIORITIES = ("jump", "flow", "random")
 
@@ -173,3 +182,13 @@ def check_spans(x0: Any, t_span: Any, j_span: Any, event_tol: float):
     if not 0 <= j0 <= j_end:
         raise ValueError(f"`j_span` must satisfy 0 <= j0 <= j_end, got {j_span!r}")
     return x0, t0, t_end, j0, j_end
+
+
+def default_resolution(C: HybridSet, D: HybridSet, span: float) -> float:
+    """Rule R5's time resolution when the user gives none: a thousandth of ``t_span``
+    where a set reads ``t`` (it can move while the state does not), else a hundredth
+    (a state set is missed only by a stay shorter than that inside one step)."""
+    if span <= 0.0:
+        return math.inf
+    moving = "t" in C.reads or "t" in D.reads
+    return span / (1000.0 if moving else 100.0)

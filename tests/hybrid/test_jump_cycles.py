@@ -141,3 +141,19 @@ def test_a_composite_whose_jump_map_reads_its_counter_is_not_a_cycle():
     pair = interconnect([counter])
     arc = simulate(pair, pair.initial_state(), (0.0, 1.0), 5)
     assert arc.termination_cause is TerminationCause.J_REACHED_END_OF_JSPAN
+
+
+def test_a_cycle_through_exits_located_a_rounding_error_late_is_still_one_instant():
+    """Regression: C the point {1/8}, D = [0, 1/8], (p, v)+ = (1/8, -v), from (1/8, -2)
+    under flow priority. Each exit from C is located a rounding error (7e-18 s) after
+    its start; such a flow does not advance time (the Zeno rule's sense), so the two
+    jumps back to the initial state are a cycle, as in exact arithmetic."""
+    system = HybridSystem(
+        lambda x: np.array([x[1], 0.0]),
+        lambda x: np.array([0.125, -x[1]]),
+        Inequalities(lambda x: np.array([x[0] - 0.125, 0.125 - x[0]])),
+        Inequalities(lambda x: np.array([x[0], 0.125 - x[0]])),
+    )
+    arc = simulate(system, [0.125, -2.0], (0.0, 4.0), 8, priority="flow")
+    assert arc.termination_cause is TerminationCause.INSTANT_JUMP_CYCLE
+    assert arc.n_jumps == 2 and arc.t_final < 1e-15
