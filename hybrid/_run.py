@@ -255,14 +255,14 @@ class Run:
             if stop is None:
                 t_last = t_new
             else:  # R10: the stamp of the located point, from the flow's exact start
-                t_last, lo_last = advance(t_prev, lo, stop.b)
+                t_last, lo_last = advance(t_prev, lo, stepper.effective(stop.b))
             if opts.dense_output:
                 piece = _absolute(interpolant.built(), t_prev)
                 self.pieces.append(FlowPiece(j, t_prev, t_last, piece))
             if bar is not None:
                 bar.update(t_last - t_prev)
             if stop is not None:
-                t_in, lo_in = advance(t_prev, lo, stop.a)
+                t_in, lo_in = advance(t_prev, lo, stepper.effective(stop.a))
                 return _FlowEnd(reasons[stop.index], t_last, stop.xb, t_in, stop.xa, lo_last, lo_in)
             if stepper.t < t_end:
                 self.record(t_new, j, x_new)

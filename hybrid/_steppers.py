@@ -134,6 +134,7 @@ class ODEStepper:
         self.solver = method(rate, t, y0, t_end, **kwargs)
         self.t_step = t  # where the last step started
         self._x = (t, x)  # the full state, built once per step
+        self.absolute = False  # whether the last interpolant built is in absolute time
 
     @property
     def t(self) -> float:
@@ -165,8 +166,16 @@ class ODEStepper:
         of its float ends)."""
         return OnFirstCall(self._dense), self.solver.t - self.t_step
 
+    def effective(self, s: float) -> float:
+        """The offset at which the last step's interpolant, once built, evaluates ``s``:
+        ``s`` itself in local time, else ``s`` rounded through the absolute time
+        ``t_step + s`` (the public ``dense_output()``), which is what a located point's
+        state is then at (rule R10)."""
+        return (self.t_step + s) - self.t_step if self.absolute else s
+
     def _dense(self) -> Interpolant:
         dense = _rk_offset_interpolant(self.solver)
+        self.absolute = dense is None
         if dense is None:
             absolute, t0 = self.solver.dense_output(), self.t_step
             dense = lambda s: absolute(t0 + s)  # noqa: E731
@@ -193,6 +202,10 @@ class ClosedFormStepper:
         self.x = np.asarray(self.phi(self.x_old, self.t_step, self.j, h), float)
         self.step_size = h
         return None
+
+    def effective(self, s: float) -> float:
+        """The offset at which the interpolant evaluates ``s``: ``s`` (local time)."""
+        return s
 
     def interpolant(self) -> tuple[OnFirstCall, float]:
         phi, x0, t0, j = self.phi, self.x_old, self.t_step, self.j

@@ -101,3 +101,19 @@ def test_property_periodic_samplers_keep_stamps_within_an_ulp_at_any_t0(t0, peri
     assert stamps.size == samples
     k = np.arange(samples)
     assert np.all(_ulps_from_exact(stamps, t0, period) <= _location_allowance(period, k, t0))
+
+
+@pytest.mark.parametrize("method", ["RK23", "DOP853", "Radau", "BDF"])
+def test_every_method_keeps_the_stamps_within_an_ulp(method):
+    """The methods whose interpolant is scipy's ``dense_output()`` in absolute time
+    stamp a located point at the offset that the interpolant evaluated, so their
+    samples stay within an ulp too. (LSODA advances its own time step by step, in
+    Fortran, and drifts by a fraction of an ulp more; BDF cannot start a step at
+    t = 1.7e9, where ``Required step size is less than spacing between numbers``.)"""
+    t0, period = 1e6, 1e-3
+    loop = _counter(period)
+    arc = simulate(loop, loop.initial_state(), (t0, t0 + 0.3 - period / 2), 1000, method=method)
+    k = np.arange(arc.n_jumps)
+    assert arc.n_jumps == 300
+    errors = _ulps_from_exact(arc.jump_times, t0, period)
+    assert np.all(errors <= _location_allowance(period, k, t0))
