@@ -57,11 +57,22 @@ class HybridArc:
     x : ndarray, shape (n_points, n)
     termination_cause : TerminationCause
     message : str
-        The solver's message when ``termination_cause`` is ``SOLVER_FAILED``, else ``""``.
+        What happened and where (``t``, ``j``, ``x``), with what to try, for every
+        cause but the horizons: the ODE solver's message (``SOLVER_FAILED``), the
+        map that returned a NaN or inf and where, or the finite escape
+        (``STATE_IS_NAN``, ``STATE_IS_INFINITE``), the point outside C ∪ D
+        (``STATE_NOT_IN_C_UNION_D``), the run of jumps (``ZENO_SUSPECTED``) or
+        the revisited state (``INSTANT_JUMP_CYCLE``); ``""`` for
+        ``T_REACHED_END_OF_TSPAN`` and ``J_REACHED_END_OF_JSPAN``.
     state_names : tuple of str
     pieces : tuple of FlowPiece
         Dense interpolants, one per solver step (empty when simulated with
         ``dense_output=False``).
+    warnings : tuple of str
+        What :func:`~hybrid.simulate` could not rule out, with where and what to
+        try: a solver step longer than its time ``resolution`` inside which a
+        set's component changed direction (a visit to the set shorter than the
+        resolution could have been missed there). Empty when there is none.
     """
 
     t: np.ndarray
@@ -71,6 +82,7 @@ class HybridArc:
     message: str = ""
     state_names: tuple[str, ...] = ()
     pieces: tuple[FlowPiece, ...] = field(default=(), repr=False)
+    warnings: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         t = np.asarray(self.t, dtype=float)
@@ -89,6 +101,7 @@ class HybridArc:
         object.__setattr__(self, "x", _readonly(x))
         object.__setattr__(self, "state_names", names)
         object.__setattr__(self, "pieces", tuple(self.pieces))
+        object.__setattr__(self, "warnings", tuple(self.warnings))
 
     # -- the hybrid time domain -------------------------------------------------
     def __len__(self) -> int:

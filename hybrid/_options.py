@@ -11,9 +11,18 @@ import numpy as np
 from scipy.integrate import OdeSolver
 
 from hybrid import validate
+from hybrid._sets import HybridSet
 from hybrid._steppers import METHODS
 
-__all__ = ["BOUNDARY_TOL", "PRIORITIES", "Settings", "ZenoGuard", "check_options", "check_spans"]
+__all__ = [
+    "BOUNDARY_TOL",
+    "PRIORITIES",
+    "Settings",
+    "ZenoGuard",
+    "check_options",
+    "check_spans",
+    "default_resolution",
+]
 
 PRIORITIES = ("jump", "flow", "random")
 
@@ -56,6 +65,7 @@ class Settings:
     event_tol: float
     boundary_tol: float
     checks: int
+    resolution: float | None
     zeno: ZenoGuard
     dense_output: bool
     progress: bool
@@ -87,6 +97,7 @@ def check_options(
     event_tol: Any,
     boundary_tol: Any,
     checks: Any,
+    resolution: Any,
     zeno: Any,
     dense_output: bool,
     progress: bool,
@@ -104,6 +115,8 @@ def check_options(
     boundary_tol = validate.nonnegative("boundary_tol", boundary_tol)
     if not (isinstance(checks, (int, np.integer)) and not isinstance(checks, bool) and checks >= 0):
         raise ValueError(f"`checks` must be an integer >= 0, got {checks!r}")
+    if resolution is not None:
+        resolution = validate.positive("resolution", resolution)
     if not isinstance(zeno, ZenoGuard):
         raise TypeError(f"`zeno` must be a ZenoGuard, got {zeno!r}")
     if jac is not None and not callable(jac):
@@ -134,6 +147,7 @@ def check_options(
         event_tol=event_tol,
         boundary_tol=boundary_tol,
         checks=int(checks),
+        resolution=resolution,
         zeno=zeno,
         dense_output=bool(dense_output),
         progress=bool(progress),
@@ -168,3 +182,13 @@ def check_spans(x0: Any, t_span: Any, j_span: Any, event_tol: float):
     if not 0 <= j0 <= j_end:
         raise ValueError(f"`j_span` must satisfy 0 <= j0 <= j_end, got {j_span!r}")
     return x0, t0, t_end, j0, j_end
+
+
+def default_resolution(C: HybridSet, D: HybridSet, span: float) -> float:
+    """Rule R5's time resolution when the user gives none: a thousandth of ``t_span``
+    where a set reads ``t`` (it can move while the state does not), else a hundredth
+    (a state set is missed only by a stay shorter than that inside one step)."""
+    if span <= 0.0:
+        return math.inf
+    moving = "t" in C.reads or "t" in D.reads
+    return span / (1000.0 if moving else 100.0)

@@ -1,9 +1,11 @@
 """Event-driven simulation of hybrid systems with the HyEQ Toolbox's semantics.
 
-(Longer than the framework's other modules on purpose: a third of it is the
-restart protocol below and the documentation of :func:`simulate`'s options,
-kept beside the loop that implements them. The steppers, the stop search,
-the options and the failure causes live in modules of their own.)
+The restart protocol is written down here, once, beside the documentation of
+:func:`simulate`'s options; the loop that applies it is :mod:`hybrid._run`, the
+set watches :mod:`hybrid._watches`, the stop search :mod:`hybrid._locate`, the
+steppers :mod:`hybrid._steppers`, the options :mod:`hybrid._options`, the
+failure causes :mod:`hybrid._causes`, the jump cycles :mod:`hybrid._cycles` and
+the time stamps :mod:`hybrid._stamps`.
 
 The restart protocol
 --------------------
@@ -30,9 +32,12 @@ R4 *Flows* watch only the stop conditions whose start is off the stop side:
    drops below its value at the start: at once if it moves outward, else at
    the crossing.
 R5 *Location.* Every solver step is searched for the earliest stop as
-   :mod:`hybrid._locate` describes (check points, at most a tenth of
-   ``t_span`` apart, and a sign change of each inequality component, so a
-   bounded D that a long step passes through is found), and located to
+   :mod:`hybrid._locate` describes (check points, at most ``resolution``
+   apart, by default a thousandth of ``t_span`` when a set reads ``t`` and a
+   hundredth otherwise, and a sign change of each inequality component, so a
+   bounded D that a long step passes through is found; a step longer than the
+   resolution inside which a component changed direction is noted in
+   ``HybridArc.warnings``), and located to
    ``event_tol`` in the offset from the step's start. A flow that entered D
    ends at the first point in D. A flow that left C has two candidates, the
    last point of C and the first point outside it: the solution jumps from
@@ -50,6 +55,9 @@ R6 *Zeno.* More than ``zeno.max_jumps`` consecutive jumps each preceded by a
 R7 *Horizons.* The arc is the solution restricted to ``t_span x j_span``: it
    flows until ``t_end`` and jumps while ``j < j_end`` (jumps at ``t_end``
    included); a jump due at ``j_end`` ends it with ``J_REACHED_END_OF_JSPAN``.
+   A flow that reaches ``t_end`` is continued on its last step's interpolant
+   by one event tolerance (``max(event_tol, 4 ulp(t_end))``): a jump due there
+   is taken at ``t_end``, whatever the method's rounding at ``t_end``.
 R8 *Causes.* A state that becomes NaN or infinite ends the solution with
    ``STATE_IS_NAN``/``STATE_IS_INFINITE``. When the ODE solver fails, the
    failed step is run again with the flow map watched: a NaN or inf it returns
@@ -57,6 +65,20 @@ R8 *Causes.* A state that becomes NaN or infinite ends the solution with
    a state that grows faster than the float grid of ``t`` can resolve (finite
    escape, as ``x' = x^2``) gives ``STATE_IS_INFINITE``; any other failure is
    ``SOLVER_FAILED`` with the solver's message.
+R10 *Time stamps.* The solver's steps advance on the float grid of ``t``
+   (each step the exact difference of its ends), and a located point is at an
+   offset from its step's start; its stamp is the nearest float to the exact
+   time, whose rounding error is carried to the next flow (two-sum), so the
+   ``k``-th sample of a periodic component is at ``first + k T`` to within one
+   ulp at any ``t0``, not ``k`` half-ulps away.
+R9 *Jump cycles.* Under jump or flow priority, a jump at an instant (as R6
+   counts them: no flow in between that advanced time) whose value is a state
+   already visited at that instant (compared bit for bit, leaving
+   out the system's ``jump_counters``) ends the solution with
+   ``INSTANT_JUMP_CYCLE``, the sets and the state in ``HybridArc.message``: a
+   jump map whose values keep landing in D (two closed sets sharing a
+   boundary) is a cycle, not a run of legitimate jumps for ``j_span`` or R6 to
+   end. A system whose jump map or sets read ``j`` is left to R6.
 """
 
 from __future__ import annotations
@@ -68,433 +90,13 @@ from typing import Any
 import numpy as np
 from scipy.integrate import OdeSolver
 
-from hybrid._arc import FlowPiece, HybridArc
-from hybrid._causes import diagnose_failure, non_finite_cause
-from hybrid._layout import as_index
-from hybrid._locate import Stop, Watch, first_stop
-from hybrid._options import BOUNDARY_TOL, Settings, ZenoGuard, check_options, check_spans
-from hybrid._sets import HybridSet, Inequalities, SetValueError
-from hybrid._signature import as_ode_rhs
+from hybrid._arc import HybridArc
+from hybrid._options import BOUNDARY_TOL, ZenoGuard, check_options, check_spans
+from hybrid._run import Run
 from hybrid._simulable import Simulable, as_hybrid_system
-from hybrid._steppers import ClosedFormStepper, Held, ODEStepper, jacobian, sparsity
 from hybrid._system import HybridSystem
-from hybrid._termination import TerminationCause
 
 __all__ = ["ZenoGuard", "simulate"]
-
-
-def _discrete_indices(system: HybridSystem, n: int) -> set[int]:
-    """The system's ``discrete_states`` as indices into a state of ``n`` components."""
-    for i in system.discrete_states:
-        if not -n <= i < n:
-            raise ValueError(
-                f"`discrete_states` of the system names component {i}, but the state has {n}"
-            )
-    return {i % n for i in system.discrete_states}
-
-
-def _at_rest(x: np.ndarray, t: float, j: int, dt: float) -> np.ndarray:
-    """The flow of a state with no continuous components: it stays where it is."""
-    return x
-
-
-def _checked(value: Any, n: int, name: str) -> np.ndarray:
-    out = np.asarray(value, dtype=float)
-    if out.shape != (n,):
-        raise ValueError(f"`{name}` returned shape {out.shape} for a state of shape ({n},)")
-    return out
-
-
-def _kind(s: HybridSet) -> str:
-    """How a watch evaluates ``s``: one call for its components and margin (a plain
-    ``Inequalities``), its margin, or its membership."""
-    return "plain" if type(s) is Inequalities else "margin" if s.has_margin else "bool"
-
-
-class _SetWatch(Watch):
-    """A flow entering the set ``s`` (the jump set D; ``leaving`` False) or leaving it
-    (the flow set C: its margin drops below ``floor``, 0 or the start's margin for a
-    start within boundary_tol), at jump count ``j``. ``kind`` is :func:`_kind`'s. An
-    entry also counts where a located component crossing ends within ``graze`` of the
-    set (its margin ``>= -graze``: a jump set of measure zero, such as ``{x = 0.5}``
-    written as two inequalities)."""
-
-    __slots__ = ("floor", "graze", "j", "kind", "leaving", "s")
-
-    def __init__(
-        self,
-        s: HybridSet,
-        j: int,
-        kind: str,
-        *,
-        leaving: bool,
-        floor: float = 0.0,
-        graze: float = 0.0,
-    ):
-        self.s, self.j, self.kind, self.leaving, self.floor = s, j, kind, leaving, floor
-        self.graze = graze
-
-    def components(self, x, t):
-        return self.s.components(x, t, self.j)
-
-    def test(self, x, t):
-        if self.kind == "bool":
-            inside = self.s.contains(x, t, self.j)
-            return bool(inside) != self.leaving, None, None
-        c = None
-        if self.kind == "plain":  # one evaluation gives membership, value and components
-            c = self.s.components(x, t, self.j)
-            margin = self.s.margin_of(c, x)
-        else:
-            margin = self.s.margin(x, t, self.j)
-        if self.leaving:
-            v = self.floor - margin
-            return v > 0.0, v, c
-        return margin >= 0.0, margin, c  # x in s <=> margin >= 0
-
-    def grazes(self, x, t):
-        if self.leaving or self.kind == "bool":
-            return False
-        return self.s.margin(x, t, self.j) >= -self.graze
-
-
-# why a flow ended, besides a TerminationCause
-_LEFT_C, _ENTERED_D, _T_END = "left C", "entered D", "t_end"
-
-
-class _FlowEnd:
-    """Where and why a flow ended: ``(t, x)`` the point handed on (``x`` is ``None`` when
-    the flow's last point is already recorded); for a flow that left C, ``(t_in,
-    x_in)`` is the last point of C."""
-
-    __slots__ = ("t", "t_in", "why", "x", "x_in")
-
-    def __init__(self, why, t, x, t_in=None, x_in=None) -> None:
-        self.why, self.t, self.x, self.t_in, self.x_in = why, t, x, t_in, x_in
-
-
-class _Run:
-    """The state of one call of :func:`simulate`; owns the recorded samples."""
-
-    def __init__(self, system: HybridSystem, n: int, settings: Settings) -> None:
-        self.system, self.n, self.opts = system, n, settings
-        self.C, self.D = system.flow_set, system.jump_set
-        self.kinds = (_kind(self.C), _kind(self.D))
-        self.ode_rhs = as_ode_rhs(system.flow_map, "flow_map")
-        discrete = _discrete_indices(system, n)
-        # the components the ODE solver integrates (None: all of them)
-        self.continuous = as_index([i for i in range(n) if i not in discrete]) if discrete else None
-        self.jac = jacobian(settings.jac, n, self.continuous)
-        self.sparsity = sparsity(settings.jac_sparsity, n, self.continuous)
-        self.ts: list[float] = []
-        self.js: list[int] = []
-        self.xs: list[np.ndarray] = []
-        self.pieces: list[FlowPiece] = []
-        self.first_step: float | None = None
-        self.message = ""
-        self.classified: tuple[Any, dict] = (None, {})  # classify's last point, components
-
-    def record(self, t: float, j: int, x: np.ndarray) -> None:
-        self.ts.append(t)
-        self.js.append(j)
-        self.xs.append(np.array(x, dtype=float))
-
-    def classify(self, x, t, j) -> tuple[bool, bool]:
-        """Rule R1 for a point that starts a flow: whether it is in C (within
-        ``boundary_tol``) and in D. The components of plain ``Inequalities`` sets,
-        computed on the way, are kept for the flow that may start there."""
-        C, D = self.C, self.D
-        c_components = d_components = None
-        if type(C) is Inequalities:
-            c_components = C.components(x, t, j)
-            in_c = C.margin_of(c_components, x) >= -self.opts.boundary_tol
-        elif C.has_margin:
-            in_c = C.margin(x, t, j) >= -self.opts.boundary_tol
-        else:
-            in_c = C.contains(x, t, j)
-        if type(D) is Inequalities:
-            d_components = D.components(x, t, j)
-            in_d = D.margin_of(d_components, x) >= 0.0
-        else:
-            in_d = D.contains(x, t, j)
-        self.classified = (x, {_ENTERED_D: d_components, _LEFT_C: c_components})
-        return in_c, in_d
-
-    def continuous_rate(self, x, j, held):
-        """The flow map of the continuous components, as the solver's ``(t, y) -> y'``,
-        during a flow from ``x`` at jump count ``j``."""
-        if held is None:
-            return self.ode_rhs(j)
-        if self.system.continuous_flow is not None:
-            return self.system.continuous_flow(x, j)
-        f, index = self.system.f, held.index
-        return lambda t, y: np.asarray(f(held.state(y), t, j), dtype=float)[index]
-
-    def check_maps(self, x, t, j, in_c) -> None:
-        """The flow map returns states of the right shape at the initial point, the flow
-        of the discrete components is zero, and ``continuous_flow`` agrees with the flow
-        map (to 1e-9 relative). The jump map is not called here: it may draw random
-        numbers (a sampled-data controller's noise), and each of its values is checked
-        where it is used."""
-        n = self.n
-        if not in_c:
-            return
-        rate = _checked(self.system.f(x, t, j), n, "flow_map")
-        if self.continuous is None:
-            return
-        discrete = np.ones(n, dtype=bool)
-        discrete[self.continuous] = False
-        moving = np.flatnonzero(discrete & (rate != 0.0))
-        if moving.size:
-            k = int(moving[0])
-            name = f" ({self.system.state_names[k]!r})" if self.system.state_names else ""
-            raise ValueError(
-                f"`discrete_states` lists component {k}{name}, but the flow map gives it the "
-                f"rate {float(rate[k])!r} at t={t}; components in discrete_states must not change "
-                "during flows"
-            )
-        if self.system.continuous_flow is not None:
-            y = x[self.continuous]
-            given = _checked(self.system.continuous_flow(x, j)(t, y), y.size, "continuous_flow")
-            if not np.allclose(given, rate[self.continuous], rtol=1e-9, atol=1e-12):
-                raise ValueError(
-                    f"`continuous_flow` gives {given} at t={t}, but the flow map gives the "
-                    f"continuous components {rate[self.continuous]}; they must agree"
-                )
-
-    def watches(self, t: float, j: int, x: np.ndarray, flow_only: bool):
-        """The stop conditions of a flow from ``(t, j, x)`` (rule R4), each with why it
-        stops the flow: entering D first (unless the flow runs under the flow-priority
-        rule), then leaving C."""
-        watches: list[tuple[str, Watch]] = []
-        if not flow_only and not self.D.is_nowhere:
-            d = _SetWatch(self.D, j, self.kinds[1], leaving=False, graze=self.opts.boundary_tol)
-            watches.append((_ENTERED_D, d))
-        if not self.C.is_everywhere:
-            # a start accepted within boundary_tol outside C leaves C when the margin
-            # drops below its starting value, so the start itself is not a stop
-            floor = 0.0
-            if self.C.has_margin:
-                known = self.classified[1].get(_LEFT_C) if self.classified[0] is x else None
-                margin = self.C.margin_of(known, x) if known is not None else self.C.margin(x, t, j)
-                floor = min(0.0, margin)
-            watches.append(
-                (_LEFT_C, _SetWatch(self.C, j, self.kinds[0], leaving=True, floor=floor))
-            )
-        return watches
-
-    # -- flows -----------------------------------------------------------------
-    def stepper(self, t, j, x, t_end):
-        system, opts = self.system, self.opts
-        max_step = opts.solver_options["max_step"]
-        if system.flow_solution is not None:
-            return ClosedFormStepper(system.flow_solution, t, x, j, t_end, max_step)
-        if self.continuous is not None and x[self.continuous].size == 0:
-            return ClosedFormStepper(_at_rest, t, x, j, t_end, max_step)
-        held = self.held(x)
-        options = dict(opts.solver_options)
-        if self.jac is not None:
-            options["jac"] = self.jac(x, j)
-        if self.sparsity is not None:
-            options["jac_sparsity"] = self.sparsity
-        return ODEStepper(
-            self.continuous_rate(x, j, held), held, t, x, t_end, opts.method, options,
-            self.first_step,
-        )  # fmt: skip
-
-    def flow(self, t, j, x, t_end, flow_only, bar) -> _FlowEnd:
-        """Flow from ``(t, j, x)`` until a stop condition or ``t_end`` (rules R4, R5).
-
-        Records the samples of the flow except its last point, which the caller
-        records once it knows which of a located bracket's ends the solution goes on
-        from; a TerminationCause in ``why`` ends the whole solution.
-        """
-        stepper = self.stepper(t, j, x, t_end)
-        pairs = self.watches(t, j, x, flow_only)
-        reasons, watches = [why for why, _ in pairs], [w for _, w in pairs]
-        opts = self.opts
-        known = self.classified[1] if self.classified[0] is x else {}
-        components = [
-            c if (c := known.get(why)) is not None else w.components(x, t)
-            for why, w in zip(reasons, watches)
-        ]
-        while stepper.t < t_end:
-            t_prev, x_prev = stepper.t, stepper.x
-            failure = stepper.step()
-            if failure is not None:
-                return self.failed(failure, stepper, t_prev, x_prev, j)
-            t_new, x_new = stepper.t, stepper.x
-            cause = non_finite_cause(x_new)
-            if cause is not None:
-                return _FlowEnd(cause, t_new, x_new)
-            if stepper.step_size:
-                self.first_step = stepper.step_size
-            stop: Stop | None = None
-            if watches or opts.dense_output:
-                interpolant, h = stepper.interpolant()
-            if watches:
-                stop, components = first_stop(
-                    watches, interpolant, t_prev, h, x_prev, x_new, components,
-                    self.checks_for(h), opts.event_tol,
-                )  # fmt: skip
-            t_last = t_new if stop is None else t_prev + stop.b
-            if opts.dense_output:
-                self.pieces.append(FlowPiece(j, t_prev, t_last, _absolute(interpolant, t_prev)))
-            if bar is not None:
-                bar.update(t_last - t_prev)
-            if stop is not None:
-                return _FlowEnd(reasons[stop.index], t_last, stop.xb, t_prev + stop.a, stop.xa)
-            if stepper.t < t_end:
-                self.record(t_new, j, x_new)
-        return _FlowEnd(_T_END, stepper.t, stepper.x)
-
-    def checks_for(self, h: float) -> int:
-        """Rule R5's interior check points of a step of length ``h``: ``checks``, and
-        more where that leaves them further apart than a tenth of ``t_span`` (the
-        default ``MaxStep`` of MATLAB's ode45, which spaces the points HyEQ's event
-        search sees): a long step of a polynomial flow, which the error control does
-        not shorten, cannot fly through a set that the flow stays out of for that long."""
-        checks = self.opts.checks
-        if h > self.check_spacing * (checks + 1):
-            checks = math.ceil(h / self.check_spacing) - 1
-        return checks
-
-    def failed(self, failure, stepper, t_prev, x_prev, j) -> _FlowEnd:
-        """The cause of a failed solver step (rule R8)."""
-        if isinstance(stepper, ClosedFormStepper):
-            cause, self.message = TerminationCause.SOLVER_FAILED, failure
-        else:
-            rate = lambda x: self.continuous_rate(x, j, self.held(x))  # noqa: E731
-            cause, self.message = diagnose_failure(
-                failure, rate, self.system.f, t_prev, x_prev, j, self.continuous, self.opts
-            )
-        return _FlowEnd(cause, t_prev, None)
-
-    def held(self, x: np.ndarray) -> Held | None:
-        """The held discrete components of a flow from ``x`` (``None``: there are none)."""
-        return None if self.continuous is None else Held(self.continuous, x.copy())
-
-    # -- the solution ------------------------------------------------------------
-    def run(self, x0, t0, t_end, j0, j_end) -> HybridArc:
-        try:
-            # a NaN or inf rate makes the solver reject steps until it fails; R8 reports
-            # that as the cause instead of one floating-point warning per rejected step
-            with np.errstate(invalid="ignore", over="ignore"):
-                return self._run(x0, t0, t_end, j0, j_end)
-        except SetValueError as error:
-            sets = (("flow_set", self.C), ("jump_set", self.D))
-            roles = [role for role, s in sets if s.holds(error.owner)]
-            raise error.naming(" and ".join(roles) or "a set of the system") from None
-
-    def _run(self, x0, t0, t_end, j0, j_end) -> HybridArc:
-        opts, n = self.opts, self.n
-        self.check_spacing = 0.1 * (t_end - t0)  # R5
-        C, D, g = self.C, self.D, self.system.g
-        t, j, x = t0, j0, x0
-        self.record(t, j, x)
-        in_c, in_d = self.classify(x, t, j)
-        self.check_maps(x, t, j, in_c)
-        instant_jumps, last_flow = 0, math.inf
-        bar = _progress_bar(t0, t_end) if opts.progress else None
-        try:
-            while True:
-                jump, flow_only = self.decide(in_c, in_d)
-                if jump:
-                    if j >= j_end:
-                        return self.arc(TerminationCause.J_REACHED_END_OF_JSPAN)
-                    instant_jumps = instant_jumps + 1 if self.is_instant(last_flow, t) else 1
-                    if instant_jumps > opts.zeno.max_jumps:
-                        return self.arc(TerminationCause.ZENO_SUSPECTED)
-                    x = _checked(g(x, t, j), n, "jump_map")
-                    j += 1
-                    self.record(t, j, x)
-                    last_flow = 0.0
-                    cause = non_finite_cause(x)
-                    if cause is not None:
-                        return self.arc(cause)
-                    in_c, in_d = self.classify(x, t, j)
-                    continue
-                if not in_c:
-                    return self.arc(TerminationCause.STATE_NOT_IN_C_UNION_D)
-                if t >= t_end:
-                    return self.arc(TerminationCause.T_REACHED_END_OF_TSPAN)
-                t_start = t
-                end = self.flow(t, j, x, t_end, flow_only, bar)
-                if isinstance(end.why, TerminationCause):
-                    if end.x is not None:
-                        self.record(end.t, j, end.x)
-                    return self.arc(end.why)
-                t, x = end.t, end.x
-                if end.why == _LEFT_C:
-                    # R5: jump from the last point of C or the first point outside it,
-                    # else end outside C
-                    in_c, t, x, in_d = False, *self.exit_jump(end, t, x, j)
-                elif end.why == _ENTERED_D:
-                    in_c, in_d = C.contains(x, t, j), True
-                else:  # t_end
-                    in_c, in_d = True, D.contains(x, t, j)
-                self.record(t, j, x)
-                last_flow = t - t_start
-        finally:
-            if bar is not None:
-                bar.close()
-
-    def exit_jump(self, end: _FlowEnd, t: float, x: np.ndarray, j: int):
-        """Rule R5 for a flow that left C at ``(t, x)``, the first point outside, with
-        ``(end.t_in, end.x_in)`` the last point of C: ``(t, x, in D)`` of the candidate
-        the solution goes on from. The first candidate in D; else, as for a located
-        entry into D, the first within ``boundary_tol`` of D in its margin (a jump set
-        of measure zero on C's exit boundary, such as the point ``{0}`` at the end of
-        ``C = [0, 1]``); else the point outside C, not in D."""
-        D = self.D
-        candidates = ((end.t_in, end.x_in), (t, x))
-        for s, y in candidates:
-            if D.contains(y, s, j):
-                return s, y, True
-        if D.has_margin:
-            for s, y in candidates:
-                if D.margin(y, s, j) >= -self.opts.boundary_tol:
-                    return s, y, True
-        return t, x, False
-
-    def decide(self, in_c: bool, in_d: bool) -> tuple[bool, bool]:
-        """Rule R2: whether to jump, and whether a flow runs under the flow-priority rule."""
-        priority = self.opts.priority
-        if priority == "jump":
-            return in_d, False
-        if priority == "flow" or not (in_c and in_d):
-            return in_d and not in_c, priority == "flow"
-        jump = bool(self.opts.rng.random() < 0.5)
-        return jump, not jump
-
-    def is_instant(self, last_flow: float, t: float) -> bool:
-        """Rule R6: whether the flow before a jump did not advance time."""
-        # the float spacing of t scales the event tolerance at large |t|, so min_flow
-        # is absolute: a 1 kHz sampler at a Unix time (t ~ 1.7e9) is not Zeno
-        tol = max(self.opts.event_tol, 4.0 * math.ulp(t))
-        return last_flow <= max(self.opts.zeno.min_flow, 10.0 * tol)
-
-    def arc(self, cause: TerminationCause) -> HybridArc:
-        return HybridArc(
-            t=np.array(self.ts),
-            j=np.array(self.js),
-            x=np.array(self.xs).reshape(len(self.xs), self.n),
-            termination_cause=cause,
-            message=self.message,
-            state_names=self.system.state_names or (),
-            pieces=tuple(self.pieces),
-        )
-
-
-def _absolute(interpolant, t0: float):
-    """An interpolant of the offset from ``t0`` as a function of the absolute time."""
-    return lambda t: interpolant(t - t0)
-
-
-def _progress_bar(t0: float, t_end: float):
-    from tqdm.auto import tqdm
-
-    return tqdm(total=t_end - t0, unit="s", desc="simulate", leave=False)
 
 
 _DEFAULT_ZENO = ZenoGuard()
@@ -515,7 +117,8 @@ def simulate(
     jac_sparsity: Any = None,
     event_tol: float = 1e-12,
     boundary_tol: float = BOUNDARY_TOL,
-    checks: int = 3,
+    checks: int = 0,
+    resolution: float | None = None,
     zeno: ZenoGuard = _DEFAULT_ZENO,
     dense_output: bool = True,
     progress: bool = False,
@@ -563,9 +166,20 @@ def simulate(
         flow (rule R1 of the restart protocol in this module's docstring).
     checks
         Interior points of every solver step at which the sets are tested, in
-        addition to the step's ends and the sign changes of their inequality
-        components (the guarantee is stated in the user guide's page on set
-        boundaries, ``docs/semantics.md``).
+        addition to the step's ends, the sign changes of their inequality
+        components and the points that keep the tests within ``resolution`` of
+        each other (the guarantee is stated in the user guide's page on set
+        boundaries, ``docs/semantics.md``). Default 0: the resolution, a time,
+        places the tests the same way under every method; points per step cost
+        the implicit methods, whose steps are many and short, most of their time.
+    resolution
+        The time resolution of the search for set entries inside a solver step:
+        the sets are also tested at check points no further apart than this, so
+        a stay in D (outside C) longer than ``resolution`` is never stepped over,
+        however the sets move with ``t`` (rule R5). Default: a thousandth of the
+        span when a set reads ``t``, else a hundredth. A step longer than it in
+        which a set's component changed direction is noted in
+        ``HybridArc.warnings``.
     zeno
         When to end a run of jumps without time advancing (``ZENO_SUSPECTED``).
     dense_output
@@ -614,10 +228,17 @@ def simulate(
         event_tol=event_tol,
         boundary_tol=boundary_tol,
         checks=checks,
+        resolution=resolution,
         zeno=zeno,
         dense_output=dense_output,
         progress=progress,
         rng=rng,
     )
     x0, t0, t_end, j0, j_end = check_spans(x0, t_span, j_span, settings.event_tol)
-    return _Run(system, x0.shape[0], settings).run(x0, t0, t_end, j0, j_end)
+    names = system.state_names
+    if names and len(names) != x0.shape[0]:
+        raise ValueError(
+            f"`x0` has {x0.shape[0]} components, but the system's state has {len(names)}: "
+            f"{', '.join(names)}"
+        )
+    return Run(system, x0.shape[0], settings).run(x0, t0, t_end, j0, j_end)

@@ -22,7 +22,15 @@ from scipy.integrate import BDF, DOP853, LSODA, RK23, RK45, OdeSolver, Radau
 
 from hybrid._signature import as_xtj
 
-__all__ = ["METHODS", "ClosedFormStepper", "Held", "ODEStepper", "jacobian", "sparsity"]
+__all__ = [
+    "METHODS",
+    "ClosedFormStepper",
+    "Held",
+    "ODEStepper",
+    "OnFirstCall",
+    "jacobian",
+    "sparsity",
+]
 
 #: scipy's public solver classes by the names ``solve_ivp`` accepts.
 METHODS: dict[str, type[OdeSolver]] = {
@@ -85,6 +93,29 @@ def _rk_offset_interpolant(solver: OdeSolver) -> Interpolant | None:
     return _RkOffsetInterpolant(y_old, h, k.T.dot(p))
 
 
+class OnFirstCall:
+    """A step's interpolant, built when it is first evaluated or asked for: most steps
+    of a flow need none (no check point, no crossing, no stop), and building one is a
+    dense-output set-up per step. Valid until the stepper's next step."""
+
+    __slots__ = ("build", "fn")
+
+    def __init__(self, build: Callable[[], Interpolant]) -> None:
+        self.build, self.fn = build, None
+
+    def built(self) -> Interpolant:
+        """The interpolant itself (built now if it was not)."""
+        if self.fn is None:
+            self.fn = self.build()
+        return self.fn
+
+    def __call__(self, s: float) -> np.ndarray:
+        fn = self.fn
+        if fn is None:
+            fn = self.fn = self.build()
+        return fn(s)
+
+
 class ODEStepper:
     """One flow interval, its continuous components integrated by a scipy ``OdeSolver``.
 
@@ -103,6 +134,7 @@ class ODEStepper:
         self.solver = method(rate, t, y0, t_end, **kwargs)
         self.t_step = t  # where the last step started
         self._x = (t, x)  # the full state, built once per step
+        self.absolute = False  # whether the last interpolant built is in absolute time
 
     @property
     def t(self) -> float:
@@ -128,18 +160,27 @@ class ODEStepper:
         message = self.solver.step()
         return message if self.solver.status == "failed" else None
 
-    def interpolant(self) -> tuple[Interpolant, float]:
+    def interpolant(self) -> tuple[OnFirstCall, float]:
         """The last step's state as a function of the offset from its start, and the
-        step's length in that offset (the step the solver took)."""
+        step's length in that offset (the step the solver took, the exact difference
+        of its float ends)."""
+        return OnFirstCall(self._dense), self.solver.t - self.t_step
+
+    def effective(self, s: float) -> float:
+        """The offset at which the last step's interpolant, once built, evaluates ``s``:
+        ``s`` itself in local time, else ``s`` rounded through the absolute time
+        ``t_step + s`` (the public ``dense_output()``), which is what a located point's
+        state is then at (rule R10)."""
+        return (self.t_step + s) - self.t_step if self.absolute else s
+
+    def _dense(self) -> Interpolant:
         dense = _rk_offset_interpolant(self.solver)
+        self.absolute = dense is None
         if dense is None:
             absolute, t0 = self.solver.dense_output(), self.t_step
-            length = self.solver.t - t0
             dense = lambda s: absolute(t0 + s)  # noqa: E731
-        else:
-            length = dense.h
         held = self.held
-        return (dense if held is None else (lambda s: held.state(dense(s)))), length
+        return dense if held is None else (lambda s: held.state(dense(s)))
 
 
 class ClosedFormStepper:
@@ -155,13 +196,22 @@ class ClosedFormStepper:
         h = min(self.max_step, self.t_end - self.t)
         self.t_step, self.x_old = self.t, self.x
         self.t = self.t_end if h == self.t_end - self.t else self.t + h
+        # the step actually taken on the float grid of t (exact, as a difference of
+        # nearby floats), so the state stays at its time stamp (rule R10)
+        h = self.t - self.t_step
         self.x = np.asarray(self.phi(self.x_old, self.t_step, self.j, h), float)
         self.step_size = h
         return None
 
-    def interpolant(self) -> tuple[Interpolant, float]:
+    def effective(self, s: float) -> float:
+        """The offset at which the interpolant evaluates ``s``: ``s`` (local time)."""
+        return s
+
+    def interpolant(self) -> tuple[OnFirstCall, float]:
         phi, x0, t0, j = self.phi, self.x_old, self.t_step, self.j
-        return (lambda s: np.asarray(phi(x0, t0, j, s), dtype=float)), self.step_size
+        return OnFirstCall(lambda: lambda s: np.asarray(phi(x0, t0, j, s), dtype=float)), (
+            self.step_size
+        )
 
 
 def jacobian(jac, n: int, continuous):
