@@ -27,6 +27,7 @@ import json
 import os
 import re
 import stat
+from collections.abc import Collection
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -63,12 +64,26 @@ class Inventory:
     ----------
     ours : frozenset of str
         Names of plain files that match their manifest entry (and the valid manifests).
-    kept : tuple of str
-        Every other entry, as ``"name (why)"``, sorted by name.
+    reasons : dict of str to str
+        Every other entry's name, with why it is not hybridkit's.
     """
 
     ours: frozenset[str]
-    kept: tuple[str, ...]
+    reasons: dict[str, str]
+
+    def kept_of(self, names: Collection[str] | None = None) -> tuple[str, ...]:
+        """The other entries (those of ``names`` only, if given) as ``"name (why)"``,
+        sorted by name."""
+        return tuple(
+            f"{name} ({why})"
+            for name, why in sorted(self.reasons.items())
+            if names is None or name in names
+        )
+
+    @property
+    def kept(self) -> tuple[str, ...]:
+        """Every other entry, as ``"name (why)"``, sorted by name."""
+        return self.kept_of()
 
 
 def is_plain_name(name: object) -> bool:
@@ -154,13 +169,16 @@ def _why_kept(folder: Path, name: str, listed: list[tuple[int, str]]) -> str | N
         return f"unreadable: {error.strerror}"
 
 
-def inventory(folder: Path) -> Inventory:
+def inventory(folder: Path, ignore: frozenset[str] | set[str] = frozenset()) -> Inventory:
     """Split ``folder``'s entries into those hybridkit wrote and the others (module docstring).
 
     Parameters
     ----------
     folder : pathlib.Path
         An existing folder.
+    ignore : set of str, optional
+        Entries left out of both parts: those another record vouches for (a study's
+        ``study.json`` and ``members``).
 
     Returns
     -------
@@ -188,8 +206,8 @@ def inventory(folder: Path) -> Inventory:
             manifests[name] = None
         except _NotHybridkits as error:
             manifests[name] = f"not hybridkit's: {error}"
-    ours, kept = set(), []
-    for name in sorted(os.listdir(folder)):
+    ours, kept = set(), {}
+    for name in sorted(set(os.listdir(folder)) - set(ignore)):
         if name in manifests:
             why = manifests[name]
         elif name in listed:
@@ -199,8 +217,8 @@ def inventory(folder: Path) -> Inventory:
         if why is None:
             ours.add(name)
         else:
-            kept.append(f"{name} ({why})")
-    return Inventory(frozenset(ours), tuple(kept))
+            kept[name] = why
+    return Inventory(frozenset(ours), kept)
 
 
 def kept_line(kept: tuple[str, ...] | list[str], where: Path, limit: int = 5) -> str:

@@ -72,6 +72,8 @@ __all__ = [
     "acquire_lock",
     "check_location",
     "check_name_lengths",
+    "manifest_for",
+    "replace_files",
     "signals_deferred",
     "write_atomic",
 ]
@@ -395,20 +397,7 @@ class OutputFolder:
         """
         if self._lock is None:
             raise RuntimeError("OutputFolder.commit needs the folder's lock: use it in `with`")
-        for name in files:
-            if not is_plain_name(name) or name in (MANIFEST, PENDING):
-                raise ValueError(f"output file names must be plain and not {MANIFEST}: {name!r}")
-        listing = {
-            name: {"bytes": len(data), "sha256": hashlib.sha256(data).hexdigest()}
-            for name, data in files.items()
-        }
-        manifest = {
-            "manifest_version": MANIFEST_VERSION,
-            "command": list(self.command),
-            "written": _now(),
-            "files": listing,
-        }
-        manifest_bytes = (json.dumps(manifest, indent=2) + "\n").encode()
+        manifest_bytes = manifest_for(files, self.command)
         staging = Path(
             tempfile.mkdtemp(
                 prefix=f".{self.path.name}.partial-{time.time_ns():x}-",
@@ -435,33 +424,15 @@ class OutputFolder:
                 os.rename(staging, self.path)
         if not swapped:
             shutil.rmtree(staging, ignore_errors=True)
-            self._replace_inside(files, manifest_bytes)
+            replace_files(self.path, files, manifest_bytes)
+            self.notes.append(
+                f"{self.path} cannot be renamed (a mount point?): its files were replaced one "
+                "by one, the manifest last"
+            )
         _fsync_folder(self.path.parent)
         if previous is not None:
             self._discard(previous)
         return [self.path / name for name in (*files, MANIFEST)]
-
-    def _replace_inside(self, files: Mapping[str, bytes], manifest: bytes) -> None:
-        """Where the folder itself cannot be renamed (a mount point: ``EBUSY``; another
-        file system: ``EXDEV``), replace its files one by one, each atomically
-        (:func:`write_atomic`): the new manifest first as :data:`PENDING`, so that at any
-        moment each file matches the old manifest or the pending one, then the files,
-        then ``manifest.json``; then what only the old set had is deleted (files
-        hybridkit did not write were refused before the run)."""
-        old = inventory(self.path).ours - {*files, MANIFEST, PENDING}
-        with signals_deferred():
-            write_atomic(self.path / PENDING, manifest)
-            for name, data in files.items():
-                write_atomic(self.path / name, data)
-            write_atomic(self.path / MANIFEST, manifest)
-            (self.path / PENDING).unlink()
-            for name in old:
-                (self.path / name).unlink(missing_ok=True)
-            _fsync_folder(self.path)
-        self.notes.append(
-            f"{self.path} cannot be renamed (a mount point?): its files were replaced one by "
-            "one, the manifest last"
-        )
 
     def _discard(self, previous: Path) -> None:
         """Delete what the previous run wrote (:func:`analysis._manifest.inventory`); keep
@@ -473,6 +444,72 @@ class OutputFolder:
             self.notes.append(kept_line(found.kept, previous))
         else:
             previous.rmdir()
+
+
+def manifest_for(files: Mapping[str, bytes], command: Sequence[str]) -> bytes:
+    """The bytes of the :data:`MANIFEST` of ``files``: each one's size and SHA-256, and the
+    command that wrote them.
+
+    Raises
+    ------
+    ValueError
+        If a name is not a plain file name (:func:`analysis._manifest.is_plain_name`) or is
+        one of the manifests'.
+
+    Examples
+    --------
+    >>> json.loads(manifest_for({"a.txt": b""}, ["hybridkit"]))["files"]["a.txt"]["bytes"]
+    0
+    """
+    for name in files:
+        if not is_plain_name(name) or name in (MANIFEST, PENDING):
+            raise ValueError(f"output file names must be plain and not {MANIFEST}: {name!r}")
+    manifest = {
+        "manifest_version": MANIFEST_VERSION,
+        "command": list(command),
+        "written": _now(),
+        "files": {
+            name: {"bytes": len(data), "sha256": hashlib.sha256(data).hexdigest()}
+            for name, data in files.items()
+        },
+    }
+    return (json.dumps(manifest, indent=2) + "\n").encode()
+
+
+def replace_files(
+    folder: Path,
+    files: Mapping[str, bytes],
+    manifest: bytes,
+    ignore: frozenset[str] | set[str] = frozenset(),
+) -> None:
+    """Replace a folder's files one by one, each atomically (:func:`write_atomic`), where the
+    folder itself is not swapped (a mount point: ``EBUSY``; another file system: ``EXDEV``;
+    a study's folder): the new manifest first as :data:`PENDING`, so that at any moment
+    each file matches the old manifest or the pending one, then the files, then
+    :data:`MANIFEST`; then what only the old set had is deleted. The caller has refused
+    files hybridkit did not write under the new names; those of other names are kept.
+
+    Parameters
+    ----------
+    folder : pathlib.Path
+        The folder, existing.
+    files : Mapping[str, bytes]
+        The new set (plain names).
+    manifest : bytes
+        Its manifest (:func:`manifest_for`).
+    ignore : set of str, optional
+        Entries that are not results (:func:`analysis._manifest.inventory`).
+    """
+    old = inventory(folder, ignore).ours - {*files, MANIFEST, PENDING}
+    with signals_deferred():
+        write_atomic(folder / PENDING, manifest)
+        for name, data in files.items():
+            write_atomic(folder / name, data)
+        write_atomic(folder / MANIFEST, manifest)
+        (folder / PENDING).unlink()
+        for name in old:
+            (folder / name).unlink(missing_ok=True)
+        _fsync_folder(folder)
 
 
 def acquire_lock(path: Path) -> FileLock | None:

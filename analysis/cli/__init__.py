@@ -175,7 +175,8 @@ def _dispatch(argv: list[str]) -> int:
     try:
         return int(args.handler(args) or 0)
     except WorkFailed as failure:
-        traceback.print_exception(failure.__cause__, file=sys.stderr)
+        if failure.__cause__ is not None:  # a failure of the program, not of its surroundings
+            traceback.print_exception(failure.__cause__, file=sys.stderr)
         print(f"{prefix}: error: {failure}", file=sys.stderr)
         return EXIT_FAILED
     except ValueError as error:

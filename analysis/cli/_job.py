@@ -25,7 +25,9 @@ Work = Callable[[Progress | None], tuple[str, Mapping[str, bytes]]]
 class WorkFailed(Exception):
     """The work raised after every check had passed: a failure, not bad input (exit status 1).
 
-    Its ``__cause__`` is the error the work raised; its message says what was kept.
+    Its ``__cause__`` is the error the work raised (its traceback is printed), or None for
+    a failure outside the program (a scheduler lost, a file in the way: one line); its
+    message says what was kept.
     """
 
 

@@ -5,7 +5,10 @@ each finished chunk is one Parquet file of ``DIR/members`` (see
 :mod:`analysis.studies._store`), so a killed study continues with
 ``--resume``. When every chunk is done the command prints the outcome
 fractions (and, for a model with an obstacle, the failure set against line
-M) and writes ``DIR/summary.json``, ``DIR/basin.png`` and ``DIR/fractions.png``.
+M) and writes ``DIR/summary.json``, ``DIR/basin.png`` and ``DIR/fractions.png``, with
+their sizes and SHA-256 in ``DIR/manifest.json``: a file of those names that
+hybridkit did not write (a user-edited ``summary.json``) refuses the folder
+before any work, and is never replaced.
 """
 
 from __future__ import annotations
@@ -18,7 +21,7 @@ from pathlib import Path
 
 from analysis.avoidance import DEFAULT_SENSING, SENSING_MODELS
 from analysis.cli._arguments import add_command, count, finite_positive, folder, seed
-from analysis.cli._job import working
+from analysis.cli._job import WorkFailed, working
 from analysis.cli._progress import chunk_bar
 from analysis.cli._resources import check_memory
 from analysis.cli._results import encode_json, png, provenance
@@ -33,6 +36,8 @@ DEFAULT_SAMPLES = 20
 #: The default chunks' largest size, by engine: a lock-step batch's cost per member falls
 #: until a few thousand members (per-call overhead), a simulate run's does not.
 MAX_CHUNK = {"ensemble": 2500, "simulate": 256}
+#: The study's results, written when every chunk is done.
+RESULT_FILES = ("summary.json", "basin.png", "fractions.png")
 #: Sweep points drawn in basin.png at most.
 MAX_PANELS = 6
 #: Copies of a member's state the ensemble engine and the tracker hold at once (the
@@ -323,7 +328,8 @@ def handle(args: argparse.Namespace) -> int:
         advice=f"use {advice}a smaller --chunk-size or fewer --workers",
     )
     out = args.out if args.out is not None else Path("hybridkit-out") / f"{args.preset}-basin"
-    folder = StudyFolder(out, config, resume=args.resume)  # refuse the folder before any work
+    # refuse the folder before any work
+    folder = StudyFolder(out, config, resume=args.resume, results=RESULT_FILES)
     for index, problem in folder.damaged().items():
         print(
             f"note: {Path(out) / 'members' / folder.part(index).name} is damaged ({problem}); "
@@ -339,14 +345,18 @@ def handle(args: argparse.Namespace) -> int:
         with chunk_bar(chunks, members, label=args.preset, quiet=args.quiet) as progress:
             table = run_study(config, out, resume=args.resume, executor=executor, progress=progress)
         text, files = _summary(table, model, config, args.command_line)
-    with StudyFolder(out, config, resume=True) as study:
-        for name, data in files.items():
-            study.write_file(name, data)
+    try:
+        with StudyFolder(out, config, resume=True) as study:
+            notes = study.commit_files(files, args.command_line)
+    except FileExistsError as error:  # one appeared during the run
+        raise WorkFailed(f"{error}: move them out; {kept}, and writes the results") from None
     print(text)
     print()
     print(f"wrote {len(table)} members to {Path(out) / 'members'}")  # as the user named it
-    for name in files:
+    for name in (*files, "manifest.json"):
         print(f"wrote {Path(out) / name}")
+    for note in notes:
+        print(f"note: {note}")
     return 0
 
 
@@ -415,9 +425,5 @@ def _summary(table, model, config, command):
     plot_fractions(
         [(model.name, table)], ax=bars.add_subplot(), by="point" if len(config.points) > 1 else None
     )
-    files = {
-        "summary.json": encode_json(document),
-        "basin.png": png(basin),
-        "fractions.png": png(bars),
-    }
+    files = dict(zip(RESULT_FILES, (encode_json(document), png(basin), png(bars)), strict=True))
     return "\n".join(lines), files

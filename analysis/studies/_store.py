@@ -5,7 +5,8 @@ Layout of ``DIR``::
     DIR/study.json                 the configuration and the hybridkit version (first),
                                    then the size and SHA-256 of each committed chunk
     DIR/members/part-00000.parquet one file per finished chunk: a Parquet dataset
-    DIR/...                        the summary and figures (written when it completes)
+    DIR/manifest.json              the size and SHA-256 of the study's results (last)
+    DIR/...                        the results: summary and figures (when it completes)
 
 ``DIR/members`` is one dataset: ``pandas.read_parquet(DIR / "members")``,
 ``pyarrow.dataset.dataset(DIR / "members")`` and
@@ -28,6 +29,16 @@ before its record was written) is run again and replaced. Anything else in
 beyond the study's chunks, another file, a folder) is refused before any
 work, named: ``pandas.read_parquet(DIR / "members")`` would mix it in.
 
+The study's results (the summary, the figures: every file but ``study.json``
+and ``members``) are a run folder's files (:mod:`analysis._manifest`): the
+folder's ``manifest.json`` records the size and SHA-256 of each when they are
+written (:meth:`StudyFolder.commit_files`, one by one, the manifest last), and
+a file counts as hybridkit's only if it matches. A file of a result's name that
+does not (a user-edited ``summary.json``) is never replaced: the folder is
+refused before any work when it names the results it will write
+(``results``), and the results are not written when one appears during the
+run; files of other names are kept, and named in one line.
+
 The folder is locked for the run (``PARENT/.DIR.lock``, as
 :class:`analysis.output.OutputFolder` locks its folders). It is refused
 before anything is written when it is a file, not writable, holds anything
@@ -42,7 +53,7 @@ import hashlib
 import io
 import json
 import os
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -50,13 +61,23 @@ import pandas as pd
 from filelock import FileLock
 
 from analysis import __version__
-from analysis._manifest import file_record, plain_status, sha256_of
+from analysis._manifest import (
+    MANIFEST,
+    PENDING,
+    file_record,
+    inventory,
+    kept_line,
+    plain_status,
+    sha256_of,
+)
 from analysis.output import (
     FolderBusyError,
     OutputLocationError,
     acquire_lock,
     check_location,
     check_name_lengths,
+    manifest_for,
+    replace_files,
     write_atomic,
 )
 from analysis.studies._chunks import RESULT_COLUMNS
@@ -68,8 +89,11 @@ __all__ = ["CONFIG_FILE", "MEMBERS", "StudyFolder"]
 CONFIG_FILE = "study.json"
 #: The dataset of the members, one Parquet file per chunk.
 MEMBERS = "members"
-#: Layout version of a study folder (3: the chunks' records in ``study.json``).
-FORMAT = 3
+#: Layout version of a study folder (3: the chunks' records in ``study.json``; 4: the
+#: results' in ``manifest.json``).
+FORMAT = 4
+#: The study's own entries, vouched for by ``study.json``: not results.
+OWN = frozenset({CONFIG_FILE, MEMBERS})
 #: Largest ``study.json`` read [bytes].
 CONFIG_LIMIT = 64 << 20
 
@@ -114,6 +138,10 @@ class StudyFolder:
         The study it holds or will hold.
     resume : bool
         Continue the study the folder holds (it must be this one); default False.
+    results : sequence of str, optional
+        The names of the results the study will write when it completes
+        (:meth:`commit_files`): a file of one of them that hybridkit did not write
+        refuses the folder now.
 
     Raises
     ------
@@ -133,7 +161,14 @@ class StudyFolder:
     [0]
     """
 
-    def __init__(self, path: str | Path, config: StudyConfig, *, resume: bool = False) -> None:
+    def __init__(
+        self,
+        path: str | Path,
+        config: StudyConfig,
+        *,
+        resume: bool = False,
+        results: Sequence[str] = (),
+    ) -> None:
         existing = os.path.isdir(path) and str(path).strip()  # False for too long a name
         # links resolved as check_location does, so that one folder has one lock
         self.path = Path(os.path.realpath(path)) if existing else check_location(path)
@@ -141,6 +176,7 @@ class StudyFolder:
             check_name_lengths(self.path, self.path.parent, path)
         self.config = config
         self.resume = resume
+        self.results = tuple(results)
         self._lock: FileLock | None = None
         self._chunks: dict[int, tuple[int, str]] = {}  # committed: size and SHA-256
         self._finished: set[int] | None = None  # verified, once per opening
@@ -199,6 +235,13 @@ class StudyFolder:
                 f"--out {self.path}: its {MEMBERS} folder holds files that are not this "
                 f"study's chunks ({shown}), which a Parquet reader of {MEMBERS} would mix "
                 "in: move them out of it"
+            )
+        blocking = self._blocking(self.results)
+        if blocking:
+            raise OutputLocationError(
+                f"--out {self.path} holds files hybridkit did not write there "
+                f"({', '.join(blocking)}), which completing the study would replace: "
+                "move them out of it"
             )
         if not self.resume:
             done = len(self.finished())
@@ -331,12 +374,43 @@ class StudyFolder:
         if self._finished is not None:
             self._finished.add(index)
 
-    def write_file(self, name: str, data: bytes) -> Path:
-        """Store a file beside the dataset (the summary, a figure), atomically."""
-        if Path(name).name != name or name in (CONFIG_FILE, MEMBERS):
-            raise ValueError(f"study file names must be plain, not {CONFIG_FILE}: {name!r}")
-        write_atomic(self.path / name, data)
-        return self.path / name
+    def _blocking(self, names: Sequence[str]) -> tuple[str, ...]:
+        """The files of the results ``names`` (and their manifests) that hybridkit did not
+        write, as ``"name (why)"``: writing the results would replace them."""
+        if not names:
+            return ()
+        return inventory(self.path, OWN).kept_of({*names, MANIFEST, PENDING})
+
+    def commit_files(self, files: Mapping[str, bytes], command: Sequence[str] = ()) -> list[str]:
+        """Store the study's results beside the dataset (the summary, the figures) with their
+        manifest, one by one, the manifest last (:func:`analysis.output.replace_files`),
+        replacing only results hybridkit wrote (module docstring).
+
+        Returns
+        -------
+        list of str
+            Notes: one line naming the files kept beside them, if any.
+
+        Raises
+        ------
+        FileExistsError
+            If a file of one of these names (or of the manifests') is not hybridkit's:
+            nothing is written, and the message names them.
+        """
+        if self._lock is None:
+            raise RuntimeError("StudyFolder.commit_files needs the folder's lock: use it in `with`")
+        if OWN & set(files):
+            raise ValueError(f"study results cannot be named {CONFIG_FILE} or {MEMBERS}")
+        manifest = manifest_for(files, command)
+        blocking = self._blocking(list(files))
+        if blocking:
+            raise FileExistsError(
+                f"{self.path} holds files hybridkit did not write ({', '.join(blocking)}), "
+                "which the study's results would replace"
+            )
+        replace_files(self.path, files, manifest, OWN)
+        kept = inventory(self.path, OWN).kept
+        return [kept_line(kept, self.path)] if kept else []
 
     def table(self) -> pd.DataFrame:
         """Every finished member, in member order (the chunks' files, opened here: pyarrow

@@ -20,7 +20,7 @@ def test_basin_writes_the_dataset_summary_and_figures(tmp_path, capsys):
     printed = capsys.readouterr().out
     assert "failure set behind the obstacle against line M" in printed
     assert sorted(p.name for p in out.iterdir()) == [
-        "basin.png", "fractions.png", "members", "study.json", "summary.json"
+        "basin.png", "fractions.png", "manifest.json", "members", "study.json", "summary.json"
     ]  # fmt: skip
     table = pd.read_parquet(out / "members")
     assert len(table) == 9 and (table["outcome"] == "stuck").sum() == 3
@@ -33,6 +33,36 @@ def test_basin_writes_the_dataset_summary_and_figures(tmp_path, capsys):
     before = {p.name: p.stat().st_mtime_ns for p in (out / "members").iterdir()}
     assert main([*ARGS, "--out", str(out), "--resume"]) == 0  # nothing left to run
     assert {p.name: p.stat().st_mtime_ns for p in (out / "members").iterdir()} == before
+    capsys.readouterr()
+    (out / "summary.json").write_text("my edit")  # regression: it was replaced silently
+    assert main([*ARGS, "--out", str(out), "--resume"]) == 2
+    assert "summary.json (changed since hybridkit wrote it)" in capsys.readouterr().err
+    assert (out / "summary.json").read_text() == "my edit"
+
+
+def test_a_result_file_that_appears_during_the_study_is_kept_in_one_line(
+    tmp_path, capsys, monkeypatch
+):
+    from analysis.cli import basin
+
+    out = tmp_path / "study"
+    summary = basin._summary
+
+    def and_a_user_writes_summary_json(*args):
+        (out / "summary.json").write_text("mine")
+        return summary(*args)
+
+    monkeypatch.setattr(basin, "_summary", and_a_user_writes_summary_json)
+    assert main([*ARGS, "--workers", "1", "--out", str(out)]) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert "summary.json (not in its manifest)" in err and "--resume continues" in err
+    assert sorted(p.name for p in out.iterdir()) == ["members", "study.json", "summary.json"]
+    assert (out / "summary.json").read_text() == "mine"
+    monkeypatch.setattr(basin, "_summary", summary)
+    (out / "summary.json").unlink()
+    assert main([*ARGS, "--out", str(out), "--resume"]) == 0
+    assert json.loads((out / "summary.json").read_text())["members"] == 9
 
 
 def test_fig4_14_draws_random_starts_and_headings_in_its_green_region(tmp_path):
