@@ -13,7 +13,8 @@ text that the terminal's encoding cannot show is printed escaped):
       written (disk full, I/O error), a simulation failed (its
       traceback is printed, then one line saying what was kept): the
       previous results are untouched (a study keeps its finished
-      chunks); or standard output was closed before all was printed
+      chunks); a Dask scheduler lost during a study (one line); or
+      standard output was closed before all was printed
       (``hybridkit list | head -1``: nothing is said)
 2     bad input: a bad option or value, an unusable ``--out``, a folder
       another run holds, a run too large for the memory; nothing was run

@@ -32,7 +32,11 @@ class WorkFailed(Exception):
 
 
 @contextmanager
-def working(kept: str, bad_input: tuple[type[Exception], ...] = ()) -> Iterator[None]:
+def working(
+    kept: str,
+    bad_input: tuple[type[Exception], ...] = (),
+    outside: tuple[type[Exception], ...] = (),
+) -> Iterator[None]:
     """Mark the work: an error raised in it (but an ``OSError``, a busy or unusable folder,
     or one of ``bad_input``) becomes :class:`WorkFailed`, so that a ``ValueError`` from
     deep in a run is not reported as bad input.
@@ -44,6 +48,9 @@ def working(kept: str, bad_input: tuple[type[Exception], ...] = ()) -> Iterator[
     bad_input : tuple of exception types
         Errors that stay bad input though raised in the work (a scheduler found
         unreachable as the study starts).
+    outside : tuple of exception types
+        Failures outside the program (a scheduler lost on the way): a
+        :class:`WorkFailed` of one line, their message and ``kept``, without a traceback.
 
     Examples
     --------
@@ -55,6 +62,8 @@ def working(kept: str, bad_input: tuple[type[Exception], ...] = ()) -> Iterator[
     """
     try:
         yield
+    except outside as error:
+        raise WorkFailed(f"{error}; {kept}") from None
     except (OSError, FolderBusyError, OutputLocationError, *bad_input):
         raise
     except Exception as error:

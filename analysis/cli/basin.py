@@ -309,6 +309,7 @@ def handle(args: argparse.Namespace) -> int:
     """
     from analysis.studies import (
         SchedulerError,
+        SchedulerLost,
         StudyFolder,
         check_study,
         executor_for,
@@ -341,7 +342,7 @@ def handle(args: argparse.Namespace) -> int:
     executor = executor_for(args.scheduler, max(1, min(args.workers, chunks)))
     members = round(config.n_members * chunks / config.n_chunks)
     kept = f"every finished chunk is kept in {Path(out) / 'members'}: --resume continues"
-    with working(kept, bad_input=(SchedulerError,)):
+    with working(kept, bad_input=(SchedulerError,), outside=(SchedulerLost,)):
         with chunk_bar(chunks, members, label=args.preset, quiet=args.quiet) as progress:
             table = run_study(config, out, resume=args.resume, executor=executor, progress=progress)
         text, files = _summary(table, model, config, args.command_line)

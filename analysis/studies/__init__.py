@@ -29,6 +29,7 @@ from analysis.studies._plots import OUTCOME_COLOURS as OUTCOME_COLOURS
 from analysis.studies._plots import plot_basin as plot_basin
 from analysis.studies._plots import plot_fractions as plot_fractions
 from analysis.studies._scheduler import SchedulerError as SchedulerError
+from analysis.studies._scheduler import SchedulerLost as SchedulerLost
 from analysis.studies._store import StudyFolder as StudyFolder
 from analysis.studies._study import check_study as check_study
 from analysis.studies._study import run_study as run_study
@@ -46,6 +47,7 @@ __all__ = [
     "LocalExecutor",
     "Obstacle",
     "SchedulerError",
+    "SchedulerLost",
     "StudyConfig",
     "StudyFolder",
     "basin_models",

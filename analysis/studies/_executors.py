@@ -23,6 +23,7 @@ import logging
 import multiprocessing
 import signal
 from collections.abc import Iterator, Mapping, Sequence
+from concurrent.futures import CancelledError
 from typing import Any
 
 import pandas as pd
@@ -32,9 +33,17 @@ from analysis.studies import _scheduler
 from analysis.studies._chunks import run_chunk
 from analysis.studies._config import StudyConfig
 from analysis.studies._models import BasinModel
-from analysis.studies._scheduler import SchedulerError, parse_scheduler, probe_scheduler
+from analysis.studies._scheduler import (
+    SchedulerError,
+    SchedulerLost,
+    parse_scheduler,
+    probe_scheduler,
+)
 
-__all__ = ["DaskExecutor", "LocalExecutor", "SchedulerError", "executor_for"]
+__all__ = ["DaskExecutor", "LocalExecutor", "SchedulerError", "SchedulerLost", "executor_for"]
+
+#: Why distributed cancels a future when its client loses the scheduler.
+CONNECTION_LOST = "scheduler-connection-lost"
 
 Results = Iterator[tuple[int, pd.DataFrame]]
 
@@ -201,7 +210,15 @@ class DaskExecutor:
         indices: Sequence[int],
         models: Mapping[str, BasinModel] | None = None,
     ) -> Results:
-        """Submit the chunks; yield ``(index, table)`` as each finishes."""
+        """Submit the chunks; yield ``(index, table)`` as each finishes.
+
+        Raises
+        ------
+        SchedulerLost
+            When the connection to the scheduler is lost on the way (the client no longer
+            running, or the futures cancelled for :data:`CONNECTION_LOST`); a chunk's own
+            error is raised as it is.
+        """
         if self._client is None:
             raise RuntimeError("DaskExecutor.map needs the cluster: use the executor in `with`")
         futures = {
@@ -211,6 +228,13 @@ class DaskExecutor:
         try:
             for future, table in self._distributed.as_completed(futures, with_results=True):
                 yield futures[future], table
+        except (OSError, CancelledError) as error:
+            if self._client.status == "running" and getattr(error, "reason", "") != CONNECTION_LOST:
+                raise  # a chunk's own error, or a future cancelled by someone
+            raise SchedulerLost(
+                f"lost the Dask scheduler {self.address} after the study had started "
+                f"({type(error).__name__})"
+            ) from None
         finally:
             for future in futures:
                 future.cancel()

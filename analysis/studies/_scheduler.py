@@ -17,7 +17,13 @@ import struct
 import time
 from urllib.parse import urlsplit
 
-__all__ = ["SCHEDULER_TIMEOUT", "SchedulerError", "parse_scheduler", "probe_scheduler"]
+__all__ = [
+    "SCHEDULER_TIMEOUT",
+    "SchedulerError",
+    "SchedulerLost",
+    "parse_scheduler",
+    "probe_scheduler",
+]
 
 #: The longest wait for a scheduler's connection and handshake [s].
 SCHEDULER_TIMEOUT = 10.0
@@ -28,6 +34,12 @@ HANDSHAKE_LIMIT = 1 << 16
 class SchedulerError(ValueError):
     """The Dask scheduler cannot be reached: bad input (the command line's exit status 2),
     though found only when the study starts."""
+
+
+class SchedulerLost(Exception):
+    """The Dask scheduler went away after the study had started: a failure outside the
+    program (the command line's exit status 1, one line); the chunks stored so far are
+    kept, and a resume continues."""
 
 
 def parse_scheduler(address: str) -> tuple[str, int]:
