@@ -124,7 +124,7 @@ class BasinModel:
         The region's frame ``(ox, oy, angle)`` (:class:`~analysis.studies.StudyConfig`);
         default the world's.
     t_final : float
-        Default horizon [s].
+        Default horizon [s], finite and > 0.
     parameters : Mapping[str, float]
         The parameters a study may sweep, with their values in this model.
     build : callable
@@ -192,6 +192,7 @@ class BasinModel:
     def __post_init__(self) -> None:
         if self.engine not in ENGINES:
             raise ValueError(f"engine must be one of {ENGINES}, got {self.engine!r}")
+        object.__setattr__(self, "t_final", validate.positive("t_final", self.t_final))
 
     @property
     def default_sensing(self) -> str | None:

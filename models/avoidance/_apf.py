@@ -91,7 +91,7 @@ def apf_clearance(point, center, radius, params: ApfParameters, axis=None) -> Cl
     center : array_like, shape (..., 2)
         Detected centre.
     radius : array_like, shape (...)
-        Detected radius.
+        Detected radius, >= 0 (0: a point; NaN: no circle, a NaN clearance).
     params : ApfParameters
     axis : array_like, shape (...), optional
         Direction of the diamond's near corner [rad]; default: from the centre
@@ -108,7 +108,10 @@ def apf_clearance(point, center, radius, params: ApfParameters, axis=None) -> Cl
     4.0
     """
     if params.shape == "circle":
-        return circle_clearance(point, center, np.asarray(radius, dtype=float) + params.h)
+        radius = np.asarray(radius, dtype=float)
+        if (radius < 0.0).any():  # -h would pass as a point once h is added: named here
+            validate.nonnegative_everywhere("radius", radius, nan="no circle")
+        return circle_clearance(point, center, radius + params.h)
     if axis is None:
         offset = np.asarray(point, dtype=float) - np.asarray(center, dtype=float)
         axis = np.arctan2(offset[..., 1], offset[..., 0])

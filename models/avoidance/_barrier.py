@@ -19,6 +19,12 @@ from .._operands import log, operand
 __all__ = ["log_barrier", "log_barrier_partials", "printed_potential", "printed_potential_slope"]
 
 
+def _check_rho(rho) -> None:
+    """Refuse a barrier range that is not finite and > 0 (a ValueError naming ``rho``)."""
+    if not (isinstance(rho, float) and 0.0 < rho < math.inf):  # the float path: no call
+        validate.positive("rho", rho)
+
+
 def _shape(z, rho):
     """``b(z) = (z - rho)^2 log(rho / z)`` on ``[0, rho]``, 0 beyond; ``b(0) = inf``."""
     z = operand(z)
@@ -64,8 +70,7 @@ def log_barrier(z, J, rho):
     >>> float(log_barrier(0.0, 0.0, 0.75))
     inf
     """
-    if not (isinstance(rho, float) and 0.0 < rho < math.inf):  # the float path: no call
-        validate.positive("rho", rho)
+    _check_rho(rho)
     b, _ = _shape(z, rho)
     return (abs(operand(J)) + 1.0) * b
 
@@ -93,6 +98,7 @@ def log_barrier_partials(z, J, rho):
     >>> [round(float(d), 12) for d in log_barrier_partials(0.25, 1.0, 0.75)]
     [-4.197224577336, 0.274653072167]
     """
+    _check_rho(rho)
     b, active = _shape(z, rho)
     z = np.asarray(z, dtype=float)
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -114,7 +120,7 @@ def printed_potential(z, rho):
     z : array_like
         Distance to the safety region (``d`` of Eq. 4-1.1b), >= 0.
     rho : float
-        Repulsion range [m], > 0.
+        Repulsion range [m], > 0 (else a ValueError).
 
     Returns
     -------
@@ -125,6 +131,7 @@ def printed_potential(z, rho):
     >>> float(printed_potential(0.0, 0.75)), round(float(printed_potential(0.5, 0.75)), 12)
     (0.0, -0.17328679514)
     """
+    _check_rho(rho)
     z = np.asarray(z, dtype=float)
     with np.errstate(divide="ignore", invalid="ignore"):
         value = np.where(z > 0, z * z * np.log(z), 0.0)
@@ -139,7 +146,7 @@ def printed_potential_slope(z, rho):
     z : array_like
         Distance, >= 0.
     rho : float
-        Repulsion range [m], > 0.
+        Repulsion range [m], > 0 (else a ValueError).
 
     Returns
     -------
@@ -150,6 +157,7 @@ def printed_potential_slope(z, rho):
     >>> float(printed_potential_slope(np.exp(-0.5), 0.75))
     0.0
     """
+    _check_rho(rho)
     z = np.asarray(z, dtype=float)
     with np.errstate(divide="ignore", invalid="ignore"):
         value = np.where(z > 0, z * (2.0 * np.log(z) + 1.0), 0.0)

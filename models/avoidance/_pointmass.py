@@ -192,7 +192,7 @@ class PointMassScenario:
     source, center : (float, float)
         Target and obstacle centre.
     radius : float
-        Obstacle radius.
+        Obstacle radius, finite and > 0.
     """
 
     apf: HybridAutomaton
@@ -201,6 +201,9 @@ class PointMassScenario:
     source: tuple[float, float]
     center: tuple[float, float]
     radius: float
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "radius", validate.positive("radius", self.radius))
 
     def initial_states(self, start=None) -> tuple[np.ndarray, np.ndarray]:
         """``(apf_x0, haf_x0)`` for :func:`hybrid.simulate`: the start (default

@@ -37,7 +37,7 @@ import weakref
 
 import numpy as np
 
-from hybrid import SampledDataSystem
+from hybrid import SampledDataSystem, validate
 from hybrid.batch import stack_states
 
 from .._backends import compiled
@@ -79,7 +79,7 @@ def phi_window_samples(haf: HafParameters, period: float) -> int:
     haf : HafParameters
         ``phi_samples`` at ``phi_rate``.
     period : float
-        Controller period [s].
+        Controller period [s], finite and > 0.
 
     Returns
     -------
@@ -90,6 +90,7 @@ def phi_window_samples(haf: HafParameters, period: float) -> int:
     >>> phi_window_samples(HafParameters(kappa=3.0, mu=2.0, lam=0.5), 1 / 40)
     1000
     """
+    period = validate.positive("period", period)
     if haf.phi_filter == "first-order":
         return 1
     return max(1, round(haf.phi_window / period))

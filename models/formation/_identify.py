@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hybrid import validate
 from models.formation._parameters import FollowerParameters
 from models.formation._tracking import range_bearing
 
@@ -86,7 +87,7 @@ def follower_view(
         Detected circles ``(x~, y~, r)`` in the follower's frame (Eq. 5-2.1);
         no slots (``n_slots = 0``) is a view with nothing detected.
     z_d, psi_d : float
-        The expected distance and bearing of the target.
+        The expected distance (finite, > 0) and bearing of the target.
     params : FollowerParameters
         ``r_thres``, ``match``, ``obstacle_distance`` and the ranges.
     truth : array_like, shape (..., n_robots, 2), optional
@@ -112,6 +113,7 @@ def follower_view(
     >>> bool(view.mistaken)
     False
     """
+    z_d = validate.positive("z_d", z_d)
     d = np.asarray(detections, dtype=float)
     if d.ndim < 2 or d.shape[-1] != 3:
         raise ValueError(f"`detections` must have shape (..., n_slots, 3), got {d.shape}")
