@@ -14,7 +14,8 @@ hybridkit, and so may be deleted or replaced, only when all of these hold:
   not a folder);
 * its size and SHA-256 are those its entry records.
 
-The manifest itself counts when it is valid. :data:`PENDING` is the manifest
+The manifest itself counts when it is valid. The lock and owner files a folder
+holds when its parent is not writable (:data:`HIDDEN`) are neither. :data:`PENDING` is the manifest
 of a set being written file by file (:class:`analysis.output.OutputFolder`
 where the folder cannot be renamed); a file matching either counts.
 Everything else is kept, and named with the reason.
@@ -32,6 +33,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 __all__ = [
+    "HIDDEN",
+    "INSIDE_LOCK",
+    "INSIDE_OWNER",
     "MANIFEST",
     "PENDING",
     "Inventory",
@@ -47,6 +51,11 @@ __all__ = [
 MANIFEST = "manifest.json"
 #: The manifest of a set being written file by file; removed when the set is complete.
 PENDING = ".manifest.pending.json"
+#: The lock and owner files of a folder whose parent is not writable, kept inside it
+#: (:func:`analysis.output.lock_place`): never results, never listed.
+INSIDE_LOCK = ".hybridkit.lock"
+INSIDE_OWNER = ".hybridkit.owner"
+HIDDEN = frozenset({INSIDE_LOCK, INSIDE_OWNER})
 #: Largest manifest read [bytes]; hybridkit's own are a few hundred bytes per file.
 MANIFEST_LIMIT = 1 << 20
 _SHA256 = re.compile(r"^[0-9a-f]{64}$")
@@ -207,7 +216,7 @@ def inventory(folder: Path, ignore: frozenset[str] | set[str] = frozenset()) -> 
         except _NotHybridkits as error:
             manifests[name] = f"not hybridkit's: {error}"
     ours, kept = set(), {}
-    for name in sorted(set(os.listdir(folder)) - set(ignore)):
+    for name in sorted(set(os.listdir(folder)) - set(ignore) - HIDDEN):
         if name in manifests:
             why = manifests[name]
         elif name in listed:

@@ -32,7 +32,11 @@ folder, ``--out DIR``, and that folder is replaced as a whole:
    by one inside it instead, each atomically, the manifest last (written
    first as ``.manifest.pending.json``, so that a crash leaves every file
    matching one of the two manifests): a reader may then see a mixed set
-   for a moment.
+   for a moment. Where ``PARENT`` is not writable but ``DIR`` is (a mount
+   point in a read-only parent: ``--out /out``), the lock and owner files are
+   kept inside ``DIR`` under hidden names (``.hybridkit.lock``,
+   ``.hybridkit.owner``, :func:`lock_place`) that are never results, and its
+   files are replaced one by one in the same way.
 5. **Recovered** on the next run into ``DIR`` (under the lock): a crash
    between the two renames leaves ``DIR`` missing and a ``.previous``
    folder, which is renamed back; a ``.previous`` folder beside ``DIR`` (a
@@ -62,7 +66,15 @@ from typing import Any
 
 from filelock import FileLock, Timeout
 
-from analysis._manifest import MANIFEST, PENDING, inventory, is_plain_name, kept_line
+from analysis._manifest import (
+    INSIDE_LOCK,
+    INSIDE_OWNER,
+    MANIFEST,
+    PENDING,
+    inventory,
+    is_plain_name,
+    kept_line,
+)
 
 __all__ = [
     "MANIFEST",
@@ -72,9 +84,11 @@ __all__ = [
     "acquire_lock",
     "check_location",
     "check_name_lengths",
+    "lock_place",
     "manifest_for",
     "replace_files",
     "signals_deferred",
+    "writable",
     "write_atomic",
 ]
 
@@ -197,11 +211,11 @@ def check_location(path: str | Path, flag: str = "--out") -> Path:
         raise OutputLocationError(f"{flag} {path} is under {ancestor}, which is a file")
     if os.path.exists(target) and not os.path.isdir(target):
         raise OutputLocationError(f"{flag} {path} is a file, not a folder")
-    if not os.access(ancestor, os.W_OK | os.X_OK):
+    if os.path.isdir(target) and not writable(target):
+        raise OutputLocationError(f"{flag} {path} is a folder that is not writable")
+    if not writable(ancestor) and not os.path.isdir(target):  # else: kept inside it
         raise OutputLocationError(f"{flag} {path}: the folder {ancestor} is not writable")
     check_name_lengths(target, ancestor, path, flag)
-    if os.path.isdir(target) and not os.access(target, os.W_OK | os.X_OK):
-        raise OutputLocationError(f"{flag} {path} is a folder that is not writable")
     if os.path.isdir(target):
         kept = inventory(target).kept
         if kept:
@@ -314,15 +328,26 @@ class OutputFolder:
     notes: list[str] = field(default_factory=list, init=False)
 
     @property
+    def _inside(self) -> bool:
+        """Whether the lock and owner files are inside the folder (its parent not writable):
+        then there is no staging folder, and its files are replaced one by one."""
+        return lock_place(self.path) == self.path
+
+    @property
     def _lock_path(self) -> Path:
-        return self.path.parent / f".{self.path.name}.lock"
+        return _lock_file(self.path)
 
     @property
     def _owner_path(self) -> Path:
+        if self._inside:
+            return self.path / INSIDE_OWNER
         return self.path.parent / f".{self.path.name}.owner"
 
     def _siblings(self, kind: str) -> list[Path]:
-        """Folders ``.DIR.KIND-*`` beside the folder (links to folders are not hybridkit's)."""
+        """Folders ``.DIR.KIND-*`` beside the folder (links to folders are not hybridkit's;
+        none where the parent is not writable)."""
+        if self._inside:
+            return []
         found = self.path.parent.glob(f".{glob.escape(self.path.name)}.{kind}-*")
         return sorted(p for p in found if p.is_dir() and not p.is_symlink())
 
@@ -398,6 +423,13 @@ class OutputFolder:
         if self._lock is None:
             raise RuntimeError("OutputFolder.commit needs the folder's lock: use it in `with`")
         manifest_bytes = manifest_for(files, self.command)
+        if self._inside:
+            replace_files(self.path, files, manifest_bytes)
+            self.notes.append(
+                f"the folder holding {self.path} is not writable: its files were replaced one "
+                "by one, the manifest last"
+            )
+            return [self.path / name for name in (*files, MANIFEST)]
         staging = Path(
             tempfile.mkdtemp(
                 prefix=f".{self.path.name}.partial-{time.time_ns():x}-",
@@ -512,20 +544,51 @@ def replace_files(
         _fsync_folder(folder)
 
 
+def writable(folder: str | Path) -> bool:
+    """Whether files can be created and removed in ``folder`` (write and search access)."""
+    return os.access(folder, os.W_OK | os.X_OK)
+
+
+def lock_place(path: Path) -> Path:
+    """Where the folder ``path``'s lock, owner and staging live: its parent, unless the
+    parent is not writable while ``path`` is an existing, writable folder (a mount point
+    such as ``--out /out`` in a container): then inside it, under hidden names
+    (:data:`analysis._manifest.HIDDEN`) that are never results.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> folder = Path(tempfile.mkdtemp())
+    >>> lock_place(folder / "new") == folder
+    True
+    """
+    if os.path.isdir(path) and not writable(path.parent) and writable(path):
+        return path
+    return path.parent
+
+
+def _lock_file(path: Path) -> Path:
+    if lock_place(path) == path:
+        return path / INSIDE_LOCK
+    return path.parent / f".{path.name}.lock"
+
+
 def acquire_lock(path: Path) -> FileLock | None:
-    """Take the lock ``PARENT/.DIR.lock`` of the folder ``path`` at once (creating
-    ``PARENT``); None if another process holds it.
+    """Take the lock of the folder ``path`` at once: ``PARENT/.DIR.lock`` (creating
+    ``PARENT``), or ``DIR/.hybridkit.lock`` where the parent is not writable
+    (:func:`lock_place`); None if another process holds it.
 
     Raises
     ------
     OutputLocationError
         If the lock file cannot be created there (a file system such as ``/proc`` that
-        takes no new files, a full disk), naming it and why: not taken for a busy folder.
+        takes no new files, a full disk, a link in its place), naming it and why: not
+        taken for a busy folder.
     """
-    path.parent.mkdir(parents=True, exist_ok=True)
-    lock_path = path.parent / f".{path.name}.lock"
-    try:
-        os.close(os.open(lock_path, os.O_WRONLY | os.O_CREAT, 0o666))
+    lock_path = _lock_file(path)
+    lock_path.parent.mkdir(parents=True, exist_ok=True)
+    try:  # not through a link: filelock truncates the file it opens
+        os.close(os.open(lock_path, os.O_WRONLY | os.O_CREAT | getattr(os, "O_NOFOLLOW", 0), 0o666))
     except OSError as error:
         raise OutputLocationError(
             f"--out {path}: its lock file {lock_path} cannot be created ({error.strerror})"

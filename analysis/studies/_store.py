@@ -39,7 +39,8 @@ refused before any work when it names the results it will write
 (``results``), and the results are not written when one appears during the
 run; files of other names are kept, and named in one line.
 
-The folder is locked for the run (``PARENT/.DIR.lock``, as
+The folder is locked for the run (``PARENT/.DIR.lock``, or ``DIR/.hybridkit.lock``
+where the parent is not writable, as
 :class:`analysis.output.OutputFolder` locks its folders). It is refused
 before anything is written when it is a file, not writable, holds anything
 but a study, holds another study (the stored configuration or hybridkit
@@ -62,6 +63,7 @@ from filelock import FileLock
 
 from analysis import __version__
 from analysis._manifest import (
+    HIDDEN,
     MANIFEST,
     PENDING,
     file_record,
@@ -193,7 +195,7 @@ class StudyFolder:
         if not os.access(self.path, os.W_OK | os.X_OK):
             raise OutputLocationError(f"--out {self.path} is not writable")
         if not _is_study(self.path):
-            entries = sorted(p.name for p in self.path.iterdir())
+            entries = sorted(set(os.listdir(self.path)) - HIDDEN)
             if entries:
                 shown = ", ".join(entries[:5]) + (", ..." if len(entries) > 5 else "")
                 raise OutputLocationError(
