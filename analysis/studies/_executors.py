@@ -166,6 +166,8 @@ class DaskExecutor:
         self._distributed = distributed
         self.address, self.workers = address, workers
         self._client = self._cluster = None
+        self._client_log: logging.Logger | None = None
+        self._client_level = logging.NOTSET
 
     def __enter__(self) -> DaskExecutor:
         distributed = self._distributed
@@ -184,6 +186,11 @@ class DaskExecutor:
                 self._client = distributed.Client(self._cluster)
             else:
                 probe_scheduler(self.address)  # bounded: the client's handshake is not
+                # a lost scheduler is said in one line (SchedulerLost), not also in the
+                # client's log ("Failed to reconnect to scheduler ...")
+                self._client_log = logging.getLogger("distributed.client")
+                self._client_level = self._client_log.level
+                self._client_log.setLevel(logging.CRITICAL)
                 self._client = distributed.Client(
                     self.address, timeout=_scheduler.SCHEDULER_TIMEOUT
                 )
@@ -200,6 +207,9 @@ class DaskExecutor:
     def __exit__(self, *exc_info: Any) -> None:
         if self._client is not None:
             self._client.close()
+        if self._client_log is not None:
+            self._client_log.setLevel(self._client_level)
+            self._client_log = None
         if self._cluster is not None:
             self._cluster.close()
         self._client = self._cluster = None
@@ -227,6 +237,8 @@ class DaskExecutor:
         }
         try:
             for future, table in self._distributed.as_completed(futures, with_results=True):
+                if isinstance(table, CancelledError):  # a cancelled future's result is its error
+                    raise table
                 yield futures[future], table
         except (OSError, CancelledError) as error:
             if self._client.status == "running" and getattr(error, "reason", "") != CONNECTION_LOST:

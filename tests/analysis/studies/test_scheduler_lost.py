@@ -2,7 +2,8 @@
 
 The client is a fake that runs the first chunks and then fails as distributed's
 client does when its scheduler goes away (its futures cancelled for
-``scheduler-connection-lost``, or the connection's ``CommClosedError``).
+``scheduler-connection-lost``, which ``as_completed`` yields as their results, or the
+connection's ``CommClosedError``); one test closes a real in-process scheduler.
 """
 
 import types
@@ -50,6 +51,8 @@ class FakeClient:
             yield future, future.run()
         if not self.still_running:
             self.status = "connecting"  # as distributed's _reconnect sets it
+        if isinstance(self.error, FutureCancelledError):  # a cancelled future's result
+            yield next(iter(futures)), self.error
         raise self.error
 
     def close(self):
@@ -122,3 +125,25 @@ def test_the_command_line_exits_1_in_one_line_and_resume_completes(tmp_path, mon
     assert "damaged" not in capsys.readouterr().err
     assert all((out / "members" / name).read_bytes() == data for name, data in kept.items())
     assert len(pd.read_parquet(out / "members")) == 9
+
+
+@pytest.mark.slow  # the in-process cluster takes some 30 s to stop without its scheduler
+def test_a_real_scheduler_closed_after_the_first_chunk(tmp_path, whole):
+    """distributed's own behaviour: the cancelled futures come out of ``as_completed``
+    as results (an earlier version took the error for a chunk's table: AttributeError)."""
+    with distributed.LocalCluster(
+        n_workers=1, threads_per_worker=1, processes=False, protocol="tcp://",
+        dashboard_address=None,
+    ) as cluster:  # fmt: skip
+
+        def close_the_scheduler(chunks, members):
+            if cluster.scheduler.status.name != "closed":
+                cluster.sync(cluster.scheduler.close)
+
+        with pytest.raises(SchedulerLost, match="after the study had started"):
+            run_study(CONFIG, tmp_path / "study", executor=DaskExecutor(cluster.scheduler_address),
+                      progress=close_the_scheduler, models=MODELS)  # fmt: skip
+    kept = sorted(p.name for p in (tmp_path / "study" / "members").iterdir())
+    assert 1 <= len(kept) < CONFIG.n_chunks
+    resumed = run_study(CONFIG, tmp_path / "study", resume=True, models=MODELS)
+    pd.testing.assert_frame_equal(resumed, whole)
