@@ -51,7 +51,9 @@ def log_barrier(z, J, rho):
     Parameters
     ----------
     z : array_like
-        Squared distance to the excluded set (``d_q`` of Eq. 4-2.1), >= 0.
+        Squared distance to the excluded set (``d_q`` of Eq. 4-2.1), >= 0. A signal, not
+        a parameter, so never refused: at or below 0 the barrier is ``+inf``, and NaN
+        (nothing detected) gives 0.
     J : array_like
         The measured signal, broadcastable against ``z``.
     rho : float
@@ -85,9 +87,9 @@ def log_barrier_partials(z, J, rho):
     Parameters
     ----------
     z, J : array_like
-        As for :func:`log_barrier`; ``z > 0``.
+        As for :func:`log_barrier`; ``z > 0`` (NaN: nothing detected, both 0).
     rho : float
-        Barrier range, > 0.
+        Barrier range, > 0 (else a ValueError).
 
     Returns
     -------
@@ -118,7 +120,8 @@ def printed_potential(z, rho):
     Parameters
     ----------
     z : array_like
-        Distance to the safety region (``d`` of Eq. 4-1.1b), >= 0.
+        Distance to the safety region (``d`` of Eq. 4-1.1b), >= 0; 0 at or below 0 and
+        for NaN (nothing detected), as printed (no barrier).
     rho : float
         Repulsion range [m], > 0 (else a ValueError).
 
@@ -144,7 +147,7 @@ def printed_potential_slope(z, rho):
     Parameters
     ----------
     z : array_like
-        Distance, >= 0.
+        Distance, >= 0; 0 at or below 0 and for NaN, as :func:`printed_potential`.
     rho : float
         Repulsion range [m], > 0 (else a ValueError).
 
