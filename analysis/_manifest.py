@@ -14,7 +14,8 @@ hybridkit, and so may be deleted or replaced, only when all of these hold:
   not a folder);
 * its size and SHA-256 are those its entry records.
 
-The manifest itself counts when it is valid. :data:`PENDING` is the manifest
+The manifest itself counts when it is valid. The lock and owner files a folder
+holds when its parent is not writable (:data:`HIDDEN`) are neither. :data:`PENDING` is the manifest
 of a set being written file by file (:class:`analysis.output.OutputFolder`
 where the folder cannot be renamed); a file matching either counts.
 Everything else is kept, and named with the reason.
@@ -27,10 +28,14 @@ import json
 import os
 import re
 import stat
+from collections.abc import Collection
 from dataclasses import dataclass
 from pathlib import Path
 
 __all__ = [
+    "HIDDEN",
+    "INSIDE_LOCK",
+    "INSIDE_OWNER",
     "MANIFEST",
     "PENDING",
     "Inventory",
@@ -46,6 +51,11 @@ __all__ = [
 MANIFEST = "manifest.json"
 #: The manifest of a set being written file by file; removed when the set is complete.
 PENDING = ".manifest.pending.json"
+#: The lock and owner files of a folder whose parent is not writable, kept inside it
+#: (:func:`analysis.output.lock_place`): never results, never listed.
+INSIDE_LOCK = ".hybridkit.lock"
+INSIDE_OWNER = ".hybridkit.owner"
+HIDDEN = frozenset({INSIDE_LOCK, INSIDE_OWNER})
 #: Largest manifest read [bytes]; hybridkit's own are a few hundred bytes per file.
 MANIFEST_LIMIT = 1 << 20
 _SHA256 = re.compile(r"^[0-9a-f]{64}$")
@@ -63,12 +73,26 @@ class Inventory:
     ----------
     ours : frozenset of str
         Names of plain files that match their manifest entry (and the valid manifests).
-    kept : tuple of str
-        Every other entry, as ``"name (why)"``, sorted by name.
+    reasons : dict of str to str
+        Every other entry's name, with why it is not hybridkit's.
     """
 
     ours: frozenset[str]
-    kept: tuple[str, ...]
+    reasons: dict[str, str]
+
+    def kept_of(self, names: Collection[str] | None = None) -> tuple[str, ...]:
+        """The other entries (those of ``names`` only, if given) as ``"name (why)"``,
+        sorted by name."""
+        return tuple(
+            f"{name} ({why})"
+            for name, why in sorted(self.reasons.items())
+            if names is None or name in names
+        )
+
+    @property
+    def kept(self) -> tuple[str, ...]:
+        """Every other entry, as ``"name (why)"``, sorted by name."""
+        return self.kept_of()
 
 
 def is_plain_name(name: object) -> bool:
@@ -154,13 +178,16 @@ def _why_kept(folder: Path, name: str, listed: list[tuple[int, str]]) -> str | N
         return f"unreadable: {error.strerror}"
 
 
-def inventory(folder: Path) -> Inventory:
+def inventory(folder: Path, ignore: frozenset[str] | set[str] = frozenset()) -> Inventory:
     """Split ``folder``'s entries into those hybridkit wrote and the others (module docstring).
 
     Parameters
     ----------
     folder : pathlib.Path
         An existing folder.
+    ignore : set of str, optional
+        Entries left out of both parts: those another record vouches for (a study's
+        ``study.json`` and ``members``).
 
     Returns
     -------
@@ -188,8 +215,8 @@ def inventory(folder: Path) -> Inventory:
             manifests[name] = None
         except _NotHybridkits as error:
             manifests[name] = f"not hybridkit's: {error}"
-    ours, kept = set(), []
-    for name in sorted(os.listdir(folder)):
+    ours, kept = set(), {}
+    for name in sorted(set(os.listdir(folder)) - set(ignore) - HIDDEN):
         if name in manifests:
             why = manifests[name]
         elif name in listed:
@@ -199,8 +226,8 @@ def inventory(folder: Path) -> Inventory:
         if why is None:
             ours.add(name)
         else:
-            kept.append(f"{name} ({why})")
-    return Inventory(frozenset(ours), tuple(kept))
+            kept[name] = why
+    return Inventory(frozenset(ours), kept)
 
 
 def kept_line(kept: tuple[str, ...] | list[str], where: Path, limit: int = 5) -> str:

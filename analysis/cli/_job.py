@@ -25,12 +25,18 @@ Work = Callable[[Progress | None], tuple[str, Mapping[str, bytes]]]
 class WorkFailed(Exception):
     """The work raised after every check had passed: a failure, not bad input (exit status 1).
 
-    Its ``__cause__`` is the error the work raised; its message says what was kept.
+    Its ``__cause__`` is the error the work raised (its traceback is printed), or None for
+    a failure outside the program (a scheduler lost, a file in the way: one line); its
+    message says what was kept.
     """
 
 
 @contextmanager
-def working(kept: str, bad_input: tuple[type[Exception], ...] = ()) -> Iterator[None]:
+def working(
+    kept: str,
+    bad_input: tuple[type[Exception], ...] = (),
+    outside: tuple[type[Exception], ...] = (),
+) -> Iterator[None]:
     """Mark the work: an error raised in it (but an ``OSError``, a busy or unusable folder,
     or one of ``bad_input``) becomes :class:`WorkFailed`, so that a ``ValueError`` from
     deep in a run is not reported as bad input.
@@ -42,6 +48,9 @@ def working(kept: str, bad_input: tuple[type[Exception], ...] = ()) -> Iterator[
     bad_input : tuple of exception types
         Errors that stay bad input though raised in the work (a scheduler found
         unreachable as the study starts).
+    outside : tuple of exception types
+        Failures outside the program (a scheduler lost on the way): a
+        :class:`WorkFailed` of one line, their message and ``kept``, without a traceback.
 
     Examples
     --------
@@ -53,6 +62,8 @@ def working(kept: str, bad_input: tuple[type[Exception], ...] = ()) -> Iterator[
     """
     try:
         yield
+    except outside as error:
+        raise WorkFailed(f"{error}; {kept}") from None
     except (OSError, FolderBusyError, OutputLocationError, *bad_input):
         raise
     except Exception as error:

@@ -19,6 +19,12 @@ from .._operands import log, operand
 __all__ = ["log_barrier", "log_barrier_partials", "printed_potential", "printed_potential_slope"]
 
 
+def _check_rho(rho) -> None:
+    """Refuse a barrier range that is not finite and > 0 (a ValueError naming ``rho``)."""
+    if not (isinstance(rho, float) and 0.0 < rho < math.inf):  # the float path: no call
+        validate.positive("rho", rho)
+
+
 def _shape(z, rho):
     """``b(z) = (z - rho)^2 log(rho / z)`` on ``[0, rho]``, 0 beyond; ``b(0) = inf``."""
     z = operand(z)
@@ -45,7 +51,9 @@ def log_barrier(z, J, rho):
     Parameters
     ----------
     z : array_like
-        Squared distance to the excluded set (``d_q`` of Eq. 4-2.1), >= 0.
+        Squared distance to the excluded set (``d_q`` of Eq. 4-2.1), >= 0. A signal, not
+        a parameter, so never refused: at or below 0 the barrier is ``+inf``, and NaN
+        (nothing detected) gives 0.
     J : array_like
         The measured signal, broadcastable against ``z``.
     rho : float
@@ -64,8 +72,7 @@ def log_barrier(z, J, rho):
     >>> float(log_barrier(0.0, 0.0, 0.75))
     inf
     """
-    if not (isinstance(rho, float) and 0.0 < rho < math.inf):  # the float path: no call
-        validate.positive("rho", rho)
+    _check_rho(rho)
     b, _ = _shape(z, rho)
     return (abs(operand(J)) + 1.0) * b
 
@@ -80,9 +87,9 @@ def log_barrier_partials(z, J, rho):
     Parameters
     ----------
     z, J : array_like
-        As for :func:`log_barrier`; ``z > 0``.
+        As for :func:`log_barrier`; ``z > 0`` (NaN: nothing detected, both 0).
     rho : float
-        Barrier range, > 0.
+        Barrier range, > 0 (else a ValueError).
 
     Returns
     -------
@@ -93,6 +100,7 @@ def log_barrier_partials(z, J, rho):
     >>> [round(float(d), 12) for d in log_barrier_partials(0.25, 1.0, 0.75)]
     [-4.197224577336, 0.274653072167]
     """
+    _check_rho(rho)
     b, active = _shape(z, rho)
     z = np.asarray(z, dtype=float)
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -112,9 +120,10 @@ def printed_potential(z, rho):
     Parameters
     ----------
     z : array_like
-        Distance to the safety region (``d`` of Eq. 4-1.1b), >= 0.
+        Distance to the safety region (``d`` of Eq. 4-1.1b), >= 0; 0 at or below 0 and
+        for NaN (nothing detected), as printed (no barrier).
     rho : float
-        Repulsion range [m], > 0.
+        Repulsion range [m], > 0 (else a ValueError).
 
     Returns
     -------
@@ -125,6 +134,7 @@ def printed_potential(z, rho):
     >>> float(printed_potential(0.0, 0.75)), round(float(printed_potential(0.5, 0.75)), 12)
     (0.0, -0.17328679514)
     """
+    _check_rho(rho)
     z = np.asarray(z, dtype=float)
     with np.errstate(divide="ignore", invalid="ignore"):
         value = np.where(z > 0, z * z * np.log(z), 0.0)
@@ -137,9 +147,9 @@ def printed_potential_slope(z, rho):
     Parameters
     ----------
     z : array_like
-        Distance, >= 0.
+        Distance, >= 0; 0 at or below 0 and for NaN, as :func:`printed_potential`.
     rho : float
-        Repulsion range [m], > 0.
+        Repulsion range [m], > 0 (else a ValueError).
 
     Returns
     -------
@@ -150,6 +160,7 @@ def printed_potential_slope(z, rho):
     >>> float(printed_potential_slope(np.exp(-0.5), 0.75))
     0.0
     """
+    _check_rho(rho)
     z = np.asarray(z, dtype=float)
     with np.errstate(divide="ignore", invalid="ignore"):
         value = np.where(z > 0, z * (2.0 * np.log(z) + 1.0), 0.0)
