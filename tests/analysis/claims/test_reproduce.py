@@ -321,8 +321,15 @@ def test_resume_keeps_an_intact_preset_and_reruns_a_damaged_or_different_one(tmp
     assert main([*args, "--out", str(out), "--resume"]) == 0
     assert "ran 0 of 1 presets" in capsys.readouterr().out
     gains = out / "presets" / "tableC-1" / "gains.json"
-    gains.write_bytes(gains.read_bytes().replace(b'"all_hold": true', b'"all_hold": false'))
-    assert main([*args, "--out", str(out), "--resume"]) == 0  # its SHA-256 no longer matches
+    edited = gains.read_bytes().replace(b'"all_hold": true', b'"all_hold": false')
+    gains.write_bytes(edited)
+    # its SHA-256 no longer matches: a file edited since hybridkit wrote it is never
+    # replaced, the resume refused before any work, naming it
+    assert main([*args, "--out", str(out), "--resume"]) == 2
+    assert "gains.json (changed since hybridkit wrote it)" in capsys.readouterr().err
+    assert gains.read_bytes() == edited
+    gains.unlink()  # moved out: the preset is run again
+    assert main([*args, "--out", str(out), "--resume"]) == 0
     assert "ran 1 of 1 presets" in capsys.readouterr().out
     assert _strict_json(gains)["all_hold"] is True
     job = out / "presets" / "tableC-1" / "job.json"
