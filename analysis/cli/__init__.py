@@ -43,7 +43,7 @@ import traceback
 from collections.abc import Sequence
 
 from analysis import __version__
-from analysis.cli import basin, discretisation, gains, listing, run
+from analysis.cli import basin, discretisation, falsify, gains, listing, run
 from analysis.cli._job import WorkFailed
 
 __all__ = [
@@ -62,7 +62,7 @@ EXIT_USAGE = 2
 EXIT_INTERRUPTED = 130
 EXIT_TERMINATED = 143
 
-COMMANDS = (run, listing, discretisation, gains, basin)
+COMMANDS = (run, listing, discretisation, gains, basin, falsify)
 
 
 class _Terminated(BaseException):

@@ -29,7 +29,7 @@ import io
 import json
 import os
 import re
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -81,6 +81,11 @@ class StudyFolder:
         The study it holds or will hold.
     resume : bool
         Continue the study the folder holds (it must be this one); default False.
+    columns : sequence of str
+        The result columns every chunk's file must have (besides ``member``); default
+        a basin study's (:data:`~analysis.studies.RESULT_COLUMNS`). Any configuration
+        with ``to_dict()``, ``n_chunks`` and ``chunk(index) -> (point, first, stop)``
+        is stored the same way (``hybridkit falsify``'s too).
 
     Raises
     ------
@@ -100,7 +105,14 @@ class StudyFolder:
     [0]
     """
 
-    def __init__(self, path: str | Path, config: StudyConfig, *, resume: bool = False) -> None:
+    def __init__(
+        self,
+        path: str | Path,
+        config: StudyConfig,
+        *,
+        resume: bool = False,
+        columns: Sequence[str] = RESULT_COLUMNS,
+    ) -> None:
         existing = os.path.isdir(path) and str(path).strip()  # False for too long a name
         # links resolved as check_location does, so that one folder has one lock
         self.path = Path(os.path.realpath(path)) if existing else check_location(path)
@@ -108,6 +120,7 @@ class StudyFolder:
             check_name_lengths(self.path, self.path.parent, path)
         self.config = config
         self.resume = resume
+        self.columns = tuple(columns)
         self._lock: FileLock | None = None
         self._check()
 
@@ -227,7 +240,8 @@ class StudyFolder:
         _, first, stop = self.config.chunk(index)
         if metadata.num_rows != stop - first:
             return f"{metadata.num_rows} rows where the chunk has {stop - first} members"
-        missing = [c for c in ("member", *RESULT_COLUMNS) if c not in metadata.schema.names]
+        names = metadata.schema.to_arrow_schema().names  # top-level: a list column is one name
+        missing = [c for c in ("member", *self.columns) if c not in names]
         if missing:
             return f"no column {missing[0]!r}"
         return None
