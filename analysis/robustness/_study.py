@@ -174,6 +174,11 @@ class FalsifyConfig:
         document["along"], document["across"] = list(self.along), list(self.across)
         return document
 
+    @classmethod
+    def from_dict(cls, document) -> FalsifyConfig:
+        """The configuration :meth:`to_dict` wrote (``DIR/study.json``'s ``config``)."""
+        return cls(**{k: tuple(v) if isinstance(v, list) else v for k, v in document.items()})
+
     def requirement_of(self, name: str):
         """The requirement on model ``name`` (the leaders' with the ROSbot's footprint)."""
         preset = get_avoidance_preset(name)

@@ -1,0 +1,74 @@
+"""``hybridkit falsify``: bad input exits 2 before any work, a run's dataset and its
+certificates, and a resumed run."""
+
+import json
+import os
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from analysis.cli import main
+from analysis.robustness._study import FalsifyConfig, replay_member
+
+QUICK = ["--starts", "1", "--horizon", "1", "--budget", "1", "--quiet"]
+
+
+@pytest.mark.parametrize(
+    ("argv", "needles"),
+    [
+        (["pointmass", "--bound", "-0.1"], ["--bound", "'-0.1'"]),
+        (["pointmass", "--bound", "nan"], ["--bound", "'nan'"]),
+        (["pointmass"], ["--bound"]),
+        (["pointmass", "--bound", "0.1", "--channel", "sound"], ["--channel", "'sound'"]),
+        (["pointmass", "--bound", "0.1", "--requirement", "fast"], ["--requirement", "'fast'"]),
+        (["pointmass", "--bound", "0.1", "--budget", "0"], ["--budget", "'0'"]),
+        (["pointmass", "--bound", "0.1", "--starts", "0"], ["--starts", "'0'"]),
+        (["pointmass", "--bound", "0.1", "--starts", "2x0"], ["--starts", "'2x0'"]),
+        (["pointmass", "--bound", "0.1", "--horizon", "0"], ["--horizon", "'0'"]),
+        (["pointmass", "--bound", "0.1", "--seed", "-2"], ["--seed", "'-2'"]),
+        (["pointmass", "--bound", "0", "--margin"], ["--bound must be > 0 with --margin"]),
+        (
+            ["pointmass", "--bound", "0.1", "--channel", "signal"],
+            ["--channel signal", "position"],
+        ),  # fmt: skip
+        (
+            ["leaders", "--bound", "0.1", "--channel", "position"],
+            ["--channel position", "signal, distance"],
+        ),  # fmt: skip
+        (["fig9-9", "--bound", "0.1"], ["'fig9-9'"]),
+    ],
+)
+def test_bad_input_exits_2_before_any_work(argv, needles, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    import analysis.robustness._study as study
+
+    monkeypatch.setattr(study, "run_chunk", lambda *a: pytest.fail("work started"))
+    assert main(["falsify", *argv]) == 2
+    err = capsys.readouterr().err
+    for needle in needles:
+        assert needle in err
+    assert os.listdir(tmp_path) == []
+
+
+def test_a_run_stores_each_start_and_its_certificate_replays(tmp_path, capsys):
+    out = tmp_path / "pm"
+    argv = ["falsify", "pointmass-apf", "--bound", "0.02", *QUICK, "--out", str(out)]
+    assert main(argv) == 0
+    table = pd.read_parquet(out / "members")
+    assert len(table) == 1 and table["model"].tolist() == ["pointmass-apf"]
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["models"]["pointmass-apf"]["starts"] == 1
+    for name in ("map.png", "worst-pointmass-apf.png"):
+        assert (out / name).stat().st_size > 10_000
+    stored = json.loads((out / "study.json").read_text())["config"]
+    config = FalsifyConfig.from_dict(stored)
+    member = table.iloc[0]
+    robustness, _, _ = replay_member(config, member)
+    assert robustness == pytest.approx(member["robustness"], abs=1e-9)
+    noise = np.asarray(member["noise"])
+    assert np.all(np.abs(noise) <= 0.02)
+    # the same study again without --resume is refused; with it, nothing is redone
+    assert main(argv) == 2
+    assert "--resume" in capsys.readouterr().err
+    assert main([*argv, "--resume"]) == 0
