@@ -31,11 +31,11 @@ QUICK = ["--starts", "1", "--horizon", "1", "--budget", "1", "--quiet"]
         (
             ["pointmass", "--bound", "0.1", "--channel", "signal"],
             ["--channel signal", "position"],
-        ),  # fmt: skip
+        ),
         (
             ["leaders", "--bound", "0.1", "--channel", "position"],
             ["--channel position", "signal, distance"],
-        ),  # fmt: skip
+        ),
         (["fig9-9", "--bound", "0.1"], ["'fig9-9'"]),
     ],
 )
