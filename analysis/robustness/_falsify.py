@@ -41,6 +41,7 @@ def falsify(
     seed: int = 0,
     restarts: int = 1,
     population: int | None = None,
+    warm: Falsification | None = None,
 ) -> Falsification:
     """Search the noise with ``|n| <= bound`` for the one that violates ``requirement`` most.
 
@@ -71,6 +72,10 @@ def falsify(
         Independent searches, >= 1; the first of the gradient search starts from no noise.
     population : int, optional
         Candidates per generation of the sampling search (default ``min(200, budget)``).
+    warm : Falsification, optional
+        An earlier result to start from (its noise scaled to ``bound``): the gradient
+        search's first solve starts from its noise and mode sequence, the sampling
+        search's first distribution is centred on it (:func:`noise_margin`'s steps).
 
     Returns
     -------
@@ -106,6 +111,8 @@ def falsify(
     restarts = _count("restarts", restarts)
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise ValueError(f"`seed` must be an integer >= 0, got {seed!r}")
+    if warm is not None and not isinstance(warm, Falsification):
+        raise ValueError(f"`warm` must be a Falsification, got {warm!r}")
     if not isinstance(requirement, Requirement):
         raise ValueError(f"`requirement` must be a Requirement, got {requirement!r}")
     if isinstance(model, SampledLoop):
@@ -119,14 +126,15 @@ def falsify(
             )
         return falsify_sampled(
             model, requirement, bound, budget=budget, population=population,
-            restarts=restarts, seed=seed,
+            restarts=restarts, seed=seed, warm=warm,
         )  # fmt: skip
     if isinstance(model, PointMassLoop):
         budget = _count("budget", 4 * restarts if budget is None else budget)
         iterations = max(1, budget // restarts)
         return falsify_shooting(
-            model, requirement, bound, restarts=restarts, iterations=iterations, seed=seed
-        )
+            model, requirement, bound, restarts=restarts, iterations=iterations, seed=seed,
+            warm=warm,
+        )  # fmt: skip
     raise ValueError(f"`model` must be a SampledLoop or a PointMassLoop, got {model!r}")
 
 
@@ -168,7 +176,8 @@ def noise_margin(
     **search,
 ) -> Margin:
     """The smallest ``EPS`` at which :func:`falsify` finds a violation, by bisection on
-    ``[0, upper]`` (``steps`` halvings after the two ends).
+    ``[0, upper]`` (``steps`` halvings after the two ends), each step's search started
+    from the last violation found (``warm``).
 
     A search that finds none proves none; the margin found is an upper bound of the
     true one, and it falls as the search's ``budget`` grows.
@@ -196,14 +205,14 @@ def noise_margin(
     evaluations = zero.evaluations
     if zero.violated:
         return Margin(0.0, 0.0, zero, evaluations)
-    top = falsify(model, requirement, upper, **search)
+    top = falsify(model, requirement, upper, warm=zero, **search)
     evaluations += top.evaluations
     if not top.violated:
         return Margin(upper, math.inf, top, evaluations)
     low, high, certificate = 0.0, upper, top
     for _ in range(steps):
         middle = 0.5 * (low + high)
-        found = falsify(model, requirement, middle, **search)
+        found = falsify(model, requirement, middle, warm=certificate, **search)
         evaluations += found.evaluations
         if found.violated:
             high, certificate = middle, found

@@ -127,6 +127,7 @@ def falsify_sampled(
     population: int,
     restarts: int,
     seed: int,
+    warm: Falsification | None = None,
 ) -> Falsification:
     """The worst schedule the cross-entropy search finds for ``loop`` (module docstring).
 
@@ -144,6 +145,8 @@ def falsify_sampled(
         Independent seeded searches, >= 1.
     seed : int
         Root of every draw.
+    warm : Falsification, optional
+        The first restart's distribution is centred on its schedule.
 
     Returns
     -------
@@ -151,8 +154,11 @@ def falsify_sampled(
     """
     generations = max(1, budget // (population * restarts))
     best, best_value, evaluations = None, math.inf, 0
-    for child in np.random.SeedSequence(seed).spawn(restarts):
-        search = CrossEntropy(loop.steps, population, np.random.default_rng(child))
+    for r, child in enumerate(np.random.SeedSequence(seed).spawn(restarts)):
+        mean0 = None
+        if r == 0 and warm is not None and warm.bound > 0:
+            mean0 = np.clip(warm.noise[:, 0] / warm.bound, -1.0, 1.0)
+        search = CrossEntropy(loop.steps, population, np.random.default_rng(child), mean0=mean0)
         for _ in range(generations):
             candidates = search.ask()
             search.tell(loop.scores(requirement, bound, candidates))

@@ -139,6 +139,7 @@ def falsify_shooting(
     restarts: int = 1,
     iterations: int = 4,
     seed: int = 0,
+    warm: Falsification | None = None,
 ) -> Falsification:
     """The worst noise the gradient search finds for ``loop`` (module docstring).
 
@@ -155,6 +156,9 @@ def falsify_shooting(
         Solve-and-replay rounds per restart, >= 1 (the mode sequence's fixed point).
     seed : int
         Root of the restarts' initial noise.
+    warm : Falsification, optional
+        The first restart starts from its noise (scaled to ``bound``) and its arc's
+        mode sequence instead of from no noise (a bisection's previous step).
 
     Returns
     -------
@@ -164,13 +168,17 @@ def falsify_shooting(
     nlp = _shooting(dataclasses.replace(loop, start=(0.0, 0.0)), requirement)
     best, evaluations = None, 0
     for r in range(restarts):
-        noise = np.zeros((loop.steps, 2))
-        if r:
-            noise = rng.uniform(-bound, bound, size=(loop.steps, 2))
-        arc = loop.replay(noise)
-        evaluations += 1
-        candidate = _scored(loop, requirement, noise, arc)
-        best = candidate if best is None or candidate[0] < best[0] else best
+        if r == 0 and warm is not None and warm.bound > 0 and bound > 0:
+            noise = np.clip(warm.noise * (bound / warm.bound), -bound, bound)
+            arc = warm.arc  # its modes and states start the solve; it is not scored here
+        else:
+            noise = np.zeros((loop.steps, 2))
+            if r:
+                noise = rng.uniform(-bound, bound, size=(loop.steps, 2))
+            arc = loop.replay(noise)
+            evaluations += 1
+            candidate = _scored(loop, requirement, noise, arc)
+            best = candidate if best is None or candidate[0] < best[0] else best
         if bound == 0.0:
             continue
         modes = loop.modes(arc)
@@ -179,7 +187,7 @@ def falsify_shooting(
             arc = loop.replay(noise)
             evaluations += 2
             candidate = _scored(loop, requirement, noise, arc)
-            best = candidate if candidate[0] < best[0] else best
+            best = candidate if best is None or candidate[0] < best[0] else best
             new = loop.modes(arc)
             if np.array_equal(new, modes):
                 break
