@@ -39,6 +39,8 @@ MODULES = (
     "analysis.gains",
     "analysis.studies",
     "analysis.cli.basin",
+    "analysis.robustness",
+    "analysis.cli.falsify",
 )
 
 
