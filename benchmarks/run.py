@@ -53,6 +53,8 @@ from models.seeker import (  # noqa: E402
 )
 from models.source_seeking import SourceSeekingParameters, initial_filter_state  # noqa: E402
 
+from falsification import bench_falsify_leader, bench_falsify_margin  # noqa: E402
+
 BENCH = ROOT.parent / "shared" / "bench"
 PERFORMANCE = ROOT / "docs" / "performance.md"
 RESULTS = ROOT / "benchmarks" / "results.json"
@@ -1041,6 +1043,8 @@ BENCHMARKS: dict[str, Callable[[bool], dict | list[dict]]] = {
 #: Benchmarks of minutes per round, run only when named.
 LONG_BENCHMARKS: dict[str, Callable[[bool], dict | list[dict]]] = {
     "basin_10000": bench_basin_10000,
+    "falsify_margin": bench_falsify_margin,
+    "falsify_leader": bench_falsify_leader,
 }
 
 

@@ -94,11 +94,15 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--requirement", choices=REQUIREMENTS, default="both",
         help="clear: clearance to the obstacle minus --safety >= 0 throughout; reach: within "
-        "0.1 m of the source at the horizon; both (default)",
+        "--arrival of the source at the horizon; both (default)",
     )  # fmt: skip
     parser.add_argument(
         "--safety", type=_bound, default=0.0, metavar="M",
         help="the safety margin of 'clear' [m] (default 0)",
+    )  # fmt: skip
+    parser.add_argument(
+        "--arrival", type=finite_positive, default=0.1, metavar="R",
+        help="the arrival radius of 'reach' [m] (default 0.1, Section 3-3's)",
     )  # fmt: skip
     parser.add_argument(
         "--horizon", type=finite_positive, default=None, metavar="T",
@@ -158,7 +162,7 @@ def _config(args):
         models=(args.preset,), bound=args.bound, channel=args.channel,
         requirement=args.requirement, horizon=args.horizon, along=along, across=across,
         budget=args.budget, seed=args.seed, margin=args.margin, steps=args.steps,
-        backend=args.backend, safety=args.safety,
+        backend=args.backend, safety=args.safety, arrival=args.arrival,
     )  # fmt: skip
 
 

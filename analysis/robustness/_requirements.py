@@ -232,7 +232,9 @@ def reach(source, *, radius: float = RADIUS) -> Requirement:
     return Requirement("reach", final=g, symbolic=symbolic)
 
 
-def requirement(name: str, *, source, center, radius: float, footprint=None, margin=0.0):
+def requirement(
+    name: str, *, source, center, radius: float, footprint=None, margin=0.0, arrival=RADIUS
+):
     """The shipped requirement ``name`` (one of :data:`REQUIREMENTS`) for a layout.
 
     Parameters
@@ -244,6 +246,8 @@ def requirement(name: str, *, source, center, radius: float, footprint=None, mar
     footprint : (float, float), optional
     margin : float
         The safety margin of ``clear`` [m].
+    arrival : float
+        The arrival radius of ``reach`` [m] (Section 3-3's 0.1 m by default).
 
     Returns
     -------
@@ -258,7 +262,7 @@ def requirement(name: str, *, source, center, radius: float, footprint=None, mar
         raise ValueError(f"unknown requirement {name!r}; valid: {', '.join(REQUIREMENTS)}")
     parts = {
         "clear": lambda: clear(center, radius, margin=margin, footprint=footprint),
-        "reach": lambda: reach(source),
+        "reach": lambda: reach(source, radius=arrival),
     }
     if name == "both":
         return parts["clear"]() & parts["reach"]()

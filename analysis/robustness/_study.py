@@ -84,6 +84,8 @@ class FalsifyConfig:
     backend : {"numpy", "numba"}
     safety : float
         ``clear``'s safety margin [m].
+    arrival : float
+        ``reach``'s arrival radius [m].
     """
 
     models: tuple[str, ...]
@@ -99,6 +101,7 @@ class FalsifyConfig:
     steps: int = 10
     backend: str = "numpy"
     safety: float = 0.0
+    arrival: float = 0.1
     names: tuple[str, ...] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -132,6 +135,10 @@ class FalsifyConfig:
             raise ValueError(f"--budget must be an integer >= 1, got {self.budget!r}")
         if not isinstance(self.seed, int) or self.seed < 0:
             raise ValueError(f"--seed must be an integer >= 0, got {self.seed!r}")
+        if not (math.isfinite(self.arrival) and self.arrival > 0):
+            raise ValueError(f"--arrival must be finite and > 0, got {self.arrival!r}")
+        if not (math.isfinite(self.safety) and self.safety >= 0):
+            raise ValueError(f"--safety must be finite and >= 0, got {self.safety!r}")
         if not isinstance(self.steps, int) or self.steps < 1:
             raise ValueError(f"bisection steps must be an integer >= 1, got {self.steps!r}")
         if not self.along or not self.across:
@@ -186,6 +193,7 @@ class FalsifyConfig:
         return requirement(
             self.requirement, source=preset.source, center=preset.obstacle_center,
             radius=preset.obstacle_radius, footprint=footprint, margin=self.safety,
+            arrival=self.arrival,
         )  # fmt: skip
 
     def model_of(self, member: pd.Series):
