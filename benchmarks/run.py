@@ -35,6 +35,8 @@ from scipy.integrate import solve_ivp
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from falsification import bench_falsify_leader, bench_falsify_margin  # noqa: E402
+
 from hybrid import (  # noqa: E402
     Everywhere,
     HybridSystem,
@@ -52,8 +54,6 @@ from models.seeker import (  # noqa: E402
     zoh_seeker,
 )
 from models.source_seeking import SourceSeekingParameters, initial_filter_state  # noqa: E402
-
-from falsification import bench_falsify_leader, bench_falsify_margin  # noqa: E402
 
 BENCH = ROOT.parent / "shared" / "bench"
 PERFORMANCE = ROOT / "docs" / "performance.md"
