@@ -165,7 +165,6 @@ def falsify_shooting(
     Falsification
     """
     rng = np.random.default_rng(np.random.SeedSequence(seed))
-    nlp = _shooting(dataclasses.replace(loop, start=(0.0, 0.0)), requirement)
     best, evaluations = None, 0
     for r in range(restarts):
         if r == 0 and warm is not None and warm.bound > 0 and bound > 0:
@@ -181,6 +180,7 @@ def falsify_shooting(
             best = candidate if best is None or candidate[0] < best[0] else best
         if bound == 0.0:
             continue
+        nlp = _shooting(dataclasses.replace(loop, start=(0.0, 0.0)), requirement)
         modes = loop.modes(arc)
         for _ in range(iterations):
             noise = nlp.solve(loop.start, bound, modes, noise, _nodes(loop, arc))
