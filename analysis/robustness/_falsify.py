@@ -39,7 +39,7 @@ def falsify(
     *,
     budget: int | None = None,
     seed: int = 0,
-    restarts: int = 1,
+    restarts: int | None = None,
     population: int | None = None,
     warm: Falsification | None = None,
 ) -> Falsification:
@@ -65,11 +65,13 @@ def falsify(
     budget : int, optional
         Trajectories the search may evaluate, >= 1: candidates of the sampling
         search (default 2000; at least ``population * restarts``), IPOPT solves
-        of the gradient search (default 4 per restart; each is replayed).
+        of the gradient search (default 2 per restart, at least 1; each is replayed).
     seed : int
         Root of every random draw (the candidates, the restarts' initial noise), >= 0.
-    restarts : int
-        Independent searches, >= 1; the first of the gradient search starts from no noise.
+    restarts : int, optional
+        Independent searches, >= 1: default 1 for the sampling search; 2 for the gradient
+        search, from no noise and from the noise that reads the position on line M
+        (:mod:`analysis.robustness._shooting`).
     population : int, optional
         Candidates per generation of the sampling search (default ``min(200, budget)``).
     warm : Falsification, optional
@@ -108,6 +110,8 @@ def falsify(
     (True, True)
     """
     bound = _bound("bound", bound)
+    if restarts is None:
+        restarts = 2 if isinstance(model, PointMassLoop) else 1
     restarts = _count("restarts", restarts)
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise ValueError(f"`seed` must be an integer >= 0, got {seed!r}")
@@ -129,7 +133,7 @@ def falsify(
             restarts=restarts, seed=seed, warm=warm,
         )  # fmt: skip
     if isinstance(model, PointMassLoop):
-        budget = _count("budget", 4 * restarts if budget is None else budget)
+        budget = _count("budget", 2 * restarts if budget is None else budget)
         iterations = max(1, budget // restarts)
         return falsify_shooting(
             model, requirement, bound, restarts=restarts, iterations=iterations, seed=seed,

@@ -25,7 +25,7 @@ import numpy as np
 
 from analysis.robustness._symbolic import apf_flow, haf_flows
 from hybrid import HybridArc, simulate
-from models.avoidance import get_avoidance_preset, pointmass_apf, pointmass_haf
+from models.avoidance import get_avoidance_preset, line_m_axis, pointmass_apf, pointmass_haf
 
 __all__ = ["LAWS", "PointMassLoop", "pointmass_loop"]
 
@@ -113,12 +113,38 @@ class PointMassLoop:
         noise = np.asarray(noise, dtype=float)
         if noise.shape != (self.steps, 2):
             raise ValueError(f"`noise` must have shape ({self.steps}, 2), got {noise.shape}")
+        return self._run(lambda k, x: noise[k])[1]
+
+    def replay_on_line_m(self, bound: float) -> tuple[np.ndarray, HybridArc]:
+        """The noise that makes the law read its position on line M, as far as ``|n| <=
+        bound`` allows (each interval's ``n = -`` the offset across M at its start, clipped
+        componentwise), and its arc: Poveda et al.'s adversary of a smooth feedback, a
+        start of the gradient search.
+
+        Returns
+        -------
+        noise : ndarray, shape (steps, 2)
+        arc : hybrid.HybridArc
+        """
+        axis = line_m_axis(self.field.source, self.center)
+        normal = np.array([-math.sin(axis), math.cos(axis)])
+        center = np.asarray(self.center, dtype=float)
+
+        def toward_m(k, x):
+            offset = float((x[:2] - center) @ normal)
+            return np.clip(-offset * normal, -bound, bound)
+
+        return self._run(toward_m)
+
+    def _run(self, noise_at) -> tuple[np.ndarray, HybridArc]:
+        """Interval ``k`` under ``noise_at(k, x_k)``; the noise used and the joined arc."""
         mode = "apf" if self.law == "apf" else "0"
-        x = self.system(noise[0]).initial_state(mode, np.asarray(self.start, dtype=float))
-        ts, js, xs, j0 = [], [], [], 0
+        x = self.system((0.0, 0.0)).initial_state(mode, np.asarray(self.start, dtype=float))
+        ts, js, xs, used, j0 = [], [], [], np.zeros((self.steps, 2)), 0
         arc = None
         for k in range(self.steps):
-            automaton = self.system(noise[k])
+            used[k] = noise_at(k, x)
+            automaton = self.system(used[k])
             span = (k * self.noise_period, (k + 1) * self.noise_period)
             arc = simulate(automaton.system, x, span, self.j_max, max_step=self.max_step)
             ts.append(arc.t), js.append(arc.j + j0), xs.append(arc.x)
@@ -126,7 +152,7 @@ class PointMassLoop:
             x = arc.x[-1]
             if arc.t[-1] < span[1] - 1e-9 * max(1.0, span[1]):  # stopped early: the cause
                 break
-        return HybridArc(
+        joined = HybridArc(
             np.concatenate(ts),
             np.concatenate(js),
             np.concatenate(xs),
@@ -134,6 +160,7 @@ class PointMassLoop:
             arc.message,
             arc.state_names,
         )
+        return used, joined
 
     def modes(self, arc: HybridArc) -> np.ndarray:
         """The mode of each RK4 substep of the search's grid along ``arc``, shape

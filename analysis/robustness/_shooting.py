@@ -13,8 +13,11 @@ the shooting grid, its minimum over the points smoothed as
 maximises the violation. Every answer is a replayed arc and its robustness;
 the best replayed one is returned, never the optimiser's own value.
 
-Restarts: the first from no noise, the others from seeded uniform noise
-(``numpy.random.SeedSequence(seed)``).
+Restarts: the first from no noise (or a ``warm`` result), the second from the
+noise that makes the law read its position on line M
+(:meth:`~analysis.robustness.PointMassLoop.replay_on_line_m`: Poveda et al.'s
+adversary, a start a local search from no noise does not reach), the others
+from seeded uniform noise (``numpy.random.SeedSequence(seed)``).
 """
 
 from __future__ import annotations
@@ -151,7 +154,7 @@ def falsify_shooting(
     bound : float
         ``EPS`` >= 0.
     restarts : int
-        Initial noises, >= 1.
+        Initial noises, >= 1 (module docstring).
     iterations : int
         Solve-and-replay rounds per restart, >= 1 (the mode sequence's fixed point).
     seed : int
@@ -170,6 +173,8 @@ def falsify_shooting(
         if r == 0 and warm is not None and warm.bound > 0 and bound > 0:
             noise = np.clip(warm.noise * (bound / warm.bound), -bound, bound)
             arc = warm.arc  # its modes and states start the solve; it is not scored here
+        elif r == 1:
+            noise, arc = loop.replay_on_line_m(bound)
         else:
             noise = np.zeros((loop.steps, 2))
             if r:
@@ -179,7 +184,7 @@ def falsify_shooting(
             candidate = _scored(loop, requirement, noise, arc)
             best = candidate if best is None or candidate[0] < best[0] else best
         if bound == 0.0:
-            continue
+            break  # no noise: one trajectory
         nlp = _shooting(dataclasses.replace(loop, start=(0.0, 0.0)), requirement)
         modes = loop.modes(arc)
         for _ in range(iterations):
