@@ -173,13 +173,14 @@ def falsify_shooting(
         if r == 0 and warm is not None and warm.bound > 0 and bound > 0:
             noise = np.clip(warm.noise * (bound / warm.bound), -bound, bound)
             arc = warm.arc  # its modes and states start the solve; it is not scored here
-        elif r == 1:
-            noise, arc = loop.replay_on_line_m(bound)
         else:
-            noise = np.zeros((loop.steps, 2))
-            if r:
-                noise = rng.uniform(-bound, bound, size=(loop.steps, 2))
-            arc = loop.replay(noise)
+            if r == 1:
+                noise, arc = loop.replay_on_line_m(bound)
+            else:
+                noise = np.zeros((loop.steps, 2))
+                if r:
+                    noise = rng.uniform(-bound, bound, size=(loop.steps, 2))
+                arc = loop.replay(noise)
             evaluations += 1
             candidate = _scored(loop, requirement, noise, arc)
             best = candidate if best is None or candidate[0] < best[0] else best
