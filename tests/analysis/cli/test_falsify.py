@@ -72,3 +72,18 @@ def test_a_run_stores_each_start_and_its_certificate_replays(tmp_path, capsys):
     assert main(argv) == 2
     assert "--resume" in capsys.readouterr().err
     assert main([*argv, "--resume"]) == 0
+
+
+@pytest.mark.parametrize(("channel", "period"), [("signal", 0.025), ("distance", 0.1)])
+def test_a_leader_is_searched_on_its_channel_at_its_rate(channel, period, tmp_path):
+    out = tmp_path / channel
+    argv = ["falsify", "fig4-12", "--bound", "0.05", "--channel", channel, "--starts", "1",
+            "--horizon", "1", "--budget", "8", "--quiet", "--out", str(out)]  # fmt: skip
+    assert main(argv) == 0
+    member = pd.read_parquet(out / "members").iloc[0]
+    assert member["noise_period"] == pytest.approx(period)
+    assert np.all(np.abs(member["noise"]) <= 0.05)
+    assert member["evaluations"] == 8
+    config = FalsifyConfig.from_dict(json.loads((out / "study.json").read_text())["config"])
+    robustness, _, _ = replay_member(config, member)
+    assert robustness == pytest.approx(member["robustness"], abs=1e-9)
