@@ -12,7 +12,8 @@ ensemble engine runs (:class:`SampledLoop`; the sampling search,
 (:class:`PointMassLoop`, :func:`pointmass_loop`; the gradient search by
 multiple shooting with CasADi and IPOPT). :func:`falsification_model` builds
 the shipped ones; :func:`run_falsification` runs ``hybridkit falsify``'s
-study into a resumable Parquet dataset.
+study (:class:`FalsifyConfig`) into a resumable Parquet dataset, and
+:func:`replay_member` replays a stored member's certificate.
 """
 
 from analysis.robustness._cross_entropy import CrossEntropy as CrossEntropy
@@ -35,6 +36,9 @@ from analysis.robustness._requirements import requirement as requirement
 from analysis.robustness._result import Falsification as Falsification
 from analysis.robustness._sampled import SampledLoop as SampledLoop
 from analysis.robustness._schedule import ScheduledNoise as ScheduledNoise
+from analysis.robustness._study import FalsifyConfig as FalsifyConfig
+from analysis.robustness._study import replay_member as replay_member
+from analysis.robustness._study import run_falsification as run_falsification
 
 __all__ = [
     "CHANNELS",
@@ -43,6 +47,7 @@ __all__ = [
     "REQUIREMENTS",
     "CrossEntropy",
     "Falsification",
+    "FalsifyConfig",
     "Margin",
     "PointMassLoop",
     "Requirement",
@@ -56,5 +61,7 @@ __all__ = [
     "noise_margin",
     "pointmass_loop",
     "reach",
+    "replay_member",
     "requirement",
+    "run_falsification",
 ]

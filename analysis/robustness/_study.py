@@ -26,7 +26,6 @@ from analysis.robustness._models import (
     FAMILIES,
     band,
     band_starts,
-    default_horizon,
     falsification_model,
     model_channels,
 )
@@ -35,7 +34,7 @@ from analysis.robustness._requirements import REQUIREMENTS, requirement
 from analysis.studies import StudyFolder, clearance
 from models.avoidance import get_avoidance_preset
 
-__all__ = ["COLUMNS", "FalsifyConfig", "replay_member", "run_falsification"]
+__all__ = ["COLUMNS", "FalsifyConfig", "model_band", "replay_member", "run_falsification"]
 
 #: The result columns of every member (after ``member``, ``model``, ``along``,
 #: ``across``, ``x0``, ``y0``, ``theta0``).
@@ -246,8 +245,21 @@ def run_chunk(config: FalsifyConfig, index: int) -> pd.DataFrame:
 
 
 def replay_member(config: FalsifyConfig, member: pd.Series):
-    """The certificate of a stored member, replayed from its stored noise:
-    ``(robustness, arc, plant)``."""
+    """The certificate of a stored member, replayed from its stored noise.
+
+    Parameters
+    ----------
+    config : FalsifyConfig
+        The study (``FalsifyConfig.from_dict`` of ``DIR/study.json``'s ``config``).
+    member : pandas.Series
+        The member's row of ``DIR/members``.
+
+    Returns
+    -------
+    robustness : float
+    arc : hybrid.HybridArc
+    plant : ndarray
+    """
     model = config.model_of(member)
     req = config.requirement_of(member["model"])
     noise = np.asarray(member["noise"], dtype=float).reshape(-1, int(member["noise_channels"]))
@@ -293,13 +305,7 @@ def run_falsification(
 
 
 def model_band(name: str):
-    """Fig. 4-14's band of model ``name`` (for the CLI's ``--starts``)."""
+    """Fig. 4-14's band of model ``name`` or of a family (for the CLI's ``--starts``)."""
     if name in FAMILIES:
         name = FAMILIES[name][0]
     return band(name)
-
-
-def model_horizon(name: str) -> float:
-    if name in FAMILIES:
-        name = FAMILIES[name][0]
-    return default_horizon(name)
