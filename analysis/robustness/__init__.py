@@ -13,7 +13,8 @@ ensemble engine runs (:class:`SampledLoop`; the sampling search,
 multiple shooting with CasADi and IPOPT). :func:`falsification_model` builds
 the shipped ones; :func:`run_falsification` runs ``hybridkit falsify``'s
 study (:class:`FalsifyConfig`) into a resumable Parquet dataset, and
-:func:`replay_member` replays a stored member's certificate.
+:func:`replay_member` replays a stored member's certificate; :func:`plot_map` and
+:func:`plot_worst` draw its figures.
 """
 
 from analysis.robustness._cross_entropy import CrossEntropy as CrossEntropy
@@ -26,6 +27,8 @@ from analysis.robustness._models import MODELS as MODELS
 from analysis.robustness._models import band_starts as band_starts
 from analysis.robustness._models import falsification_model as falsification_model
 from analysis.robustness._models import model_channels as model_channels
+from analysis.robustness._plots import plot_map as plot_map
+from analysis.robustness._plots import plot_worst as plot_worst
 from analysis.robustness._pointmass import PointMassLoop as PointMassLoop
 from analysis.robustness._pointmass import pointmass_loop as pointmass_loop
 from analysis.robustness._requirements import REQUIREMENTS as REQUIREMENTS
@@ -59,6 +62,8 @@ __all__ = [
     "falsify",
     "model_channels",
     "noise_margin",
+    "plot_map",
+    "plot_worst",
     "pointmass_loop",
     "reach",
     "replay_member",

@@ -22,8 +22,13 @@ matplotlib.use("Agg")
 import pandas as pd
 from matplotlib.figure import Figure
 
-from analysis.robustness import FalsifyConfig, replay_member, run_falsification
-from analysis.robustness._plots import plot_map, plot_worst
+from analysis.robustness import (
+    FalsifyConfig,
+    plot_map,
+    plot_worst,
+    replay_member,
+    run_falsification,
+)
 
 OUT = Path(__file__).resolve().parents[1] / "figures"
 STUDIES = Path(tempfile.gettempdir()) / "hybridkit-docs-margin"
