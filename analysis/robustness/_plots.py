@@ -71,8 +71,9 @@ def plot_map(table: pd.DataFrame, *, margin: bool, figure=None):
             ax.axhline(0.0, color="0.5", lw=0.8)
         ax.set_xlabel(f"across line M [m] ({table['along'].iloc[0]:g} m along it)")
         ax.set_ylabel(label)
-        ax.legend(fontsize=8, loc="lower right" if margin else "best")
+        ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2)
         ax.grid(alpha=0.3)
+        figure.tight_layout()
         return figure
     figure = figure or plt.figure(figsize=(5.0 * len(names), 4.8))
     values = table[column].to_numpy(float)
