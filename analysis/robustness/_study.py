@@ -13,8 +13,8 @@ columns of :data:`COLUMNS`. The noise of the certificate is stored with it
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
-from dataclasses import asdict, dataclass, field
+from collections.abc import Callable, Mapping
+from dataclasses import asdict, dataclass, field, fields
 from typing import Any
 
 import numpy as np
@@ -182,7 +182,26 @@ class FalsifyConfig:
 
     @classmethod
     def from_dict(cls, document) -> FalsifyConfig:
-        """The configuration :meth:`to_dict` wrote (``DIR/study.json``'s ``config``)."""
+        """The configuration :meth:`to_dict` wrote (``DIR/study.json``'s ``config``).
+
+        Parameters
+        ----------
+        document : Mapping
+            Its fields; every value is checked as when built.
+
+        Raises
+        ------
+        ValueError
+            For a document that is not a mapping of this configuration's fields.
+        """
+        known = {f.name for f in fields(cls) if f.init}
+        if not isinstance(document, Mapping) or not set(document) <= known:
+            extra = sorted(set(document) - known) if isinstance(document, Mapping) else []
+            raise ValueError(
+                f"not a falsification study's configuration (unknown fields {extra})"
+                if extra
+                else f"not a falsification study's configuration: {document!r}"
+            )
         return cls(**{k: tuple(v) if isinstance(v, list) else v for k, v in document.items()})
 
     def requirement_of(self, name: str):

@@ -87,3 +87,10 @@ def test_a_leader_is_searched_on_its_channel_at_its_rate(channel, period, tmp_pa
     config = FalsifyConfig.from_dict(json.loads((out / "study.json").read_text())["config"])
     robustness, _, _ = replay_member(config, member)
     assert robustness == pytest.approx(member["robustness"], abs=1e-9)
+
+
+def test_a_stored_configuration_with_unknown_fields_is_refused():
+    with pytest.raises(ValueError, match=r"unknown fields \['sweep'\]"):
+        FalsifyConfig.from_dict({"models": ["pointmass"], "bound": 0.1, "sweep": []})
+    with pytest.raises(ValueError, match="--bound must be >= 0, got -1"):
+        FalsifyConfig.from_dict({"models": ["pointmass"], "bound": -1})
