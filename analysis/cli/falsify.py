@@ -115,8 +115,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )  # fmt: skip
     parser.add_argument(
         "--budget", type=count, default=None, metavar="EVALS",
-        help="trajectories per search: candidates (leaders, default 2000), IPOPT solves "
-        "(point mass, default 4)",
+        help="work per search: candidates (leaders, default 2000), or IPOPT solves split over "
+        "the point mass's two starts, at least one each (default 4)",
     )  # fmt: skip
     parser.add_argument(
         "--seed", type=seed, default=0, metavar="S", help="root of every draw (default 0)"

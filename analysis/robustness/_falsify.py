@@ -65,7 +65,8 @@ def falsify(
     budget : int, optional
         Trajectories the search may evaluate, >= 1: candidates of the sampling
         search (default 2000; at least ``population * restarts``), IPOPT solves
-        of the gradient search (default 2 per restart, at least 1; each is replayed).
+        of the gradient search (default 2 per restart; split over the restarts, at least
+        one each; each solve is replayed).
     seed : int
         Root of every random draw (the candidates, the restarts' initial noise), >= 0.
     restarts : int, optional
