@@ -42,6 +42,8 @@ MODULES = (
     "analysis.cli.basin",
     "analysis.claims",
     "analysis.cli.reproduce",
+    "analysis.robustness",
+    "analysis.cli.falsify",
 )
 
 

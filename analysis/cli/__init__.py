@@ -44,7 +44,7 @@ import traceback
 from collections.abc import Sequence
 
 from analysis import __version__
-from analysis.cli import basin, discretisation, gains, listing, reproduce, run
+from analysis.cli import basin, discretisation, falsify, gains, listing, reproduce, run
 from analysis.cli._job import WorkFailed
 
 __all__ = [
@@ -63,7 +63,7 @@ EXIT_USAGE = 2
 EXIT_INTERRUPTED = 130
 EXIT_TERMINATED = 143
 
-COMMANDS = (run, listing, discretisation, gains, basin, reproduce)
+COMMANDS = (run, listing, discretisation, gains, basin, reproduce, falsify)
 
 
 class _Terminated(BaseException):

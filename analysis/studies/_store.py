@@ -144,6 +144,11 @@ class StudyFolder:
         The names of the results the study will write when it completes
         (:meth:`commit_files`): a file of one of them that hybridkit did not write
         refuses the folder now.
+    columns : sequence of str
+        The result columns every chunk's file must have (besides ``member``); default
+        a basin study's (:data:`~analysis.studies.RESULT_COLUMNS`). Any configuration
+        with ``to_dict()``, ``n_chunks`` and ``chunk(index) -> (point, first, stop)``
+        is stored the same way (``hybridkit falsify``'s too).
 
     Raises
     ------
@@ -170,6 +175,7 @@ class StudyFolder:
         *,
         resume: bool = False,
         results: Sequence[str] = (),
+        columns: Sequence[str] = RESULT_COLUMNS,
     ) -> None:
         existing = os.path.isdir(path) and str(path).strip()  # False for too long a name
         # links resolved as check_location does, so that one folder has one lock
@@ -179,6 +185,7 @@ class StudyFolder:
         self.config = config
         self.resume = resume
         self.results = tuple(results)
+        self.columns = tuple(columns)
         self._lock: FileLock | None = None
         self._chunks: dict[int, tuple[int, str]] = {}  # committed: size and SHA-256
         self._finished: set[int] | None = None  # verified, once per opening
@@ -342,7 +349,8 @@ class StudyFolder:
         point, first, stop = self.config.chunk(index)
         if table.num_rows != stop - first:
             return f"{table.num_rows} rows where the chunk has {stop - first} members"
-        missing = [c for c in ("member", *RESULT_COLUMNS) if c not in table.schema.names]
+        names = table.schema.names  # top-level: a list column is one name
+        missing = [c for c in ("member", *self.columns) if c not in names]
         if missing:
             return f"no column {missing[0]!r}"
         offset = point * self.config.members_per_point
