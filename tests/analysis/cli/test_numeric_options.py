@@ -15,7 +15,7 @@ import pytest
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
-from analysis.cli import basin, build_parser
+from analysis.cli import basin, build_parser, falsify
 from analysis.cli._arguments import count, finite_positive, folder, seed
 from analysis.scenarios import SCENARIOS, RunOptions
 from analysis.scenarios.source_seeking import preset_for, workload
@@ -29,6 +29,8 @@ RULES = {
     finite_positive: lambda v: isinstance(v, float) and math.isfinite(v) and v > 0,
     basin._number: lambda v: isinstance(v, float) and math.isfinite(v),
     basin._noise: lambda v: isinstance(v, float) and math.isfinite(v) and v >= 0,
+    falsify._bound: lambda v: isinstance(v, float) and math.isfinite(v) and v >= 0,
+    falsify._starts: lambda v: all(isinstance(n, int) and n >= 1 for n in v) and len(v) == 2,
 }
 #: Types that are not numbers (checked elsewhere: test_bad_input, test_output).
 NOT_NUMERIC = {folder, basin._sweep}
@@ -36,6 +38,7 @@ NOT_NUMERIC = {folder, basin._sweep}
 POSITIONAL = {"run": [], "list": [], "basin": ["fig3-8"], "compare-discretisation": ["fig3-8"]}
 POSITIONAL["gains"] = ["tableC-1"]
 POSITIONAL["reproduce"] = []
+POSITIONAL["falsify"] = ["pointmass", "--bound", "0.1"]  # --bound is required
 
 
 def _options():
