@@ -35,9 +35,17 @@ from analysis.output import (
     check_location,
     signals_deferred,
 )
-from analysis.scenarios import SCENARIOS, RunOptions, Workload
+from analysis.scenarios import SCENARIOS, ReadingProfile, RunOptions, Workload
 
-__all__ = ["COST", "QUICK_OPTIONS", "Job", "ReproductionFolder", "plan", "run_jobs"]
+__all__ = [
+    "COST",
+    "QUICK_OPTIONS",
+    "READING_FAMILIES",
+    "Job",
+    "ReproductionFolder",
+    "plan",
+    "run_jobs",
+]
 
 #: ``--quick``'s options by family: few runs, short horizons (Chapter 3 keeps its 300 s,
 #: the time it takes to arrive; a gain table is a computation, not a run).
@@ -75,11 +83,15 @@ class Job:
         ``"gains"`` for a gain table of Appendix C, else the scenario family.
     options : Mapping
         :class:`~analysis.scenarios.RunOptions` fields (``--quick``'s, or none).
+    reading : ReadingProfile or None
+        The reading profile the preset runs under (``--reading``); None: the
+        default profile, and for the families not in :data:`READING_FAMILIES`.
     """
 
     preset: str
     family: str
     options: Mapping[str, Any]
+    reading: ReadingProfile | None = None
 
     def record(self) -> dict[str, Any]:
         """``job.json``: what the folder holds, and which hybridkit wrote it; a resumed
@@ -90,14 +102,19 @@ class Job:
             "preset": self.preset,
             "family": self.family,
             "options": dict(self.options),
+            "reading": None if self.reading is None else self.reading.record(),
             "hybridkit": __version__,
         }
+
+    def run_options(self) -> RunOptions:
+        """The preset's :class:`~analysis.scenarios.RunOptions`."""
+        return RunOptions(**self.options, reading=self.reading)
 
     def check(self) -> Workload:
         """Refuse options the preset cannot take; its workload (none for a gain table)."""
         if self.family == "gains":
             return Workload(total=0.0, unit="s", memory=0, memory_basis="a gain table")
-        return SCENARIOS[self.preset].check(RunOptions(**self.options))
+        return SCENARIOS[self.preset].check(self.run_options())
 
     def files(
         self, command: Sequence[str], progress: Callable[[float], None] | None
@@ -118,13 +135,24 @@ class Job:
             }
             files = {"gains.json": encode_json(document)}
         else:
-            result = SCENARIOS[self.preset].run(RunOptions(**self.options), progress)
+            result = SCENARIOS[self.preset].run(self.run_options(), progress)
             files = result_files(result, command)
         return {**files, "job.json": encode_json(self.record())}
 
 
-def plan(presets: Sequence[str], families: Mapping[str, str], quick: bool) -> tuple[Job, ...]:
-    """One job per preset, in order, with ``--quick``'s options if asked.
+#: The families whose presets run under a reading profile: the thesis's Chapters 3-5 (a
+#: gain table has Appendix C's readings, HyEQ's bouncing ball none).
+READING_FAMILIES = ("seeking", "avoidance", "formation")
+
+
+def plan(
+    presets: Sequence[str],
+    families: Mapping[str, str],
+    quick: bool,
+    reading: ReadingProfile | None = None,
+) -> tuple[Job, ...]:
+    """One job per preset, in order, with ``--quick``'s options if asked, under ``reading``
+    (None: the default profile) where the preset is one of :data:`READING_FAMILIES`.
 
     Examples
     --------
@@ -132,7 +160,12 @@ def plan(presets: Sequence[str], families: Mapping[str, str], quick: bool) -> tu
     {'runs': 2, 't_final': 60.0}
     """
     return tuple(
-        Job(name, families[name], dict(QUICK_OPTIONS[families[name]]) if quick else {})
+        Job(
+            name,
+            families[name],
+            dict(QUICK_OPTIONS[families[name]]) if quick else {},
+            reading if families[name] in READING_FAMILIES else None,
+        )
         for name in dict.fromkeys(presets)
     )
 

@@ -21,13 +21,13 @@ from pathlib import Path
 from typing import Any
 
 from analysis.claims import read_json_object
-from analysis.cli._arguments import add_command, count, folder
+from analysis.cli._arguments import add_command, add_reading_argument, count, folder
 from analysis.cli._progress import progress_bar
 from analysis.cli._reproduction import ReproductionFolder, plan, run_jobs
 from analysis.cli._resources import check_memory
 from analysis.cli._results import encode_json, provenance
 from analysis.output import OutputFolder, check_location
-from analysis.scenarios import Workload
+from analysis.scenarios import Workload, load_reading
 
 __all__ = ["CLAIMS_SCHEMA_PATH", "DEFAULT_OUT", "handle", "read_claims", "register"]
 
@@ -98,6 +98,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         metavar="FILE",
         help="a ledger of your own (default the shipped one)",
     )
+    add_reading_argument(parser)
     parser.add_argument(
         "--compare",
         nargs=2,
@@ -243,7 +244,8 @@ def handle(args: argparse.Namespace) -> int:
 
     ledger = Path(args.ledger) if args.ledger is not None else LEDGER_PATH
     claims = select(load_ledger(ledger), args.only, args.quick)
-    jobs = plan([p for c in claims for p in c.presets], KINDS, args.quick)
+    reading = None if args.reading is None else load_reading(args.reading)
+    jobs = plan([p for c in claims for p in c.presets], KINDS, args.quick, reading)
     workloads = {job.preset: job.check() for job in jobs}
     largest = max(workloads.values(), key=lambda w: w.memory)
     at_once = min(args.workers, max(1, len(jobs)))
@@ -292,6 +294,7 @@ def handle(args: argparse.Namespace) -> int:
             "only": list(args.only),
             "ledger": "shipped" if args.ledger is None else ledger.name,
             "ledger_sha256": hashlib.sha256(ledger.read_bytes()).hexdigest(),
+            "reading": (reading if reading is not None else load_reading(None)).name,
         }
         record, files = _report(folder, results, jobs, failed, options, command)
         with OutputFolder(check_location(folder.path / "report"), command) as report:

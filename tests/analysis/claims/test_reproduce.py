@@ -15,7 +15,9 @@ import analysis.gains
 from analysis.claims import KINDS, document_name, load_ledger, select
 from analysis.claims._catalogue import ANY, ITEM, TEMPLATES
 from analysis.cli import main
+from analysis.cli._reproduction import plan
 from analysis.cli.reproduce import CLAIMS_SCHEMA_PATH
+from analysis.scenarios import load_reading
 
 SCHEMA = json.loads(CLAIMS_SCHEMA_PATH.read_text())
 SUMMARY = re.compile(r"^reproduced (\d+) of (\d+) claims \((\d+) not checkable\)$", re.MULTILINE)
@@ -355,3 +357,29 @@ def test_two_workers_write_the_same_claims_json_as_one(tmp_path):
         for document in (a, b):
             document.pop("provenance", None)  # it records the command line, which differs
         assert a == b
+
+
+def test_reading_is_passed_to_the_thesis_presets_and_recorded():
+    profile = load_reading("printed")
+    jobs = plan(["figB-3", "fig6-1", "fig3-7", "tableC-1", "bouncing-ball"], KINDS, True, profile)
+    assert [j.reading for j in jobs] == [profile, profile, profile, None, None]
+    assert jobs[0].run_options().profile == profile  # what the scenario runs under
+    assert jobs[0].record()["reading"] == profile.record()  # job.json: another profile reruns
+    assert plan(["figB-3"], KINDS, True)[0].record()["reading"] is None
+
+
+def test_the_reading_is_in_claims_json(tmp_path):
+    args = ["reproduce", "--ledger", _ledger(tmp_path), "--only", "3-0.jumps", "--quiet"]
+    out = tmp_path / "out"
+    assert main([*args, "--out", str(out), "--reading", "printed"]) == 0
+    record = _strict_json(out / "report" / "claims.json")
+    jsonschema.validate(record, SCHEMA)
+    assert record["options"]["reading"] == "printed"
+
+
+def test_an_unknown_reading_is_refused_before_any_work(tmp_path, capsys):
+    out = tmp_path / "out"
+    args = ["reproduce", "--ledger", _ledger(tmp_path), "--out", str(out), "--quiet"]
+    assert main([*args, "--reading", "calibratd"]) == 2
+    assert "did you mean 'calibrated'" in capsys.readouterr().err
+    assert not out.exists()
