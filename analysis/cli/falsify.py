@@ -198,13 +198,14 @@ def handle(args: argparse.Namespace) -> int:
             table = run_falsification(config, out, resume=args.resume, progress=step)
         text, files = _summary(table, config, args.command_line)
     with StudyFolder(out, config, resume=True, columns=COLUMNS) as study:
-        for name, data in files.items():
-            study.write_file(name, data)
+        notes = study.commit_files(files, args.command_line)
     print(text)
     print()
     print(f"wrote {len(table)} starts to {Path(out) / 'members'}")
     for name in files:
         print(f"wrote {Path(out) / name}")
+    for note in notes:
+        print(note)
     return 0
 
 

@@ -160,6 +160,11 @@ class FalsifyConfig:
             raise ValueError(f"chunk index must be in [0, {self.n_chunks}), got {index}")
         return index // self.n_starts, index, index + 1
 
+    def chunk_member_ids(self, index: int) -> range:
+        """The member ids chunk ``index`` holds: ``index`` alone."""
+        _, first, stop = self.chunk(index)
+        return range(first, stop)
+
     def members(self) -> pd.DataFrame:
         """Every member: ``member``, ``model``, ``along``, ``across``, ``x0``, ``y0``,
         ``theta0``."""

@@ -179,11 +179,12 @@ def sample_count(t_final: float, period: float) -> int:
 def states_at_samples(arc, n_samples: int, period: float):
     """A sampled-data arc's states at the sample instants ``0, T, ..., n T`` (n + 1 of them).
 
-    The solver takes the sample jumps at ``0 .. (n-1) T`` and stops at the
-    horizon ``n T`` before the last one; that end point is sample ``n``. The
-    plant (pose) does not jump, so a pre-jump state is the sample's pose; its
-    controller part is the memory before the sample's update (as the ensemble
-    engine's ``observe`` sees it).
+    The solver takes the sample jumps at ``0 .. n T``, the one at the horizon
+    too (rule R7: a jump due at ``t_end`` is taken); sample ``k`` is the state
+    before the jump at ``k T`` (an arc that ends at ``n T`` without that jump
+    gives its end point). The plant (pose) does not jump, so a pre-jump state
+    is the sample's pose; its controller part is the memory before the
+    sample's update (as the ensemble engine's ``observe`` sees it).
 
     Parameters
     ----------
@@ -200,8 +201,8 @@ def states_at_samples(arc, n_samples: int, period: float):
     x : ndarray, shape (n + 1, n_state)
         The hybrid-form states (split them with ``SampledDataSystem.split``).
     """
-    before = arc.jump_indices[arc.t[arc.jump_indices] < (n_samples - 0.5) * period]
-    indices = np.append(before, len(arc.t) - 1)
+    jumps = arc.jump_indices[arc.t[arc.jump_indices] < (n_samples + 0.5) * period]
+    indices = jumps if len(jumps) == n_samples + 1 else np.append(jumps, len(arc.t) - 1)
     return arc.t[indices], arc.x[indices]
 
 

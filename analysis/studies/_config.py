@@ -262,6 +262,12 @@ class StudyConfig:
         first = k * self.chunk_size
         return point, first, min(first + self.chunk_size, self.members_per_point)
 
+    def chunk_member_ids(self, index: int) -> range:
+        """The member ids chunk ``index`` holds, in order (its ``member`` column)."""
+        point, first, stop = self.chunk(index)
+        offset = point * self.members_per_point
+        return range(offset + first, offset + stop)
+
     # -- members -----------------------------------------------------------------------
 
     def seeds(self) -> tuple[np.random.SeedSequence, np.random.SeedSequence]:

@@ -147,8 +147,8 @@ class StudyFolder:
     columns : sequence of str
         The result columns every chunk's file must have (besides ``member``); default
         a basin study's (:data:`~analysis.studies.RESULT_COLUMNS`). Any configuration
-        with ``to_dict()``, ``n_chunks`` and ``chunk(index) -> (point, first, stop)``
-        is stored the same way (``hybridkit falsify``'s too).
+        with ``to_dict()``, ``n_chunks``, ``chunk(index) -> (point, first, stop)`` and
+        ``chunk_member_ids(index)`` is stored the same way (``hybridkit falsify``'s too).
 
     Raises
     ------
@@ -346,15 +346,14 @@ class StudyFolder:
                 table = pq.read_table(file)  # every page: a corrupt one fails here
         except (OSError, ValueError) as error:  # pyarrow's ArrowInvalid is a ValueError
             return f"not a readable Parquet file: {error}"
-        point, first, stop = self.config.chunk(index)
-        if table.num_rows != stop - first:
-            return f"{table.num_rows} rows where the chunk has {stop - first} members"
+        members = list(self.config.chunk_member_ids(index))
+        if table.num_rows != len(members):
+            return f"{table.num_rows} rows where the chunk has {len(members)} members"
         names = table.schema.names  # top-level: a list column is one name
         missing = [c for c in ("member", *self.columns) if c not in names]
         if missing:
             return f"no column {missing[0]!r}"
-        offset = point * self.config.members_per_point
-        if table.column("member").to_pylist() != list(range(offset + first, offset + stop)):
+        if table.column("member").to_pylist() != members:
             return "the members of another chunk"
         return None
 

@@ -172,8 +172,9 @@ def _tamper(study: Path, operation) -> str | None:
         source.unlink()
     elif a != b:
         if kind == "copy" and source.exists():
+            data = source.read_bytes()  # first: the source may be a link to the target
             target.unlink(missing_ok=True)
-            shutil.copyfile(source, target)
+            target.write_bytes(data)
         elif kind == "link":
             target.unlink(missing_ok=True)
             target.symlink_to(source.name)
