@@ -21,6 +21,14 @@ the mean velocities (exact for the distance travelled on a straight line).
 
 Optionally the drive reads the latest command at its own ``command_rate`` (the
 plugin's update rate) instead of at every controller sample.
+
+In continuous time (the loop of Fig. 3-2 with the drive, :func:`drive_rates`)
+the same ODE is the flow of the velocities. With ``tau = 0`` it is the
+discontinuous ``w' = a sign(c - w)``; :func:`drive_rates` regularises it by
+flooring the lag at :data:`REGULARISATION_TAU`, which is ``Drive(tau=tau_reg)``
+exactly, so :func:`drive_interval` with that lag is its solution under a held
+command, and its distance from the pure rate limit's ramp is at most
+``a tau_reg`` in velocity (the ramp then ends within ``tau_reg`` of the exact one).
 """
 
 from __future__ import annotations
@@ -32,7 +40,7 @@ import numpy as np
 
 from hybrid import validate
 
-__all__ = ["KINEMATIC", "Drive", "drive_interval"]
+__all__ = ["KINEMATIC", "REGULARISATION_TAU", "Drive", "drive_interval", "drive_rates"]
 
 
 @dataclass(frozen=True)
@@ -106,6 +114,12 @@ class Drive:
 #: The kinematic model of Eq. 3-1.2: velocities equal to the commands.
 KINEMATIC = Drive()
 
+#: Least lag [s] of the continuous-time drive (:func:`drive_rates`): far below the
+#: drive's own time scales (0.025 s per sample, seconds to ramp across the ROSbot's
+#: velocity range at 0.3 m/s^2 and 3 rad/s^2), its velocity error is at most
+#: ``a tau_reg`` (3e-4 m/s, 3e-3 rad/s), yet stiff only to a rate ``1/tau_reg``.
+REGULARISATION_TAU = 1e-3
+
 
 def _follow(w0, c, tau, a, T):
     """End value and mean of ``w' = clip((c - w)/tau, -a, a)`` over ``[0, T]``, ``w(0) = w0``."""
@@ -175,3 +189,54 @@ def drive_interval(
     a_w = drive.angular_accel if angular_accel is None else angular_accel
     w_end, w_mean = _follow(omega0, omega_cmd, tau_w, a_w, T)
     return (v_end, w_end), (v_mean, w_mean)
+
+
+def drive_rates(v, omega, v_cmd, omega_cmd, drive: Drive, *, tau_reg: float = REGULARISATION_TAU):
+    """Rates ``(v', Omega')`` of the drive of :class:`Drive` in continuous time, batched.
+
+    ``w' = clip((c - w)/max(tau, tau_reg), -a, a)`` for ``w = v`` (``tau``,
+    ``accel``) and ``w = Omega`` (``tau_omega``, ``angular_accel``): the
+    drive's own ODE, its lag floored at ``tau_reg`` so that a pure rate limit
+    (``tau = 0``, ``w' = a sign(c - w)``, discontinuous at ``w = c``) becomes
+    Lipschitz (see the module docstring). Commands are read continuously: a
+    drive with a ``command_rate`` is a sampled system and is refused.
+
+    Parameters
+    ----------
+    v, omega : array_like
+        Actual velocities.
+    v_cmd, omega_cmd : array_like
+        Commands, broadcastable against them.
+    drive : Drive
+    tau_reg : float
+        Least lag [s], > 0; default :data:`REGULARISATION_TAU`.
+
+    Returns
+    -------
+    v_dot, omega_dot : ndarray
+
+    Raises
+    ------
+    ValueError
+        For a drive with a ``command_rate`` or a ``tau_reg`` that is not > 0.
+
+    Examples
+    --------
+    Far from the command the rate is the bound; near it, the regularising lag:
+
+    >>> rates = drive_rates(0.0, 0.0, [1.0, 1e-4], 0.0, Drive(accel=0.3, angular_accel=3.0))
+    >>> [float(r) for r in rates[0]]
+    [0.3, 0.1]
+    """
+    if drive.command_rate is not None:
+        raise ValueError(
+            f"a drive reading its commands at command_rate={drive.command_rate:g} Hz is a "
+            "sampled system; drive_rates reads them continuously (use command_rate=None)"
+        )
+    tau_reg = validate.positive("tau_reg", tau_reg)
+    tau_v, tau_w = max(drive.tau, tau_reg), max(drive.tau_omega_value, tau_reg)
+    v_dot = np.clip((np.subtract(v_cmd, v)) / tau_v, -drive.accel, drive.accel)
+    w_dot = np.clip(
+        (np.subtract(omega_cmd, omega)) / tau_w, -drive.angular_accel, drive.angular_accel
+    )
+    return v_dot, w_dot

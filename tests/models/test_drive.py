@@ -4,9 +4,11 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
-from models.drive import KINEMATIC, Drive, drive_interval
+from models.drive import KINEMATIC, REGULARISATION_TAU, Drive, drive_interval, drive_rates
 
 
 def _chain(v0, command, drive, T, n):
@@ -83,3 +85,53 @@ def test_kinematic_drive_follows_the_command_and_broadcasts():
     # per-member time constants: 0 (none) beside a lag
     (v, _), _ = drive_interval(0.0, 0.0, 1.0, 0.0, Drive(tau=1.0), 0.5, tau=np.array([0.0, 0.5]))
     np.testing.assert_allclose(v, [1.0, 1.0 - math.exp(-1.0)], atol=1e-15)
+
+
+def _integrate_rates(v0, w0, commands, drive, T):
+    """``drive_rates`` under held commands, integrated with the travelled distance to ``T``."""
+
+    def rhs(t, z):
+        v_dot, w_dot = drive_rates(z[0], z[1], *commands, drive)
+        return [float(v_dot), float(w_dot), z[0], z[1]]
+
+    ref = solve_ivp(rhs, (0.0, T), [v0, w0, 0.0, 0.0], method="LSODA", rtol=1e-11, atol=1e-13)
+    return ref.y[:2, -1], ref.y[2:, -1] / T  # end velocities, mean velocities
+
+
+_speed = st.floats(-1.0, 1.0)
+_turn = st.floats(-7.33, 7.33)
+
+
+@settings(max_examples=30, deadline=None)
+@given(
+    start=st.tuples(_speed, _turn),
+    commands=st.tuples(_speed, _turn),
+    accel=st.tuples(st.floats(0.05, 5.0), st.floats(0.5, 30.0)),
+    T=st.floats(0.01, 3.0),
+)
+def test_continuous_drive_is_the_exact_interval_solution_of_its_lag_and_near_the_pure_ramp(
+    start, commands, accel, T
+):
+    # drive_rates of a pure rate limit is Drive(tau=tau_reg)'s ODE: under held commands the
+    # exact interval solution of that lag to the solver's 1e-8, and within a tau_reg of the
+    # pure rate limit's ramp (end and mean velocities; tau_reg = 1 ms: 3e-4 m/s at 0.3 m/s^2)
+    pure = Drive(accel=accel[0], angular_accel=accel[1])
+    ends, means = _integrate_rates(*start, commands, pure, T)
+    lagged = Drive(tau=REGULARISATION_TAU, accel=accel[0], angular_accel=accel[1])
+    exact_end, exact_mean = drive_interval(*start, *commands, lagged, T)
+    np.testing.assert_allclose(ends, exact_end, atol=1e-8)
+    np.testing.assert_allclose(means, exact_mean, atol=1e-8)
+    ramp_end, ramp_mean = drive_interval(*start, *commands, pure, T)
+    bound = np.array(accel) * REGULARISATION_TAU * (1 + 1e-9) + 1e-8
+    assert np.all(np.abs(ends - np.array(ramp_end)) <= bound)
+    assert np.all(np.abs(means - np.array(ramp_mean)) <= bound)
+
+
+def test_continuous_drive_keeps_a_longer_lag_and_refuses_a_command_rate():
+    # a lag above tau_reg is the drive's own: w' = clip((c - w)/tau, -a, a), by hand
+    v_dot, w_dot = drive_rates(0.0, 1.0, 0.1, 0.0, Drive(tau=0.2, tau_omega=0.5, accel=2.0))
+    assert (float(v_dot), float(w_dot)) == pytest.approx((0.5, -2.0), abs=1e-15)
+    with pytest.raises(ValueError, match="command_rate=10 Hz is a sampled system"):
+        drive_rates(0.0, 0.0, 1.0, 0.0, Drive(accel=0.3, command_rate=10.0))
+    with pytest.raises(ValueError, match="`tau_reg` must be > 0"):
+        drive_rates(0.0, 0.0, 1.0, 0.0, Drive(accel=0.3), tau_reg=0.0)
