@@ -48,6 +48,7 @@ from models.source_seeking import (
     SourceSeekingParameters,
     closed_loop_state_labels,
     continuous_closed_loop_rhs,
+    continuous_drive,
     discrete_hpf_step,
     es_inputs,
     filter_pole,
@@ -480,11 +481,12 @@ def zoh_controller_state(
     return stack_states((zero, J0) + (zero,) * (n - 2))
 
 
-def continuous_seeker(params: SourceSeekingParameters) -> HybridSystem:
+def continuous_seeker(params: SourceSeekingParameters, drive: Drive | None = None) -> HybridSystem:
     """The continuous closed loop of Fig. 3-2 (pure flow: ``C`` everywhere, ``D`` empty).
 
-    State ``(x, y, theta, eta)`` (with an actuator lag ``(x, y, theta, v_a,
-    Omega_a, eta)``); start the filter with
+    State ``(x, y, theta, eta)`` (with an actuator lag or a drive ``(x, y,
+    theta, v_a, Omega_a, eta)``, the velocities starting at rest as in the
+    sampled loop); start the filter with
     :func:`models.source_seeking.initial_filter_state` so that ``xi(0) = 0``.
 
     Parameters
@@ -492,17 +494,27 @@ def continuous_seeker(params: SourceSeekingParameters) -> HybridSystem:
     params : SourceSeekingParameters
         Tuning, field and limits; ``params.noise_std`` must be 0 (the flow map
         is :func:`models.source_seeking.continuous_closed_loop_rhs`).
+    drive : Drive or None
+        The ROSbot drive between commands and vehicle, in continuous time
+        (:func:`models.drive.drive_rates`); default None, Eq. 3-1.2.
 
     Returns
     -------
     HybridSystem
+
+    Raises
+    ------
+    ValueError
+        For a drive the continuous loop cannot run
+        (:func:`models.source_seeking.continuous_drive`).
     """
+    drive = continuous_drive(params, drive)
     return HybridSystem(
-        flow_map=lambda z, t: continuous_closed_loop_rhs(t, z, params),
+        flow_map=lambda z, t: continuous_closed_loop_rhs(t, z, params, drive),
         jump_map=lambda z: z,
         flow_set=Everywhere(),
         jump_set=Nowhere(),
-        state_names=closed_loop_state_labels(params),
+        state_names=closed_loop_state_labels(params, drive),
     )
 
 

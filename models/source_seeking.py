@@ -60,6 +60,7 @@ from hybrid.batch import stack_states
 
 from ._operands import component, operand
 from ._trig import cos, cos_sin, sin
+from .drive import Drive, drive_rates
 from .fields import QuadraticField, SignalField
 from .unicycle import (
     ActuatorLag,
@@ -73,6 +74,7 @@ __all__ = [
     "SourceSeekingParameters",
     "closed_loop_state_labels",
     "continuous_closed_loop_rhs",
+    "continuous_drive",
     "continuous_hpf",
     "discrete_hpf_coefficients",
     "discrete_hpf_step",
@@ -436,7 +438,9 @@ def discrete_hpf_step(y_prev, J, J_prev, params: SourceSeekingParameters, out=No
     return y
 
 
-def closed_loop_state_labels(params: SourceSeekingParameters) -> tuple[str, ...]:
+def closed_loop_state_labels(
+    params: SourceSeekingParameters, drive: Drive | None = None
+) -> tuple[str, ...]:
     """Names of the components of ``z`` in :func:`continuous_closed_loop_rhs`.
 
     Parameters
@@ -444,25 +448,70 @@ def closed_loop_state_labels(params: SourceSeekingParameters) -> tuple[str, ...]
     params : SourceSeekingParameters
         Only ``params.actuator_lag`` matters: with a lag the state gains
         ``v_a`` and ``omega_a``.
+    drive : Drive or None
+        A drive that is not kinematic adds ``v_a`` and ``omega_a`` too.
 
     Returns
     -------
     tuple of str
         ``("x", "y", "theta", "eta")``, or
-        ``("x", "y", "theta", "v_a", "omega_a", "eta")`` with an actuator lag.
+        ``("x", "y", "theta", "v_a", "omega_a", "eta")`` with an actuator lag
+        or a drive.
     """
-    if params.actuator_lag is None:
+    if params.actuator_lag is None and continuous_drive(params, drive) is None:
         return ("x", "y", "theta", "eta")
     return ("x", "y", "theta", "v_a", "omega_a", "eta")
 
 
-def continuous_closed_loop_rhs(t, z, params: SourceSeekingParameters):
+def continuous_drive(params: SourceSeekingParameters, drive: Drive | None) -> Drive | None:
+    """The drive the continuous loop integrates: ``drive``, or None when it is kinematic.
+
+    Parameters
+    ----------
+    params : SourceSeekingParameters
+    drive : Drive or None
+
+    Returns
+    -------
+    Drive or None
+        None for no drive or a kinematic one (Eq. 3-1.2: no velocity states).
+
+    Raises
+    ------
+    ValueError
+        With both ``params.actuator_lag`` and a drive (two plants between
+        commands and vehicle), or a drive with a ``command_rate`` (a sampled
+        system, see :func:`models.drive.drive_rates`).
+
+    Examples
+    --------
+    >>> p = SourceSeekingParameters(sensor="fixed", omega=0.5, h=1, c=80, alpha=1.8,
+    ...                             R=0.1, b=0.5, V_c=0.005)
+    >>> continuous_drive(p, Drive()) is None
+    True
+    """
+    if drive is None or drive.is_kinematic:
+        return None
+    if params.actuator_lag is not None:
+        raise ValueError("give either params.actuator_lag or a drive, not both")
+    if drive.command_rate is not None:
+        raise ValueError(
+            f"the continuous loop reads commands continuously; a drive with "
+            f"command_rate={drive.command_rate:g} Hz runs only in the sampled loop"
+        )
+    return drive
+
+
+def continuous_closed_loop_rhs(t, z, params: SourceSeekingParameters, drive: Drive | None = None):
     """Right-hand side of the continuous closed loop of Fig. 3-2 (any sensor), batched.
 
     ``z = (x, y, theta, eta)``: Eq. 3-1.2 driven by the saturated inputs of
     :func:`es_inputs`, with ``xi = J(r_s) - eta`` and ``eta' = h xi``.  With an
     actuator lag, ``z = (x, y, theta, v_a, omega_a, eta)`` (see
-    :func:`models.unicycle.lagged_unicycle_rates`).
+    :func:`models.unicycle.lagged_unicycle_rates`); with a drive that is not
+    kinematic the same state, the actual velocities following the saturated
+    commands by :func:`models.drive.drive_rates` (the ROSbot drive of the 40 Hz
+    loop, its rate limits regularised).
 
     Parameters
     ----------
@@ -470,6 +519,9 @@ def continuous_closed_loop_rhs(t, z, params: SourceSeekingParameters):
     z : array_like, shape (..., 4) or (..., 6)
     params : SourceSeekingParameters
         ``noise_std`` must be 0: a noisy right-hand side is not an ODE.
+    drive : Drive or None
+        The drive between commands and vehicle (:func:`continuous_drive`);
+        default None, Eq. 3-1.2.
 
     Returns
     -------
@@ -481,17 +533,25 @@ def continuous_closed_loop_rhs(t, z, params: SourceSeekingParameters):
     ...                             R=0.1, b=0.0, V_c=0.1)
     >>> continuous_closed_loop_rhs(0.0, [3.0, 3.0, 0.0, -17.0], p).shape
     (4,)
+    >>> z = [3.0, 3.0, 0.0, 0.0, 0.0, -17.0]
+    >>> float(continuous_closed_loop_rhs(0.0, z, p, Drive(accel=0.3, angular_accel=3.0))[3])
+    0.3
     """
     if params.noise_std > 0.0:
         raise ValueError(
             f"continuous_closed_loop_rhs is deterministic; noise_std must be 0, "
             f"got {params.noise_std!r}"
         )
+    drive = continuous_drive(params, drive)
     z = np.asarray(z, dtype=float)
     xi, eta_dot = continuous_hpf(measure(z[..., :3], t, params), component(z, -1), params)
     v, omega = saturate(*es_inputs(xi, t, params), params.limits)
     rates = np.empty(z.shape)
-    if params.actuator_lag is None:
+    if drive is not None:
+        v_a, omega_a = z[..., 3], z[..., 4]
+        rates[..., :3] = unicycle_rates(z[..., :3], v_a, omega_a)
+        rates[..., 3], rates[..., 4] = drive_rates(v_a, omega_a, v, omega, drive)
+    elif params.actuator_lag is None:
         rates[..., :3] = unicycle_rates(z[..., :3], v, omega)
     else:
         rates[..., :5] = lagged_unicycle_rates(z[..., :5], v, omega, params.actuator_lag)

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from hybrid import TerminationCause, simulate, simulate_ensemble
+from models.drive import Drive
 from models.seeker import (
     composed_continuous_seeker,
     continuous_seeker,
@@ -13,7 +14,7 @@ from models.seeker import (
     zoh_seeker,
 )
 from models.source_seeking import SourceSeekingParameters, initial_filter_state, measure
-from models.unicycle import unicycle_arc
+from models.unicycle import ActuatorLag, unicycle_arc
 
 OSCILLATING = SourceSeekingParameters(
     sensor="oscillating", omega=20, h=1, c=80, alpha=1.8, R=0.1, b=0.0, V_c=0.1
@@ -97,6 +98,22 @@ def test_continuous_seeker_heads_for_the_source():
     d = np.hypot(arc.x[:, 0], arc.x[:, 1])
     assert d.min() < 0.5 * d[0]
     assert arc.termination_cause is TerminationCause.T_REACHED_END_OF_TSPAN
+
+
+def test_continuous_seeker_with_a_drive_moves_on_its_velocity_states():
+    # state (x, y, theta, v_a, Omega_a, eta): at rest the pose does not move and the
+    # velocities ramp at the bounds toward the saturated commands (V_c = 0.1 m/s here)
+    drive = Drive(accel=0.3, angular_accel=3.0)
+    system = continuous_seeker(OSCILLATING, drive)
+    assert system.state_names == ("x", "y", "theta", "v_a", "omega_a", "eta")
+    pose = np.array([3.0, 3.0, 0.5])
+    z = np.r_[pose, 0.0, 0.0, initial_filter_state(pose, OSCILLATING)]
+    np.testing.assert_allclose(system.flow_map(z, 0.0)[:5], [0.0, 0.0, 0.0, 0.3, 0.0], atol=1e-15)
+    assert continuous_seeker(OSCILLATING, Drive()).state_names == ("x", "y", "theta", "eta")
+    with pytest.raises(ValueError, match="not both"):
+        continuous_seeker(dataclasses.replace(OSCILLATING, actuator_lag=ActuatorLag(0.1)), drive)
+    with pytest.raises(ValueError, match="command_rate=10 Hz runs only in the sampled loop"):
+        continuous_seeker(OSCILLATING, dataclasses.replace(drive, command_rate=10.0))
 
 
 def test_noisy_sensor_needs_a_generator():
