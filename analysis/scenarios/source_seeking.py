@@ -169,11 +169,6 @@ def check(name: str, options: RunOptions) -> Workload:
             "--engine ensemble runs sampled-data models only; with --model continuous "
             "use --engine simulate"
         )
-    if model == "continuous" and options.plant == "drive":
-        raise ValueError(
-            "--plant drive is the ZOH loop's vehicle; the continuous model of Fig. 3-2 is "
-            "kinematic (use --model zoh)"
-        )
     engine = resolve_engine(model, options.engine)
     try:
         resolve_run_backend(preset, model, engine, options.backend or "auto")
@@ -253,7 +248,7 @@ def run(name: str, options: RunOptions, progress: Progress | None = None) -> Sce
         "seed": preset.seed,
         "heading_jitter_std": preset.heading_jitter_std,
         "model": runs.model,
-        "plant": runs.preset.model,
+        "plant": runs.plant,
         "engine": runs.engine,
         "inferred": list(preset.inferred),
     }

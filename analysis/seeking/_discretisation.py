@@ -148,7 +148,6 @@ def compare_discretisation(
     for T in periods:
         if not (T > 0 and math.isfinite(T)):
             raise ValueError(f"periods must be finite numbers > 0 s, got {T!r}")
-    preset = dataclasses.replace(preset, drive=None)  # the controller's sampling, kinematic plant
     runs = {"continuous": run_preset(preset, model="continuous", progress=progress)}
     for T in periods:
         runs[f"zoh T={T:.4g}"] = run_preset(preset, model="zoh", period=T, progress=progress)

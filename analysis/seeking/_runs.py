@@ -4,7 +4,9 @@
 lock-step ensemble engine (``engine="ensemble"``, all runs at once) or by the
 event-driven solver on its hybrid form (``engine="simulate"``, one run at a
 time). ``model="continuous"`` is the scheme of Fig. 3-2 under the ODE solver,
-all runs integrated together as one ODE (:func:`hybrid.replicate`).
+all runs integrated together as one ODE (:func:`hybrid.replicate`), on the
+preset's plant: with its drive in continuous time
+(:func:`models.drive.drive_rates`) or, without one, Eq. 3-1.2.
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ import numpy as np
 
 from hybrid import replicate, simulate, split_replicas
 from models.backends import BACKEND_CHOICES
+from models.drive import REGULARISATION_TAU
 from models.presets import Preset
 from models.seeker import (
     continuous_seeker,
@@ -26,7 +29,7 @@ from models.seeker import (
     zoh_controller_state,
     zoh_seeker,
 )
-from models.source_seeking import initial_filter_state
+from models.source_seeking import continuous_drive, initial_filter_state
 
 __all__ = [
     "ENGINES",
@@ -79,6 +82,24 @@ class SeekingRuns:
     @property
     def source(self) -> tuple[float, float]:
         return self.preset.params.field.source
+
+    @property
+    def plant(self) -> str:
+        """The plant that ran, in words: the preset's (:attr:`models.presets.Preset.model`),
+        its drive regularised in the continuous model (:func:`models.drive.drive_rates`).
+
+        Examples
+        --------
+        >>> import dataclasses
+        >>> from models.presets import get_preset
+        >>> preset = dataclasses.replace(get_preset("fig3-7"), n_runs=1, t_final=0.05)
+        >>> run_preset(preset, model="continuous").plant.split("), ")[1]
+        'in continuous time, lag floored at 0.001 s'
+        """
+        drive = self.preset.drive
+        if self.model != "continuous" or drive is None or drive.is_kinematic:
+            return self.preset.model
+        return f"{self.preset.model}, in continuous time, lag floored at {REGULARISATION_TAU:g} s"
 
 
 def resolve_engine(model: str, engine: str | None) -> str:
@@ -271,10 +292,14 @@ def run_preset(
     chosen = resolve_run_backend(preset, model, engine, backend, params=params)
     if model == "continuous":
         # all runs as one ODE: the batched flow map costs per call, not per run
-        preset = dataclasses.replace(preset, drive=None)  # Fig. 3-2 is the kinematic loop
+        # the preset's drive in continuous time: the same plant as the sampled loop
+        drive = continuous_drive(params, preset.drive)
+        at_rest = np.zeros(0 if drive is None else 2)  # v_a, Omega_a: at rest, as the ZOH drive
         n = len(poses)
-        z0 = np.concatenate([np.r_[pose, initial_filter_state(pose, params)] for pose in poses])
-        system = replicate(continuous_seeker(params), n)
+        z0 = np.concatenate(
+            [np.r_[pose, at_rest, initial_filter_state(pose, params)] for pose in poses]
+        )
+        system = replicate(continuous_seeker(params, drive), n)
         arc = simulate(
             system,
             z0,

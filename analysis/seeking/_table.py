@@ -45,7 +45,7 @@ def comparison_table(preset: Preset, metrics: EnsembleMetrics, runs: SeekingRuns
     reported = preset.reported
     lines = [
         f"{preset.name} ({preset.figure}): {preset.description}",
-        f"model {runs.model}: {runs.preset.model}",
+        f"model {runs.model}: {runs.plant}",
         f"engine {runs.engine}, {len(runs.runs)} runs of "
         f"{preset.t_final:g} s, {metrics.n_reached} reached 0.1 m",
         "",

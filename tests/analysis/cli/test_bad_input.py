@@ -95,7 +95,6 @@ CASES = [
     (["run", "bouncing-ball", "--tracking", "off"], 2, ["bouncing-ball", "tracking"]),
     (["run", "fig6-1", "--plant", "drive"], 2, ["--plant", "fig6-1"]),
     (["run", "fig3-7", "--plant", "wheels"], 2, ["--plant", "'wheels'"]),
-    (["run", "fig3-7", "--model", "continuous", "--plant", "drive"], 2, ["--plant drive"]),
     (["run", "bouncing-ball", "--plant", "kinematic"], 2, ["bouncing-ball", "plant"]),
     (["run", "pointmass-haf", "--seed", "3"], 2, ["--seed", "pointmass-haf"]),
     (["run", "figC-2", "--sensing", "perfect"], 2, ["--sensing", "figC-2"]),

@@ -7,6 +7,7 @@ import pytest
 
 from analysis.metrics import ensemble_metrics
 from analysis.seeking import compare_discretisation, run_preset, sample_count
+from models.drive import REGULARISATION_TAU
 from models.presets import get_preset
 
 
@@ -100,11 +101,39 @@ def test_oscillating_sensor_follows_the_gradient_more_directly_than_the_fixed_se
 
 
 def test_zoh_drift_from_the_continuous_model_shrinks_with_the_period():
+    # with the preset's drive on both sides; measured 0.0099 m at 1/40 s, 0.0011 m at 1/640 s
+    # (at 1/160 s still 0.0073 m: the rate limits saturate at other instants than at 40 Hz)
     preset = dataclasses.replace(get_preset("figA-13"), n_runs=1, t_final=10.0)
-    comparison = compare_discretisation(preset, periods=(1 / 40, 1 / 160))
+    comparison = compare_discretisation(preset, periods=(1 / 40, 1 / 640))
     coarse, fine = (comparison.drift[label].max() for label in comparison.labels[1:])
-    assert fine < coarse / 2
+    assert fine < coarse / 4
     assert "drift max" in comparison.table()
+
+
+def test_continuous_drive_is_the_limit_of_the_sampled_drive():
+    # fig3-7 with its ROSbot drive, 5 s from (3, 3): the continuous model (drive_rates, the
+    # rate limits regularised by a 1 ms lag) against the 40 Hz loop at T = 1/40, 1/160, 1/640.
+    # On the same ODE (the sampled drive given the 1 ms lag) the drift is first order in T,
+    # measured 0.022, 0.0063, 0.0013 m; on the pure rate limit it levels at the regularisation's
+    # 0.0025 m. The continuous reference at rtol 1e-10 (1e-8 is off by 0.002 m at 5 s).
+    preset = dataclasses.replace(get_preset("fig3-7"), n_runs=1, t_final=5.0)
+    grid = np.linspace(0.0, preset.t_final, 601)
+    ((t, poses),) = run_preset(preset, model="continuous", rtol=1e-10).runs
+    reference = np.stack([np.interp(grid, t, poses[:, k]) for k in (0, 1)], axis=-1)
+
+    def drift(drive, period):
+        ((t, poses),) = run_preset(
+            dataclasses.replace(preset, drive=drive), model="zoh", period=period
+        ).runs
+        xy = np.stack([np.interp(grid, t, poses[:, k]) for k in (0, 1)], axis=-1)
+        return np.linalg.norm(xy - reference, axis=-1).max()
+
+    periods = (1 / 40, 1 / 160, 1 / 640)
+    lagged = dataclasses.replace(preset.drive, tau=REGULARISATION_TAU)
+    drifts = [drift(lagged, T) for T in periods]
+    assert drifts[1] < drifts[0] / 2.5 and drifts[2] < drifts[1] / 2.5  # first order: / 4
+    assert drifts[2] < 2e-3  # m
+    assert drift(preset.drive, periods[-1]) < 4e-3  # m
 
 
 @pytest.mark.slow
