@@ -192,6 +192,18 @@ def test_plant_kinematic_runs_eq_3_1_2_and_says_so(tmp_path):
     assert drive["runs"][0]["final_distance"] != kinematic["runs"][0]["final_distance"]
 
 
+def test_continuous_model_runs_the_presets_drive_unless_plant_kinematic(tmp_path):
+    """--model continuous integrates the preset's drive (regularised, and recorded so);
+    --plant kinematic makes it Eq. 3-1.2, and the runs differ."""
+    args = ("fig3-7", "--runs", "1", "--t-final", "5", "--model", "continuous")
+    drive = _run(tmp_path / "drive", *args)
+    kinematic = _run(tmp_path / "kin", *args, "--plant", "kinematic")
+    assert drive["parameters"]["model"] == "continuous"
+    assert drive["parameters"]["plant"].endswith("in continuous time, lag floored at 0.001 s")
+    assert kinematic["parameters"]["plant"] == "kinematic unicycle (Eq. 3-1.2)"
+    assert drive["runs"][0]["final_distance"] != kinematic["runs"][0]["final_distance"]
+
+
 def test_metrics_json_says_which_backend_ran(tmp_path, monkeypatch):
     numba = pytest.importorskip("numba", reason="the compiled backend is the optional extra")
     assert numba is not None
