@@ -10,7 +10,7 @@
    docs/figures/discretisation_fig3-8.png.
 
 Run from the repository root (with hybridkit installed, or ``PYTHONPATH=.``):
-``python3 docs/scripts/source_seeking_figures.py``.  Takes about a minute.
+``python3 docs/scripts/source_seeking_figures.py``.  Takes a few minutes.
 """
 
 import dataclasses
