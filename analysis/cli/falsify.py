@@ -14,6 +14,7 @@ and ``DIR/worst-MODEL.png`` (the worst start of each law, replayed).
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 import re
 import sys
@@ -25,6 +26,7 @@ from analysis.cli._arguments import add_command, count, finite_positive, folder,
 from analysis.cli._job import working
 from analysis.cli._progress import chunk_bar
 from analysis.cli._results import encode_json, png, provenance
+from models.backends import BACKEND_CHOICES, resolve_backend
 
 __all__ = ["handle", "register"]
 
@@ -128,9 +130,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--steps", type=count, default=10, metavar="K", help="bisection steps (default 10)"
     )
     parser.add_argument(
-        "--backend", choices=("numpy", "numba"), default="numpy",
-        help='the leaders\' law and scan: numpy (default) or compiled (pip install '
-        '"hybridkit[numba]")',
+        "--backend", choices=BACKEND_CHOICES, default="auto",
+        help="the leaders' law and scan: auto (default: compiled where numba is installed), "
+        'numpy, or numba (pip install "hybridkit[numba]"); the study records which ran',
     )  # fmt: skip
     parser.add_argument(
         "--out", type=folder, default=None, metavar="DIR",
@@ -150,20 +152,32 @@ def _config(args):
     n_along, n_across = args.starts
     along = (0.5 * (a_lo + a_hi),) if n_along == 1 else tuple(np.linspace(a_lo, a_hi, n_along))
     across = (0.0,) if n_across == 1 else tuple(np.linspace(c_lo, c_hi, n_across))
-    if args.backend == "numba":
-        try:
-            import numba  # noqa: F401
-        except ImportError:
-            raise ValueError(
-                "the numba backend needs numba, which is not installed: pip install "
-                '"hybridkit[numba]"'
-            ) from None
-    return FalsifyConfig(
+    config = FalsifyConfig(
         models=(args.preset,), bound=args.bound, channel=args.channel,
         requirement=args.requirement, horizon=args.horizon, along=along, across=across,
         budget=args.budget, seed=args.seed, margin=args.margin, steps=args.steps,
-        backend=args.backend, safety=args.safety, arrival=args.arrival,
+        backend="numpy", safety=args.safety, arrival=args.arrival,
     )  # fmt: skip
+    return dataclasses.replace(config, backend=_backend(args.backend, config.names))
+
+
+def _backend(asked: str, names) -> str:
+    """The backend that runs ``names``: ``asked``, ``auto`` resolved to what they all have
+    (the point mass's flows are NumPy's only)."""
+    from analysis.studies import get_basin_model
+
+    available = [
+        ("numpy",) if name.startswith("pointmass") else get_basin_model(name).backends
+        for name in names
+    ]
+    common = tuple(b for b in ("numpy", "numba") if all(b in a for a in available))
+    try:
+        backend = resolve_backend(asked, common)
+    except ImportError as error:
+        raise ValueError(str(error)) from None
+    if backend not in common:
+        raise ValueError(f"--backend {backend}: {', '.join(names)} run on {', '.join(common)}")
+    return backend
 
 
 def handle(args: argparse.Namespace) -> int:

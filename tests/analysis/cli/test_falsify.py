@@ -94,3 +94,27 @@ def test_a_stored_configuration_with_unknown_fields_is_refused():
         FalsifyConfig.from_dict({"models": ["pointmass"], "bound": 0.1, "sweep": []})
     with pytest.raises(ValueError, match="--bound must be >= 0, got -1"):
         FalsifyConfig.from_dict({"models": ["pointmass"], "bound": -1})
+
+
+def _resolved_backend(argv, monkeypatch, numba_installed):
+    import sys
+
+    from analysis.cli import build_parser
+    from analysis.cli.falsify import _config
+
+    if not numba_installed:
+        monkeypatch.setitem(sys.modules, "numba", None)  # import numba fails
+    else:
+        monkeypatch.setitem(sys.modules, "numba", object())
+    return _config(build_parser().parse_args(["falsify", *argv, "--bound", "0.1"])).backend
+
+
+def test_auto_is_the_compiled_law_where_installed_and_numpy_elsewhere(monkeypatch):
+    # the study records the backend that ran, never "auto", so a resume is unambiguous
+    assert _resolved_backend(["fig4-13"], monkeypatch, True) == "numba"
+    assert _resolved_backend(["fig4-13"], monkeypatch, False) == "numpy"
+    assert _resolved_backend(["pointmass"], monkeypatch, True) == "numpy"  # NumPy's flows only
+    with pytest.raises(ValueError, match=r"hybridkit\[numba\]"):
+        _resolved_backend(["fig4-13", "--backend", "numba"], monkeypatch, False)
+    with pytest.raises(ValueError, match="--backend numba: pointmass-apf, pointmass-haf run on"):
+        _resolved_backend(["pointmass", "--backend", "numba"], monkeypatch, True)
