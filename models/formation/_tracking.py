@@ -106,7 +106,8 @@ def relative_dynamics(
     Parameters
     ----------
     z, psi : array_like
-        Distance (> 0) and bearing of the leader.
+        Distance and bearing of the leader; at ``z = 0`` (the robots at one
+        point) ``psi'`` is undefined: inf or NaN, without a warning.
     heading_offset : array_like
         ``theta_j - theta_i``.
     v_follower, omega_follower : array_like
@@ -128,7 +129,8 @@ def relative_dynamics(
     psi = np.asarray(psi, dtype=float)
     alpha = np.asarray(heading_offset, dtype=float) - psi
     dz = -v_follower * np.cos(psi) + v_leader * np.cos(alpha)
-    dpsi = -omega_follower + (v_follower * np.sin(psi) + v_leader * np.sin(alpha)) / z
+    with np.errstate(divide="ignore", invalid="ignore"):  # z = 0: documented above
+        dpsi = -omega_follower + (v_follower * np.sin(psi) + v_leader * np.sin(alpha)) / z
     return dz, dpsi
 
 
