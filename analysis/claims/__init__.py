@@ -28,8 +28,6 @@ from analysis.claims._evaluate import PresetFailed as PresetFailed
 from analysis.claims._evaluate import evaluate as evaluate
 from analysis.claims._evaluate import summary_line as summary_line
 from analysis.claims._evaluate import tally as tally
-from analysis.claims._files import read_bounded as read_bounded
-from analysis.claims._files import read_json_object as read_json_object
 from analysis.claims._ledger import CHAPTERS as CHAPTERS
 from analysis.claims._ledger import LEDGER_PATH as LEDGER_PATH
 from analysis.claims._ledger import Claim as Claim
@@ -82,8 +80,6 @@ __all__ = [
     "markdown_report",
     "parse_ledger",
     "parse_reference",
-    "read_bounded",
-    "read_json_object",
     "select",
     "summary_line",
     "tally",

@@ -26,8 +26,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from analysis._untrusted import read_bounded
 from analysis.claims._catalogue import check_reference
-from analysis.claims._files import read_bounded
 from analysis.claims._predicates import Predicate, predicate_from
 from hybrid.validate import parse_toml
 

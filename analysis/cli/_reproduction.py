@@ -25,7 +25,7 @@ from typing import Any
 
 from filelock import FileLock, Timeout
 
-from analysis.claims import read_json_object
+from analysis._untrusted import read_json_object
 from analysis.cli._results import encode_json, result_files
 from analysis.output import (
     MANIFEST,

@@ -20,7 +20,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from analysis.claims import read_json_object
+from analysis._untrusted import read_json_object
 from analysis.cli._arguments import add_command, add_reading_argument, count, folder
 from analysis.cli._progress import progress_bar
 from analysis.cli._reproduction import ReproductionFolder, plan, run_jobs

@@ -72,6 +72,7 @@ from analysis._manifest import (
     plain_status,
     sha256_of,
 )
+from analysis._untrusted import read_json_object
 from analysis.output import (
     FolderBusyError,
     OutputLocationError,
@@ -216,8 +217,8 @@ class StudyFolder:
                 "chunks; give another folder"
             )
         try:
-            stored = json.loads(_read_bounded(self.path / CONFIG_FILE, CONFIG_LIMIT))
-            if not isinstance(stored, dict) or not isinstance(stored.get("config"), dict):
+            stored = read_json_object(self.path / CONFIG_FILE, CONFIG_LIMIT, CONFIG_FILE)
+            if not isinstance(stored.get("config"), dict):
                 raise ValueError("not an object with a 'config' object")
         except (OSError, ValueError) as error:
             raise OutputLocationError(
@@ -434,12 +435,3 @@ class StudyFolder:
 
 def _is_study(path: Path) -> bool:
     return path.is_dir() and (path / CONFIG_FILE).is_file()
-
-
-def _read_bounded(path: Path, limit: int) -> str:
-    """A text file of at most ``limit`` bytes (larger: a ValueError saying so)."""
-    with open(path, "rb") as file:
-        data = file.read(limit + 1)
-    if len(data) > limit:
-        raise ValueError(f"more than {limit} bytes")
-    return data.decode("utf-8")

@@ -1,4 +1,5 @@
-"""Files a reproduction reads are untrusted: their size is bounded before they are decoded."""
+"""Files hybridkit reads are untrusted (a study's ``study.json``, a ledger, a preset's
+document, a ``claims.json``): their size is bounded before they are decoded."""
 
 from __future__ import annotations
 
@@ -64,9 +65,7 @@ def read_json_object(path: Path, limit: int, what: str) -> dict[str, Any]:
     """
     try:
         document = json.loads(read_bounded(path, limit, what))
-    except UnicodeDecodeError as error:
-        raise ValueError(f"{what}: not JSON ({error})") from None
-    except json.JSONDecodeError as error:
+    except (UnicodeDecodeError, json.JSONDecodeError) as error:
         raise ValueError(f"{what}: not JSON ({error})") from None
     if not isinstance(document, dict):
         raise ValueError(f"{what}: not a JSON object")
