@@ -344,7 +344,9 @@ class StudyFolder:
             return f"not the file committed (its size or SHA-256 is not {CONFIG_FILE}'s)"
         try:
             with open(path, "rb") as file:  # opened here: the path may not be UTF-8
-                table = pq.read_table(file)  # every page: a corrupt one fails here
+                # every page (a corrupt one fails here); on this thread: Arrow's pool of
+                # reader threads can abort the process at exit (apache/arrow#34314)
+                table = pq.read_table(file, use_threads=False)
         except (OSError, ValueError) as error:  # pyarrow's ArrowInvalid is a ValueError
             return f"not a readable Parquet file: {error}"
         members = list(self.config.chunk_member_ids(index))
@@ -428,7 +430,7 @@ class StudyFolder:
         frames = []
         for index in sorted(self.finished()):
             with open(self.part(index), "rb") as file:
-                frames.append(pd.read_parquet(file))
+                frames.append(pd.read_parquet(file, use_threads=False))
         table = pd.concat(frames, ignore_index=True)
         return table.sort_values("member", kind="stable").reset_index(drop=True)
 
